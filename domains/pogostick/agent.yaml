@@ -1,0 +1,17 @@
+# What the agent side knows about this domain beyond its PDDL: how many placeholder slots
+# to reserve for novelties, and how each operator is carried out by env actions.
+# The world never reads this file.
+placeholders:
+  entities: 8   # reserved entity slots: observation inputs for entities a novelty adds
+  actions: 8    # reserved action slots: policy outputs for actions a novelty adds
+  goals: 8      # reserved goal slots: HER goal inputs for fluents/predicates a novelty adds
+# operator -> env action names, in order; {param} is the operator's parameter ?param.
+executors:
+  approach: ["approach {to}"]
+  break: ["break"]
+  craft_plank: ["craft_plank"]
+  craft_stick: ["craft_stick"]
+  craft_tree_tap: ["craft_tree_tap"]
+  select: ["select {item}"]
+  extract_rubber: ["extract_rubber"]
+  craft_pogo_stick: ["craft_pogo_stick"]
