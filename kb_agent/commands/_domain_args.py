@@ -1,0 +1,31 @@
+"""Shared CLI arguments: a domain folder, or explicit domain and problem files."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from kb_agent.errors import SourceError
+
+
+def add_domain_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("domain", help="a domain folder (domain.pddl + problem.pddl) or a domain file")
+    parser.add_argument("problem", nargs="?", help="the problem file, when DOMAIN is a file")
+
+
+def domain_files(args: argparse.Namespace) -> tuple[Path, Path]:
+    domain = Path(args.domain)
+    if domain.is_dir():
+        if args.problem:
+            raise SourceError("give either a domain folder or a domain and a problem file", file=args.domain)
+        return domain / "domain.pddl", domain / "problem.pddl"
+    if not domain.exists():
+        raise SourceError("no such file or folder", file=str(domain))
+    if not args.problem:
+        raise SourceError("a domain file needs a problem file after it", file=str(domain))
+    return domain, Path(args.problem)
+
+
+def add_planner_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--engine", default="enhsp", help="UP planning engine (default: enhsp)")
+    parser.add_argument("--timeout", type=float, default=10.0, help="planner timeout in seconds (default: 10)")

@@ -1,0 +1,276 @@
+"""The KnowledgeBase: what the agent knows of its world, and how that knowledge changed.
+
+It holds a PDDL domain and task as plain objects (types, entities, predicates, numeric
+fluents, operators, initial state, goal) plus the placeholder slots novelties fill. Every
+change goes through a method that checks it and records it in ``history`` with its
+provenance, so a run can show how the knowledge grew, novelty after novelty.
+
+>>> kb = KnowledgeBase("toy")
+>>> kb.add_type(EntityType("item"))
+>>> kb.add_entity(Entity("stone", "item", constant=True))
+>>> kb.add_fluent(Fluent("count", (("?x", "item"),)))
+>>> sorted(kb.universe()["item"])
+['stone']
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, replace
+from typing import Iterable
+
+from kb_agent.errors import KBAgentError
+from kb_agent.kb.elements import (
+    INITIAL, Entity, EntityType, Fluent, Operator, Predicate, RawSection, Task,
+)
+from kb_agent.kb.formulas import (
+    Atom, Compare, Equals, FluentRef, ForallEffect, Imply, Not, NumericEffect, Or, Quantified, When, walk,
+)
+from kb_agent.kb.slots import PlaceholderSlots, Slot
+from kb_agent.kb.state import State, Universe
+
+
+class KBError(KBAgentError):
+    """A change that would make the KnowledgeBase inconsistent."""
+
+
+@dataclass(frozen=True)
+class Change:
+    """One entry of the KB's history."""
+
+    action: str  # added | replaced | disabled | filled
+    kind: str  # type | entity | predicate | fluent | operator | slot
+    name: str
+    provenance: str
+
+
+class KnowledgeBase:
+    """A PDDL domain + task as plain, typed objects, with provenance and history."""
+
+    def __init__(self, domain: str, problem: str = "task") -> None:
+        self.domain = domain
+        self.problem = problem
+        self.types: dict[str, EntityType] = {}
+        self.entities: dict[str, Entity] = {}
+        self.predicates: dict[str, Predicate] = {}
+        self.fluents: dict[str, Fluent] = {}
+        self.operators: dict[str, Operator] = {}
+        self.task = Task(problem)
+        self.declared_requirements: tuple[str, ...] = ()
+        self.raw_sections: list[RawSection] = []
+        self.slots = PlaceholderSlots()
+        self.history: list[Change] = []
+
+    # --- growing the KB -------------------------------------------------------------
+
+    def add_type(self, type_: EntityType) -> None:
+        if type_.name in self.types or type_.name == "object":
+            raise KBError(f"type {type_.name!r} already exists")
+        if type_.parent != "object" and type_.parent not in self.types:
+            raise KBError(f"type {type_.name!r}: unknown parent type {type_.parent!r}")
+        self.types[type_.name] = type_
+        self._record("added", "type", type_.name, type_.provenance)
+
+    def add_entity(self, entity: Entity) -> None:
+        if entity.name in self.entities:
+            raise KBError(f"entity {entity.name!r} already exists")
+        self._check_type(entity.type, f"entity {entity.name!r}")
+        self.entities[entity.name] = entity
+        self._record("added", "entity", entity.name, entity.provenance)
+
+    def add_predicate(self, predicate: Predicate) -> None:
+        self._check_new_symbol(predicate.name, predicate.params)
+        self.predicates[predicate.name] = predicate
+        self._record("added", "predicate", predicate.name, predicate.provenance)
+
+    def add_fluent(self, fluent: Fluent) -> None:
+        self._check_new_symbol(fluent.name, fluent.params)
+        self.fluents[fluent.name] = fluent
+        self._record("added", "fluent", fluent.name, fluent.provenance)
+
+    def add_operator(self, op: Operator) -> None:
+        if op.name in self.operators:
+            raise KBError(f"operator {op.name!r} already exists; use replace_operator")
+        self.check_operator(op)
+        self.operators[op.name] = op
+        self._record("added", "operator", op.name, op.provenance)
+
+    def replace_operator(self, name: str, op: Operator) -> None:
+        """Put ``op`` in the place of operator ``name`` (same or new name)."""
+        self._operator(name)
+        self.check_operator(op)
+        self.operators = {(op.name if k == name else k): (op if k == name else v)
+                          for k, v in self.operators.items()}
+        self._record("replaced", "operator", name, op.provenance)
+
+    def disable_operator(self, name: str, provenance: str) -> None:
+        """Keep operator ``name`` in the KB but hide it from the planner."""
+        self.operators[name] = replace(self._operator(name), enabled=False)
+        self._record("disabled", "operator", name, provenance)
+
+    def fill_placeholder(self, kind: str, name: str, provenance: str) -> Slot:
+        slot = self.slots.fill(kind, name, provenance)
+        self._record("filled", "slot", f"{kind}[{slot.index}]={name}", provenance)
+        return slot
+
+    def set_task(self, task: Task) -> None:
+        self.task = task
+
+    def _record(self, action: str, kind: str, name: str, provenance: str) -> None:
+        self.history.append(Change(action, kind, name, provenance))
+
+    # --- checks -----------------------------------------------------------------------
+
+    def _operator(self, name: str) -> Operator:
+        try:
+            return self.operators[name]
+        except KeyError:
+            raise KBError(f"no operator named {name!r}; known: {', '.join(self.operators)}") from None
+
+    def _check_type(self, type_: str, where: str) -> None:
+        if type_ != "object" and type_ not in self.types:
+            raise KBError(f"{where}: unknown type {type_!r}")
+
+    def _check_new_symbol(self, name: str, params) -> None:
+        if name in self.predicates or name in self.fluents:
+            raise KBError(f"{name!r} is already a predicate or fluent")
+        for var, type_ in params:
+            self._check_type(type_, f"{name} parameter {var}")
+
+    def check_operator(self, op: Operator) -> None:
+        """Refuse an operator that names unknown symbols, misuses arity or leaves variables free."""
+        for _, type_ in op.params:
+            self._check_type(type_, f"operator {op.name!r}")
+        bound = set(op.param_names)
+        for node in (*walk(op.precondition), *(n for e in op.effects for n in walk(e))):
+            if isinstance(node, (Quantified, ForallEffect)):
+                bound |= {v for v, _ in node.params}
+            self._check_node(node, bound, f"operator {op.name!r}")
+
+    def _check_node(self, node, bound: set[str], where: str) -> None:
+        if isinstance(node, Atom):
+            symbol, table, kind = node.predicate, self.predicates, "predicate"
+        elif isinstance(node, FluentRef):
+            symbol, table, kind = node.fluent, self.fluents, "fluent"
+        elif isinstance(node, Equals):
+            self._check_args((node.left, node.right), bound, where)
+            return
+        else:
+            return
+        if symbol not in table:
+            raise KBError(f"{where}: unknown {kind} {symbol!r}")
+        if len(node.args) != table[symbol].arity:
+            raise KBError(f"{where}: {kind} {symbol!r} takes {table[symbol].arity} arguments, got {len(node.args)}")
+        self._check_args(node.args, bound, where)
+
+    def _check_args(self, args: Iterable[str], bound: set[str], where: str) -> None:
+        for arg in args:
+            if arg.startswith("?") and arg not in bound:
+                raise KBError(f"{where}: variable {arg} is not a parameter")
+            if not arg.startswith("?") and arg not in self.entities:
+                raise KBError(f"{where}: unknown entity {arg!r}")
+
+    # --- reading the KB -------------------------------------------------------------
+
+    @property
+    def requirements(self) -> tuple[str, ...]:
+        """The declared PDDL requirements plus those the content needs."""
+        return tuple(sorted(set(self.declared_requirements) | self._needed_requirements()))
+
+    def _needed_requirements(self) -> set[str]:
+        needed: set[str] = set()
+        if self.types or any(e.type != "object" for e in self.entities.values()):
+            needed.add(":typing")
+        declared = set(self.declared_requirements)
+        if self.fluents and not {":fluents", ":numeric-fluents"} & declared:
+            needed.add(":numeric-fluents")
+        nodes = [n for op in self.operators.values()
+                 for n in (*walk(op.precondition), *(m for e in op.effects for m in walk(e)))]
+        nodes += list(walk(self.task.goal))
+        kinds = {type(n) for n in nodes}
+        if Not in kinds:
+            needed.add(":negative-preconditions")
+        if Or in kinds or Imply in kinds:
+            needed.add(":disjunctive-preconditions")
+        if Equals in kinds:
+            needed.add(":equality")
+        if Quantified in kinds and not {":existential-preconditions", ":universal-preconditions"} & declared:
+            needed.add(":quantified-preconditions")
+        if When in kinds or ForallEffect in kinds:
+            needed.add(":conditional-effects")
+        if ":adl" in declared:  # :adl covers all of the above but fluents
+            needed &= {":numeric-fluents"}
+        return needed
+
+    def universe(self) -> Universe:
+        """Every type (and ``object``) mapped to its entities, subtypes included."""
+        result: dict[str, list[str]] = {"object": [], **{t: [] for t in self.types}}
+        for entity in self.entities.values():
+            type_ = entity.type
+            while True:
+                result.setdefault(type_, []).append(entity.name)
+                if type_ == "object":
+                    break
+                type_ = self.types[type_].parent if type_ in self.types else "object"
+        return {t: tuple(names) for t, names in result.items()}
+
+    def enabled_operators(self) -> list[Operator]:
+        return [op for op in self.operators.values() if op.enabled]
+
+    def applicable(self, name: str, args: tuple[str, ...], state: State) -> bool:
+        return self._operator(name).applicable(tuple(args), state, self.universe())
+
+    def apply(self, name: str, args: tuple[str, ...], state: State) -> State:
+        return self._operator(name).apply(tuple(args), state, self.universe())
+
+    def simulate(self, plan: Iterable[tuple[str, tuple[str, ...]]], state: State | None = None) -> tuple[State, int | None]:
+        """Apply a plan with the KB's own semantics. Returns the final state and the index of
+        the first inapplicable step (None when every step applied)."""
+        state = self.task.init if state is None else state
+        universe = self.universe()
+        for i, (name, args) in enumerate(plan):
+            op = self._operator(name)
+            if not op.applicable(tuple(args), state, universe):
+                return state, i
+            state = op.apply(tuple(args), state, universe)
+        return state, None
+
+    def validate_plan(self, plan: Iterable[tuple[str, tuple[str, ...]]]) -> bool:
+        """Whether the plan applies step by step from the initial state and reaches the goal."""
+        from kb_agent.kb.state import holds
+
+        final, failed = self.simulate(plan)
+        return failed is None and holds(self.task.goal, final, self.universe())
+
+    # --- snapshots, equality, diff --------------------------------------------------
+
+    def snapshot(self) -> KnowledgeBase:
+        """An independent copy (elements are frozen, so only the containers are copied)."""
+        kb = copy.copy(self)
+        for attr in ("types", "entities", "predicates", "fluents", "operators"):
+            setattr(kb, attr, dict(getattr(self, attr)))
+        kb.raw_sections = list(self.raw_sections)
+        kb.slots = self.slots.copy()
+        kb.history = list(self.history)
+        return kb
+
+    def _content(self) -> tuple:
+        return (self.domain, self.problem, self.types, self.entities, self.predicates, self.fluents,
+                self.operators, list(self.operators), self.task, self.requirements,
+                self.raw_sections, self.slots.capacity, self.slots.filled)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, KnowledgeBase) and self._content() == other._content()
+
+    __hash__ = None  # mutable
+
+    def diff(self, other: KnowledgeBase):
+        """What ``other`` adds, changes and removes relative to this KB (see :mod:`kb_agent.kb.diff`)."""
+        from kb_agent.kb.diff import diff
+
+        return diff(self, other)
+
+    def __repr__(self) -> str:
+        return (f"KnowledgeBase({self.domain!r}: {len(self.types)} types, {len(self.entities)} entities, "
+                f"{len(self.predicates)} predicates, {len(self.fluents)} fluents, "
+                f"{len(self.operators)} operators)")

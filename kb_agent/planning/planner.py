@@ -1,0 +1,168 @@
+"""Plan with a real planner: the KB as PDDL through unified-planning, ENHSP by default.
+
+This package is the only place that imports unified_planning. Every call has a timeout,
+returns a typed :class:`PlanResult` instead of raising for planner outcomes, and goes
+through a plan cache keyed by the PDDL text, so asking twice starts no second JVM.
+"""
+
+from __future__ import annotations
+
+import enum
+import hashlib
+import json
+import shutil
+import subprocess
+import tempfile
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from kb_agent.kb import KnowledgeBase
+from kb_agent.pddl import format_domain, format_problem
+
+JAVA_ENGINES = ("enhsp", "enhsp-opt", "enhsp-any")
+JAVA_FIX = ("install Java 17+, e.g. 'apt-get install -y openjdk-17-jre-headless' (Debian/Ubuntu) "
+            "or 'brew install openjdk@17' (macOS)")
+
+
+class PlanStatus(str, enum.Enum):
+    SOLVED = "solved"
+    UNSOLVABLE = "unsolvable"
+    TIMEOUT = "timeout"
+    UNAVAILABLE = "unavailable"  # engine or Java missing
+    UNSUPPORTED = "unsupported"  # the engine cannot handle this kind of problem
+    ERROR = "error"
+
+
+@dataclass(frozen=True)
+class PlanStep:
+    """One grounded operator of a plan, in the KB's own names."""
+
+    operator: str
+    args: tuple[str, ...] = ()
+
+    def __str__(self) -> str:
+        return "(" + " ".join((self.operator, *self.args)) + ")"
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    status: PlanStatus
+    plan: tuple[PlanStep, ...] = ()
+    engine: str = ""
+    seconds: float = 0.0
+    message: str = ""
+    cached: bool = False
+
+    @property
+    def solved(self) -> bool:
+        return self.status is PlanStatus.SOLVED
+
+    def as_pairs(self) -> list[tuple[str, tuple[str, ...]]]:
+        return [(s.operator, s.args) for s in self.plan]
+
+
+@dataclass
+class PlanCache:
+    """Plan results by content hash, in memory and optionally on disk (survives processes)."""
+
+    directory: Path | None = None
+    memory: dict[str, PlanResult] = field(default_factory=dict)
+    hits: int = 0
+
+    def get(self, key: str) -> PlanResult | None:
+        result = self.memory.get(key)
+        if result is None and self.directory is not None:
+            path = self.directory / f"{key}.json"
+            if path.is_file():
+                data = json.loads(path.read_text())
+                result = PlanResult(PlanStatus(data["status"]), tuple(PlanStep(s["operator"], tuple(s["args"]))
+                                    for s in data["plan"]), data["engine"], data["seconds"], data["message"])
+                self.memory[key] = result
+        if result is not None:
+            self.hits += 1
+        return result
+
+    def put(self, key: str, result: PlanResult) -> None:
+        self.memory[key] = result
+        if self.directory is not None:
+            self.directory.mkdir(parents=True, exist_ok=True)
+            data = asdict(result) | {"status": result.status.value}
+            tmp = self.directory / f"{key}.json.tmp"
+            tmp.write_text(json.dumps(data))
+            tmp.replace(self.directory / f"{key}.json")
+
+
+def java_problem() -> str | None:
+    """Why Java cannot run ENHSP here, or None when it can."""
+    if shutil.which("java") is None:
+        return f"java not found on PATH; the ENHSP planner needs Java 17+: {JAVA_FIX}"
+    try:
+        out = subprocess.run(["java", "-version"], capture_output=True, text=True, timeout=20).stderr
+    except (OSError, subprocess.TimeoutExpired) as err:
+        return f"java does not run ({err}): {JAVA_FIX}"
+    version = out.split('"')[1] if '"' in out else ""
+    major = version.split(".")[1] if version.startswith("1.") else version.split(".")[0]
+    if not major.isdigit() or int(major) < 17:
+        return f"java {version or '?'} found, the ENHSP planner needs Java 17+: {JAVA_FIX}"
+    return None
+
+
+class Planner:
+    """A one-shot planner over a KnowledgeBase.
+
+    >>> planner = Planner(engine="enhsp", timeout=10)  # doctest: +SKIP
+    >>> result = planner.solve(kb)                      # doctest: +SKIP
+    """
+
+    def __init__(self, engine: str = "enhsp", timeout: float = 10.0, cache: PlanCache | None = None):
+        if timeout <= 0:
+            raise ValueError("the planner timeout must be positive")
+        self.engine, self.timeout = engine, float(timeout)
+        self.cache = cache if cache is not None else PlanCache()
+        self.engine_runs = 0
+        self._java_checked: str | None | bool = False
+
+    def solve(self, kb: KnowledgeBase) -> PlanResult:
+        return self.solve_text(format_domain(kb), format_problem(kb), kb)
+
+    def solve_text(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
+        """Plan for PDDL text whose names are ``kb``'s (used to map the plan back)."""
+        key = hashlib.sha256("\0".join((self.engine, domain, problem)).encode()).hexdigest()
+        cached = self.cache.get(key)
+        if cached is not None:
+            return PlanResult(cached.status, cached.plan, cached.engine, 0.0, cached.message, cached=True)
+        result = self._run(domain, problem, kb)
+        if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
+            self.cache.put(key, result)
+        return result
+
+    def _run(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
+        if self.engine in JAVA_ENGINES:
+            if self._java_checked is False:
+                self._java_checked = java_problem()
+            if self._java_checked:
+                return PlanResult(PlanStatus.UNAVAILABLE, engine=self.engine, message=self._java_checked)
+        from kb_agent.planning import up_bridge
+
+        start = time.perf_counter()
+        self.engine_runs += 1
+        status, steps, message = up_bridge.solve(domain, problem, self.engine, self.timeout)
+        seconds = time.perf_counter() - start
+        plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
+        return PlanResult(status, plan, self.engine, seconds, message)
+
+
+def _kb_names(kb: KnowledgeBase, name: str, args: tuple[str, ...]) -> tuple[str, tuple[str, ...]]:
+    """Map names as the planner returned them (UP lowercases) back to the KB's spelling."""
+    ops = {n.lower(): n for n in kb.operators}
+    entities = {n.lower(): n for n in kb.entities}
+    return ops.get(name.lower(), name), tuple(entities.get(a.lower(), a) for a in args)
+
+
+def write_temp(domain: str, problem: str) -> tuple[tempfile.TemporaryDirectory, Path, Path]:
+    tmp = tempfile.TemporaryDirectory(prefix="kb-agent-")
+    d, p = Path(tmp.name) / "domain.pddl", Path(tmp.name) / "problem.pddl"
+    d.write_text(domain)
+    p.write_text(problem)
+    return tmp, d, p

@@ -1,0 +1,19 @@
+"""Shared fixtures: where the domains and PDDL fixtures live."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+DOMAINS = sorted(p for p in (ROOT / "domains").iterdir() if (p / "domain.pddl").is_file())
+FIXTURES = sorted(p for p in (ROOT / "tests" / "fixtures" / "pddl").iterdir() if (p / "domain.pddl").is_file())
+POGOSTICK = ROOT / "domains" / "pogostick"
+
+
+@pytest.fixture
+def pogostick_kb():
+    from kb_agent.pddl import read_dir
+
+    return read_dir(POGOSTICK)

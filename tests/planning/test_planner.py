@@ -1,0 +1,87 @@
+"""The planner adapter: statuses, the plan cache, names mapped back, Java missing."""
+
+from __future__ import annotations
+
+import pytest
+
+from kb_agent.kb import Atom, Not
+from kb_agent.pddl import read_dir
+from kb_agent.planning import PlanCache, Planner, PlanStatus
+from kb_agent.planning import planner as planner_module
+from tests.conftest import FIXTURES, POGOSTICK
+
+
+def test_pogostick_plan_is_valid_and_ends_by_crafting(pogostick_kb):
+    result = Planner(timeout=30).solve(pogostick_kb)
+    assert result.status is PlanStatus.SOLVED, result.message
+    assert result.plan[-1].operator == "craft_pogo_stick"
+    assert pogostick_kb.validate_plan(result.as_pairs())
+
+
+def test_unsolvable_is_a_status_not_a_crash(pogostick_kb):
+    from dataclasses import replace
+
+    kb = pogostick_kb
+    kb.set_task(replace(kb.task, goal=Not(Atom("holding", ("air",)))) if False else
+                replace(kb.task, goal=Atom("holding", ("pogo_stick",))))
+    kb.disable_operator("craft_pogo_stick", "test")
+    result = Planner(timeout=30).solve(kb)
+    assert result.status is PlanStatus.UNSOLVABLE, result.message
+
+
+def test_timeout_is_reported(pogostick_kb):
+    result = Planner(timeout=0.05).solve(pogostick_kb)
+    assert result.status is PlanStatus.TIMEOUT
+    assert "timeout" in result.message
+
+
+def test_java_missing_is_unavailable_with_the_fix(pogostick_kb, monkeypatch):
+    monkeypatch.setenv("PATH", "/nonexistent")
+    result = Planner().solve(pogostick_kb)
+    assert result.status is PlanStatus.UNAVAILABLE
+    assert "java not found" in result.message and "openjdk-17" in result.message
+
+
+def test_unknown_engine_is_unavailable(pogostick_kb):
+    result = Planner(engine="no-such-planner").solve(pogostick_kb)
+    assert result.status is PlanStatus.UNAVAILABLE
+    assert "no-such-planner" in result.message
+
+
+def test_second_identical_call_starts_no_engine(pogostick_kb, monkeypatch):
+    planner = Planner(timeout=30)
+    first = planner.solve(pogostick_kb)
+    assert first.solved and not first.cached
+
+    def no_engine(*args, **kwargs):
+        raise AssertionError("the engine was started for a cached problem")
+
+    monkeypatch.setattr("kb_agent.planning.up_bridge.solve", no_engine)
+    second = planner.solve(read_dir(POGOSTICK))  # an equal KB read afresh: same content, same key
+    assert second.cached and second.plan == first.plan
+    assert planner.engine_runs == 1 and planner.cache.hits == 1
+
+
+def test_disk_cache_survives_a_new_planner(pogostick_kb, tmp_path, monkeypatch):
+    first = Planner(timeout=30, cache=PlanCache(tmp_path)).solve(pogostick_kb)
+    monkeypatch.setattr("kb_agent.planning.up_bridge.solve", lambda *a, **k: pytest.fail("engine started"))
+    again = Planner(timeout=30, cache=PlanCache(tmp_path)).solve(pogostick_kb)
+    assert again.cached and again.plan == first.plan
+
+
+def test_plan_names_map_back_to_the_kb_spelling(monkeypatch):
+    kb = read_dir(FIXTURES[[p.name for p in FIXTURES].index("blocks")])
+    # a unit test of our own adapter: the engine answers in lowercase, as UP does
+    monkeypatch.setattr(planner_module, "java_problem", lambda: None)
+    monkeypatch.setattr("kb_agent.planning.up_bridge.solve",
+                        lambda *a, **k: (PlanStatus.SOLVED, [("pick-up", ("d",)), ("stack", ("d", "c"))], ""))
+    result = Planner().solve(kb)
+    assert [str(s) for s in result.plan] == ["(pick-up D)", "(stack D C)"]
+
+
+@pytest.mark.parametrize("name", ["blocks", "gripper", "adl", "counters"])
+def test_user_domains_plan_and_validate(name):
+    kb = read_dir(FIXTURES[[p.name for p in FIXTURES].index(name)])
+    result = Planner(timeout=30).solve(kb)
+    assert result.solved, result.message
+    assert kb.validate_plan(result.as_pairs())
