@@ -5,21 +5,23 @@ from __future__ import annotations
 import argparse
 import importlib
 
-# target -> module with `add_arguments(parser)` and `run(args) -> int`
+# target -> module with `add_arguments(parser)` and `run(args) -> int`, imported only when chosen
 TARGETS: dict[str, tuple[str, str]] = {
     "env": ("kb_agent.world.bench", "world steps per second, single and vectorized, and reset time"),
     "planner": ("kb_agent.planning.bench", "planning time, cold and cached"),
     "her": ("kb_agent.learning.bench", "DQN vs HER on bit-flipping with n bits"),
+    "agent": ("kb_agent.experiments.bench", "steps to threshold per novelty, per method"),
 }
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    sub = parser.add_subparsers(dest="target", required=True, metavar="TARGET")
-    for name, (module, help_text) in TARGETS.items():
-        target = sub.add_parser(name, help=help_text, description=help_text)
-        target.set_defaults(_bench_module=module)
-        importlib.import_module(module).add_arguments(target)
+    parser.add_argument("target", choices=sorted(TARGETS), help="what to measure")
+    parser.add_argument("options", nargs=argparse.REMAINDER, help="the target's own options (see TARGET -h)")
 
 
 def run(args: argparse.Namespace) -> int:
-    return int(importlib.import_module(args._bench_module).run(args) or 0)
+    module_name, help_text = TARGETS[args.target]
+    module = importlib.import_module(module_name)
+    parser = argparse.ArgumentParser(prog=f"kb-agent bench {args.target}", description=help_text)
+    module.add_arguments(parser)
+    return int(module.run(parser.parse_args(args.options)) or 0)

@@ -1,0 +1,93 @@
+"""Seeded map generation: border, entities at random free cells, the agent, `near` entities.
+
+A map is redrawn (from the same random stream, so still deterministic) until every
+counted entity can be reached, so the domain's plans work on every seed; entities placed
+`near` others (fences around trees) may block on purpose and are placed last, with the
+agent starting outside their rings.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from kb_agent.world.compiled import CompiledWorld
+from kb_agent.world.grid import Geometry
+
+MAX_ATTEMPTS = 50
+
+
+def generate_map(world: CompiledWorld, geometry: Geometry, rng: np.random.Generator,
+                 counts: list[int], facing: int | None) -> tuple[list[int], int, int]:
+    """A new map honouring `counts` (per entity type id) and the entity `facing` the agent
+    as far as the map allows: (grid, agent cell, heading)."""
+    for _ in range(MAX_ATTEMPTS):
+        grid, agent, heading, placed = _draw(world, geometry, rng, counts, facing)
+        if _all_reachable(geometry, grid, agent, placed, world.free) and \
+                _outside_rings(world, geometry, grid, agent, heading, facing):
+            break
+    _place_near(world, geometry, grid, agent, heading, facing)
+    return grid, agent, heading
+
+
+def _draw(world, geometry, rng, counts, facing):
+    size = geometry.width * geometry.height
+    grid = [world.border if geometry.is_border(cell) else world.free for cell in range(size)]
+    interior = geometry.interior()
+    cells = [interior[i] for i in rng.permutation(len(interior))]
+    heading = int(rng.integers(4))
+    remaining = list(counts)
+    agent, front = _place_agent(geometry, cells, heading, facing, world.border)
+    placed = []
+    if facing is not None and facing not in (world.free, world.border):
+        grid[front] = facing
+        remaining[facing] = max(remaining[facing] - 1, 0)
+        placed.append(front)
+    for kind, count in enumerate(remaining):
+        for _ in range(min(count, len(cells))):
+            cell = cells.pop()
+            grid[cell] = kind
+            placed.append(cell)
+    return grid, agent, heading, placed
+
+
+def _place_agent(geometry, cells, heading, facing, border):
+    """Take the agent's cell (and the cell it faces, if that is asked for) out of `cells`."""
+    if facing is None:
+        return cells.pop(), None
+    want_border = facing == border
+    for i, cell in enumerate(cells):
+        front = geometry.front(cell, heading)
+        if geometry.is_border(front) == want_border:
+            del cells[i]
+            if front in cells:
+                cells.remove(front)
+            return cell, front
+    raise AssertionError("every heading has interior cells beside the border and inside it")
+
+
+def _all_reachable(geometry, grid, agent, placed, free) -> bool:
+    marks = geometry.reachable(grid, agent, free)
+    return all(any(marks[other] for _, other in geometry.neighbours[cell]) for cell in placed)
+
+
+def _outside_rings(world, geometry, grid, agent, heading, facing) -> bool:
+    """Neither the agent's cell nor a free cell it faces is beside an entity that `near`
+    entities should ring (unless it was asked to face one): the ring would be open there."""
+    anchors = [beside for _, beside in world.near if beside != facing]
+    kept = [agent, geometry.front(agent, heading)] if facing == world.free else [agent]
+    return not any(grid[other] in anchors for cell in kept for _, other in geometry.neighbours[cell])
+
+
+def _place_near(world, geometry, grid, agent, heading, facing) -> None:
+    """Fill every free cell beside each entity of a `near` type's anchor (never the agent's
+    cell, nor the cell it was asked to face when that should be free)."""
+    keep_free = {agent}
+    if facing == world.free:
+        keep_free.add(geometry.front(agent, heading))
+    for kind, beside in world.near:
+        for cell in range(len(grid)):
+            if grid[cell] != beside:
+                continue
+            for _, other in geometry.neighbours[cell]:
+                if grid[other] == world.free and other not in keep_free:
+                    grid[other] = kind

@@ -1,0 +1,256 @@
+"""The world file format: pydantic models a `world.yaml` is validated into on load.
+
+A world is data: map size, entity types and counts, item types, action names and the rules
+that say when an action does something and what it does. `load_world` reads a domain
+folder's `world.yaml` and refuses a bad file with one `SourceError` naming the file, the
+field and what was expected. The engine (:mod:`kb_agent.world.rules`) interprets the rules.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from kb_agent.errors import SourceError
+
+# Actions the engine itself provides; world files must not redefine them.
+NAVIGATION_ACTIONS = ("forward", "left", "right")
+MACRO_PREFIXES = ("approach ", "select ")
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class EntitySpec(_Frozen):
+    """One entity type that can stand on the map (it blocks movement unless it is free space)."""
+
+    count: int = Field(0, ge=0, description="how many a new map holds")
+    near: str | None = Field(None, description="placed on every free cell beside this entity type")
+    approachable: bool = Field(True, description="gets an `approach <entity>` action")
+    glyph: str = Field("?", min_length=1, max_length=1, description="character in the ansi render")
+    color: tuple[int, int, int] = Field((128, 128, 128), description="RGB in the rgb_array render")
+
+
+class Condition(_Frozen):
+    """When a rule applies. Every field left out holds trivially."""
+
+    facing: str | None = Field(None, description="entity type in front of the agent")
+    selected: str | None = Field(None, description="item the agent has selected")
+    at_least: dict[str, int] = Field(default_factory=dict, description="item -> minimum count")
+    less_than: dict[str, int] = Field(default_factory=dict, description="item -> count it must stay under")
+    faced_has: list[str] = Field(default_factory=list, description="states the faced entity must have")
+    faced_lacks: list[str] = Field(default_factory=list, description="states the faced entity must not have")
+
+
+class Effect(_Frozen):
+    """What a rule does when it fires. Negative inventory changes also act as requirements."""
+
+    inventory: dict[str, int] = Field(default_factory=dict, description="item -> change in count")
+    faced: str | None = Field(None, description="entity type the faced cell becomes (free space removes it)")
+    add_faced_states: list[str] = Field(default_factory=list)
+    remove_faced_states: list[str] = Field(default_factory=list)
+    add_states: dict[str, list[str]] = Field(
+        default_factory=dict, description="entity type -> states every one of them gains")
+    remove_states: dict[str, list[str]] = Field(
+        default_factory=dict, description="entity type -> states every one of them loses")
+
+
+class RuleSpec(_Frozen):
+    """A named rule of one action: the first rule of an action whose condition holds fires."""
+
+    name: str = Field(min_length=1)
+    action: str = Field(min_length=1)
+    when: Condition = Field(default_factory=Condition)
+    do: Effect
+
+
+class MapSpec(_Frozen):
+    """Map size and the two structural entity types: free space and the border."""
+
+    width: int = Field(12, ge=3)
+    height: int = Field(12, ge=3)
+    free: str = "air"
+    border: str = "wall"
+
+
+class StartSpec(_Frozen):
+    """How a new episode starts when reset options do not say otherwise."""
+
+    facing: str | None = Field(None, description="entity type in front of the agent; null: anything")
+    inventory: dict[str, int] = Field(default_factory=dict, description="item -> count")
+
+
+class GoalSpec(_Frozen):
+    """The task goal: minimum inventory counts (terminated=True once all hold)."""
+
+    inventory: dict[str, int] = Field(min_length=1)
+
+
+class WorldSpec(_Frozen):
+    """A whole world: what the simulator does, after any novelties were applied."""
+
+    name: str = Field(min_length=1)
+    description: str = ""
+    map: MapSpec = Field(default_factory=MapSpec)
+    entities: dict[str, EntitySpec]
+    items: list[str]
+    actions: list[str]
+    states: list[str] = Field(default_factory=list, description="entity states rules may use")
+    rules: list[RuleSpec]
+    start: StartSpec = Field(default_factory=StartSpec)
+    goal: GoalSpec
+    max_steps: int = Field(300, ge=1)
+    novelties: list[str] = Field(default_factory=list, description="novelties applied, in order")
+
+
+def format_validation_error(err: ValidationError) -> tuple[str, str]:
+    """The first pydantic error as (field path, message saying what was expected)."""
+    first = err.errors()[0]
+    field = ".".join(str(part) for part in first["loc"])
+    message = first["msg"]
+    if first["type"] != "missing":
+        message += f" (got {first.get('input')!r})"
+    return field, message
+
+
+def read_yaml(path: Path) -> dict[str, Any]:
+    """A YAML file's top-level mapping, or a SourceError saying why there is none."""
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SourceError("file not found", file=str(path)) from None
+    except yaml.YAMLError as err:
+        line = getattr(getattr(err, "problem_mark", None), "line", None)
+        raise SourceError(f"not valid YAML: {err}", file=str(path),
+                          line=None if line is None else line + 1) from None
+    if not isinstance(data, dict):
+        raise SourceError("expected a mapping at the top level", file=str(path))
+    return data
+
+
+def parse_world(data: dict[str, Any], file: str) -> WorldSpec:
+    """Validate raw world data (shape, then cross references); SourceError on the first fault."""
+    try:
+        spec = WorldSpec.model_validate(data)
+    except ValidationError as err:
+        field, message = format_validation_error(err)
+        raise SourceError(message, file=file, field=field) from None
+    check_world(spec, file)
+    return spec
+
+
+def load_world(domain_dir: str | Path) -> WorldSpec:
+    """The validated world of a domain folder (its `world.yaml`)."""
+    path = Path(domain_dir) / "world.yaml"
+    return parse_world(read_yaml(path), str(path))
+
+
+def check_world(spec: WorldSpec, file: str) -> None:
+    """Cross-reference checks pydantic cannot do: every name used must be declared."""
+    def fail(field: str, message: str) -> None:
+        raise SourceError(message, file=file, field=field)
+
+    _check_unique(spec, fail)
+    _check_entities(spec, fail)
+    for action in spec.actions:
+        if action in NAVIGATION_ACTIONS or action.startswith(MACRO_PREFIXES):
+            fail("actions", f"{action!r} is provided by the engine; expected a new action name")
+    for i, rule in enumerate(spec.rules):
+        _check_rule(rule, f"rules.{i}", spec, fail)
+    _check_goal_and_start(spec, fail)
+    _check_capacity(spec, fail)
+
+
+def _check_entities(spec: WorldSpec, fail) -> None:
+    entities = list(spec.entities)
+    for role in ("free", "border"):
+        name = getattr(spec.map, role)
+        if name not in spec.entities:
+            fail(f"map.{role}", f"expected one of the entity types {entities}, got {name!r}")
+        if spec.entities[name].count:
+            fail(f"entities.{name}.count", f"the {role} entity's count is derived from the map; leave it out")
+    for name, entity in spec.entities.items():
+        if entity.near is not None and entity.near not in spec.entities:
+            fail(f"entities.{name}.near", f"expected one of the entity types {entities}, got {entity.near!r}")
+        if entity.near is not None and entity.count:
+            fail(f"entities.{name}.count", "an entity placed 'near' another gets no count; leave it out")
+
+
+def _check_goal_and_start(spec: WorldSpec, fail) -> None:
+    entities, items = list(spec.entities), list(spec.items)
+    for item, count in spec.goal.inventory.items():
+        if item not in items:
+            fail(f"goal.inventory.{item}", f"expected one of the item types {items}")
+        if count < 1:
+            fail(f"goal.inventory.{item}", f"expected a count of at least 1, got {count}")
+    if spec.start.facing is not None and spec.start.facing not in entities:
+        fail("start.facing", f"expected one of the entity types {entities}, got {spec.start.facing!r}")
+    for item, count in spec.start.inventory.items():
+        if item not in items or count < 0:
+            fail(f"start.inventory.{item}", f"expected an item of {items} with a count >= 0, "
+                                            f"got {count}")
+
+
+def _check_unique(spec: WorldSpec, fail) -> None:
+    for field, names in (("items", spec.items), ("actions", spec.actions), ("states", spec.states),
+                         ("rules", [rule.name for rule in spec.rules])):
+        seen: list[str] = []
+        for name in names:
+            if name in seen:
+                fail(field, f"expected unique names, {name!r} appears twice")
+            seen.append(name)
+        if any(" " in name for name in names):
+            fail(field, "expected names without spaces")
+    if any(" " in name for name in spec.entities):
+        fail("entities", "expected names without spaces")
+
+
+def _check_rule(rule: RuleSpec, where: str, spec: WorldSpec, fail) -> None:
+    entities, items, states = list(spec.entities), list(spec.items), list(spec.states)
+
+    def known(value: str | None, names: list[str], field: str, kind: str) -> None:
+        if value is not None and value not in names:
+            fail(f"{where}.{field}", f"unknown {kind} {value!r} in rule {rule.name!r}; "
+                                     f"expected one of {names}")
+
+    if rule.action not in spec.actions:
+        fail(f"{where}.action", f"unknown action {rule.action!r} in rule {rule.name!r}; "
+                                f"expected one of {spec.actions}")
+    known(rule.when.facing, entities, "when.facing", "entity type")
+    known(rule.when.selected, items, "when.selected", "item")
+    known(rule.do.faced, entities, "do.faced", "entity type")
+    for field in ("at_least", "less_than"):
+        for item, count in getattr(rule.when, field).items():
+            known(item, items, f"when.{field}.{item}", "item")
+            if count < 0:
+                fail(f"{where}.when.{field}.{item}", f"expected a count >= 0, got {count}")
+    for item in rule.do.inventory:
+        known(item, items, f"do.inventory.{item}", "item")
+    for field in ("faced_has", "faced_lacks"):
+        for state in getattr(rule.when, field):
+            known(state, states, f"when.{field}", "state")
+    for field in ("add_faced_states", "remove_faced_states"):
+        for state in getattr(rule.do, field):
+            known(state, states, f"do.{field}", "state")
+    for field in ("add_states", "remove_states"):
+        for entity, names in getattr(rule.do, field).items():
+            known(entity, entities, f"do.{field}", "entity type")
+            for state in names:
+                known(state, states, f"do.{field}.{entity}", "state")
+    if rule.do.faced is not None and rule.when.facing is None:
+        fail(f"{where}.when.facing", f"rule {rule.name!r} changes the faced cell, "
+                                     "so it must say what it faces")
+    if rule.do == Effect():
+        fail(f"{where}.do", f"rule {rule.name!r} does nothing; expected at least one effect")
+
+
+def _check_capacity(spec: WorldSpec, fail) -> None:
+    interior = (spec.map.width - 2) * (spec.map.height - 2)
+    placed = sum(entity.count for entity in spec.entities.values()) + 1  # + the agent
+    if placed > interior:
+        fail("entities", f"map too small: {placed - 1} entities and the agent need {placed} cells, "
+                         f"the {spec.map.width}x{spec.map.height} map has {interior} inside its border")

@@ -1,0 +1,13 @@
+"""Fixtures of the world tests."""
+
+from __future__ import annotations
+
+import pytest
+
+from world_helpers import WORLD_IDS, WORLDS
+
+
+@pytest.fixture(params=WORLDS, ids=WORLD_IDS)
+def world(request):
+    """(domain, novelty stack) of every world: each domain, and pogostick with each novelty."""
+    return request.param
