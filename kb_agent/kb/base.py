@@ -38,8 +38,8 @@ class KBError(KBAgentError):
 class Change:
     """One entry of the KB's history."""
 
-    action: str  # added | replaced | disabled | filled
-    kind: str  # type | entity | predicate | fluent | operator | slot
+    action: str  # added | replaced | disabled | filled | restored
+    kind: str  # type | entity | predicate | fluent | operator | action | slot
     name: str
     provenance: str
 
@@ -59,6 +59,8 @@ class KnowledgeBase:
         self.declared_requirements: tuple[str, ...] = ()
         self.raw_sections: list[RawSection] = []
         self.slots = PlaceholderSlots()
+        # primitive env actions the agent knows, name -> provenance (recorded at first contact)
+        self.actions: dict[str, str] = {}
         self.history: list[Change] = []
 
     # --- growing the KB -------------------------------------------------------------
@@ -107,6 +109,12 @@ class KnowledgeBase:
         """Keep operator ``name`` in the KB but hide it from the planner."""
         self.operators[name] = replace(self._operator(name), enabled=False)
         self._record("disabled", "operator", name, provenance)
+
+    def add_action(self, name: str, provenance: str) -> None:
+        """Record a primitive env action as known."""
+        if name not in self.actions:
+            self.actions[name] = provenance
+            self._record("added", "action", name, provenance)
 
     def fill_placeholder(self, kind: str, name: str, provenance: str) -> Slot:
         slot = self.slots.fill(kind, name, provenance)
@@ -247,17 +255,25 @@ class KnowledgeBase:
     def snapshot(self) -> KnowledgeBase:
         """An independent copy (elements are frozen, so only the containers are copied)."""
         kb = copy.copy(self)
-        for attr in ("types", "entities", "predicates", "fluents", "operators"):
+        for attr in ("types", "entities", "predicates", "fluents", "operators", "actions"):
             setattr(kb, attr, dict(getattr(self, attr)))
         kb.raw_sections = list(self.raw_sections)
         kb.slots = self.slots.copy()
         kb.history = list(self.history)
         return kb
 
+    def restore(self, snapshot: KnowledgeBase) -> None:
+        """Make this KB equal to an earlier snapshot of it, in place (for objects holding it),
+        recording the rollback in the history."""
+        kept = self.history
+        copy_of = snapshot.snapshot()
+        self.__dict__.update(copy_of.__dict__)
+        self.history = kept + [Change("restored", "kb", snapshot.domain, "rollback")]
+
     def _content(self) -> tuple:
         return (self.domain, self.problem, self.types, self.entities, self.predicates, self.fluents,
                 self.operators, list(self.operators), self.task, self.requirements,
-                self.raw_sections, self.slots.capacity, self.slots.filled)
+                self.raw_sections, self.slots.capacity, self.slots.filled, self.actions)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, KnowledgeBase) and self._content() == other._content()

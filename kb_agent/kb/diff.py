@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from kb_agent.kb.base import KnowledgeBase
 
-CATEGORIES = ("types", "entities", "predicates", "fluents", "operators")
+CATEGORIES = ("types", "entities", "predicates", "fluents", "operators", "actions")
 
 
 @dataclass

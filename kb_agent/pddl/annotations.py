@@ -1,7 +1,7 @@
 """KB facts that PDDL has no syntax for, kept in ``;;@`` comment lines of the domain file.
 
 Provenance of every element that is not ``initial``, placeholder slot capacities and fills,
-and operator meta (support counts, success rates, executor checkpoints). Any PDDL reader,
+the primitive env actions the agent knows, and operator meta (support counts, success rates, executor checkpoints). Any PDDL reader,
 UP and ENHSP included, sees them as comments.
 """
 
@@ -33,7 +33,8 @@ def format_annotations(kb: KnowledgeBase, objects: bool) -> list[str]:
     capacity = kb.slots.capacity
     if any(capacity.values()):
         lines.append(";;@ slots " + " ".join(f"{k}={n}" for k, n in capacity.items()))
-    lines += [f";;@ slot {s.kind} {s.index} {_word(s.name)} {_word(s.provenance)}" for s in kb.slots.filled]
+    lines += [f";;@ slot {s.kind} {s.index} {_word(s.provenance)} {s.name}" for s in kb.slots.filled]
+    lines += [f";;@ action {_word(provenance)} {name}" for name, provenance in kb.actions.items()]
     for kind, attr in TABLES.items():
         for name, element in getattr(kb, attr).items():
             if element.provenance != INITIAL and (kind != "entity" or element.constant):
@@ -57,9 +58,11 @@ def _apply(kb: KnowledgeBase, words: list[str]) -> None:
     key, rest = words[0], words[1:]
     if key == "slots":
         kb.slots.capacity.update({k: int(v) for k, v in (w.split("=", 1) for w in rest)})
-    elif key == "slot":
-        kind, index, name, provenance = rest
-        kb.slots.filled.append(Slot(kind, int(index), name, provenance))
+    elif key == "slot":  # names last: action names may hold spaces ("approach axe")
+        kind, index, provenance = rest[:3]
+        kb.slots.filled.append(Slot(kind, int(index), " ".join(rest[3:]), provenance))
+    elif key == "action":
+        kb.actions[" ".join(rest[1:])] = rest[0]
     elif key == "provenance":
         kind, name, provenance = rest
         table = getattr(kb, TABLES[kind])
@@ -68,4 +71,4 @@ def _apply(kb: KnowledgeBase, words: list[str]) -> None:
         _, name, meta_key, value = rest
         kb.operators[name] = kb.operators[name].with_meta(**{meta_key: value})
     else:
-        raise ValueError(f"unknown annotation {key!r}; expected slots, slot, provenance or meta")
+        raise ValueError(f"unknown annotation {key!r}; expected slots, slot, action, provenance or meta")

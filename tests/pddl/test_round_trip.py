@@ -55,6 +55,9 @@ def test_provenance_slots_meta_and_disabled_operators_survive(pogostick_kb):
     kb.add_entity(Entity("axe", "physobj", constant=True, provenance="novelty:axe_to_break"))
     kb.add_entity(Entity("spare", "physobj", provenance="novelty:axe_to_break"))
     kb.fill_placeholder("entity", "axe", "diagnosis:axe_to_break")
+    kb.add_action("approach tree", "initial")
+    kb.slots.capacity["action"] = 2
+    kb.fill_placeholder("action", "approach axe", "diagnosis:axe_to_break")
     kb.disable_operator("break", "learned:axe_to_break")
     learned = replace(kb.operators["craft_plank"], name="learned_plank_1", provenance="learned:axe_to_break")
     kb.add_operator(learned.with_meta(support=12, success_rate=0.99))
