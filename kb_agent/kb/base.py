@@ -21,10 +21,10 @@ from typing import Iterable
 
 from kb_agent.errors import KBAgentError
 from kb_agent.kb.elements import (
-    INITIAL, Entity, EntityType, Fluent, Operator, Predicate, RawSection, Task,
+    Entity, EntityType, Fluent, Operator, Predicate, RawSection, Task,
 )
 from kb_agent.kb.formulas import (
-    Atom, Compare, Equals, FluentRef, ForallEffect, Imply, Not, NumericEffect, Or, Quantified, When, walk,
+    Atom, Equals, FluentRef, ForallEffect, Imply, Not, Or, Quantified, When, walk,
 )
 from kb_agent.kb.slots import PlaceholderSlots, Slot
 from kb_agent.kb.state import State, Universe

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
 
 from kb_agent.kb.formulas import (
-    Add, And, Arith, Atom, Compare, Delete, Effect, Equals, FluentRef, ForallEffect, Formula,
+    Add, And, Atom, Compare, Delete, Effect, Equals, FluentRef, ForallEffect, Formula,
     Imply, Not, Num, NumericEffect, NumExpr, Number, Or, Quantified, When,
 )
 

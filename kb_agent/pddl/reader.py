@@ -12,7 +12,7 @@ from pathlib import Path
 
 from kb_agent.errors import SourceError
 from kb_agent.kb import (
-    Entity, EntityType, Fluent, KnowledgeBase, Metric, Operator, Predicate, RawSection, State, Task,
+    Fluent, KnowledgeBase, Metric, Operator, Predicate, RawSection, State, Task,
 )
 from kb_agent.pddl.annotations import apply_annotations
 from kb_agent.pddl.expressions import (

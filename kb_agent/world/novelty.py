@@ -12,11 +12,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
 from kb_agent.errors import SourceError
-from kb_agent.world.spec import (EntitySpec, RuleSpec, WorldSpec, format_validation_error,
-                                 parse_world, read_yaml)
+from kb_agent.datafiles import read_yaml, validate
+from kb_agent.world.spec import EntitySpec, RuleSpec, WorldSpec, parse_world
 
 NOVELTY_DIR = Path(__file__).resolve().parents[2] / "novelties"
 
@@ -87,12 +87,7 @@ def novelty_path(name_or_path: str | Path) -> Path:
 def load_novelty(name_or_path: str | Path) -> Novelty:
     """The validated novelty of a name (`novelties/<name>.yaml`) or a path."""
     path = novelty_path(name_or_path)
-    data = read_yaml(path)
-    try:
-        return Novelty.model_validate({**data, "source": str(path)})
-    except ValidationError as err:
-        field, message = format_validation_error(err)
-        raise SourceError(message, file=str(path), field=field) from None
+    return validate(Novelty, {**read_yaml(path), "source": str(path)}, str(path))
 
 
 def apply_novelty(world: WorldSpec, novelty: Novelty) -> WorldSpec:

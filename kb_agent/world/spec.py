@@ -11,8 +11,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
+
+from kb_agent.datafiles import read_yaml, validate
 
 from kb_agent.errors import SourceError
 
@@ -107,38 +108,9 @@ class WorldSpec(_Frozen):
     novelties: list[str] = Field(default_factory=list, description="novelties applied, in order")
 
 
-def format_validation_error(err: ValidationError) -> tuple[str, str]:
-    """The first pydantic error as (field path, message saying what was expected)."""
-    first = err.errors()[0]
-    field = ".".join(str(part) for part in first["loc"])
-    message = first["msg"]
-    if first["type"] != "missing":
-        message += f" (got {first.get('input')!r})"
-    return field, message
-
-
-def read_yaml(path: Path) -> dict[str, Any]:
-    """A YAML file's top-level mapping, or a SourceError saying why there is none."""
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise SourceError("file not found", file=str(path)) from None
-    except yaml.YAMLError as err:
-        line = getattr(getattr(err, "problem_mark", None), "line", None)
-        raise SourceError(f"not valid YAML: {err}", file=str(path),
-                          line=None if line is None else line + 1) from None
-    if not isinstance(data, dict):
-        raise SourceError("expected a mapping at the top level", file=str(path))
-    return data
-
-
 def parse_world(data: dict[str, Any], file: str) -> WorldSpec:
     """Validate raw world data (shape, then cross references); SourceError on the first fault."""
-    try:
-        spec = WorldSpec.model_validate(data)
-    except ValidationError as err:
-        field, message = format_validation_error(err)
-        raise SourceError(message, file=file, field=field) from None
+    spec = validate(WorldSpec, data, file)
     check_world(spec, file)
     return spec
 

@@ -10,7 +10,7 @@ import sys
 
 from world_helpers import ROOT
 
-ALLOWED = ("kb_agent.errors", "kb_agent.world")
+ALLOWED = ("kb_agent.errors", "kb_agent.datafiles", "kb_agent.world")
 FORBIDDEN = ("torch", "unified_planning", "up_enhsp")
 
 PROBE = """

@@ -1,0 +1,70 @@
+"""The detector d: from the env's documented ``info`` to a symbolic state in the KB's terms.
+
+Only the documented fields are read (inventory, selected, facing, world, states). What the
+env reports that the KB does not know (entities, entity states, actions) is collected in
+:class:`Unknowns`, never silently dropped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+from kb_agent.agent.spec import DetectorMap
+from kb_agent.kb import Atom, FluentRef, KnowledgeBase, State
+
+
+@dataclass
+class Unknowns:
+    """Things the world shows that the KB has no name for."""
+
+    entities: set[str] = field(default_factory=set)
+    states: set[str] = field(default_factory=set)  # entity states, e.g. on_fire
+    actions: set[str] = field(default_factory=set)
+
+    def __bool__(self) -> bool:
+        return bool(self.entities or self.states or self.actions)
+
+    def as_dict(self) -> dict[str, list[str]]:
+        return {"entities": sorted(self.entities), "states": sorted(self.states), "actions": sorted(self.actions)}
+
+
+@dataclass
+class Detector:
+    """Reads ``info`` into KB terms; one per KB (it follows the KB as the KB grows)."""
+
+    kb: KnowledgeBase
+    names: DetectorMap = field(default_factory=DetectorMap)
+
+    def state(self, info: Mapping[str, Any]) -> State:
+        """The symbolic state: facing, holding, world and inventory counts, entity states."""
+        known = self.kb.entities
+        n = self.names
+        atoms = set()
+        facing = info.get("facing") or n.nothing
+        if facing in known:
+            atoms.add(Atom(n.facing, (facing,)))
+        selected = info.get("selected") or n.nothing
+        if selected in known:
+            atoms.add(Atom(n.selected, (selected,)))
+        for entity, states in (info.get("states") or {}).items():
+            atoms |= {Atom(s, (entity,)) for s in states if s in self.kb.predicates and entity in known}
+        values = {}
+        for fluent, counts in ((n.world, info.get("world") or {}), (n.inventory, info.get("inventory") or {})):
+            for entity in known:
+                values[FluentRef(fluent, (entity,))] = int(counts.get(entity, 0))
+        return State(frozenset(atoms), values)
+
+    def unknowns(self, info: Mapping[str, Any]) -> Unknowns:
+        """Entities, states and actions present in the world but absent from the KB."""
+        known = self.kb.entities
+        seen = set(info.get("entity_names", ())) | set(info.get("item_names", ()))
+        seen |= set(info.get("world") or {}) | set(info.get("inventory") or {})
+        seen |= {x for x in (info.get("facing"), info.get("selected")) if x}
+        states = info.get("states") or {}
+        seen |= {e for e, s in states.items() if s}
+        return Unknowns(
+            entities={e for e in seen if e not in known},
+            states={s for lst in states.values() for s in lst if s not in self.kb.predicates},
+            actions={a for a in info.get("action_names", ()) if a not in self.kb.actions},
+        )

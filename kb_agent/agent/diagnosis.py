@@ -1,0 +1,105 @@
+"""Diagnosis: from a failure record and the KB, what went wrong and what is new.
+
+The report names the failed operator and its grounding, expected vs observed effects, the
+entities, entity states and actions the world shows but the KB lacks, and the candidate
+goal for learning. The unknown things are added to the KB in free placeholder slots
+(entities for observation inputs, actions for policy outputs, goals for HER), with the
+novelty's label as provenance. The agent never reads a novelty's ground truth; tests score
+this report against it.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from kb_agent.agent.detector import Detector, Unknowns
+from kb_agent.agent.monitor import Failure
+from kb_agent.kb import Entity, KnowledgeBase, Predicate, SlotsFull
+
+
+@dataclass
+class Diagnosis:
+    failure: Failure
+    unknowns: Unknowns
+    goal: list[str]  # the failed operator's expected changes: the learning goal
+    filled_slots: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+    label: str = ""
+
+    def as_dict(self) -> dict[str, Any]:
+        f = self.failure
+        return {"label": self.label, "kind": f.kind.value, "operator": f.operator, "args": list(f.args),
+                "missing": list(f.missing), "unexpected": list(f.unexpected), "reason": f.reason,
+                "unknown": self.unknowns.as_dict(), "goal": self.goal, "filled_slots": self.filled_slots,
+                "warnings": self.warnings}
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.as_dict(), indent=2) + "\n")
+
+    def __str__(self) -> str:
+        f, u = self.failure, self.unknowns
+        call = "(" + " ".join((f.operator, *f.args)) + ")"
+        lines = [f"failed operator {call}: {f.kind.value}" + (f" ({f.reason})" if f.reason else ""),
+                 f"  expected : {', '.join(f.missing) or '-'}",
+                 f"  observed : {', '.join(f.unexpected) or '-'}",
+                 f"  unknown entities: {', '.join(sorted(u.entities)) or '-'}",
+                 f"  unknown states  : {', '.join(sorted(u.states)) or '-'}",
+                 f"  unknown actions : {', '.join(sorted(u.actions)) or '-'}",
+                 f"  learning goal   : {', '.join(self.goal) or '-'}"]
+        if self.filled_slots:
+            lines.append(f"  placeholder slots filled: {', '.join(self.filled_slots)}")
+        lines += [f"  warning: {w}" for w in self.warnings]
+        return "\n".join(lines)
+
+
+def entity_type(kb: KnowledgeBase, detector: Detector) -> str:
+    """The type new entities get: that of the world-count fluent's parameter."""
+    fluent = kb.fluents.get(detector.names.world)
+    return fluent.params[0][1] if fluent is not None and fluent.params else "object"
+
+
+def diagnose(kb: KnowledgeBase, detector: Detector, failure: Failure, info: dict[str, Any],
+             label: str) -> Diagnosis:
+    """The diagnosis of a failure; unknown entities, states and actions join the KB in slots."""
+    unknowns = detector.unknowns(info)
+    goal = _goal_text(failure)
+    report = Diagnosis(failure, unknowns, goal, label=label)
+    provenance = f"novelty:{label}"
+    type_ = entity_type(kb, detector)
+    for name in sorted(unknowns.entities):
+        kb.add_entity(Entity(name, type_, constant=True, provenance=provenance))
+        _fill(kb, report, "entity", name, provenance)
+    for state in sorted(unknowns.states):
+        kb.add_predicate(Predicate(state, (("?x", type_),), provenance=provenance))
+    for entity, states in sorted((info.get("states") or {}).items()):
+        for state in states:
+            if kb.predicates.get(state) and kb.predicates[state].provenance != "initial":
+                _fill(kb, report, "goal", f"{state} {entity}", provenance)
+    for action in sorted(unknowns.actions):
+        kb.add_action(action, provenance)
+        _fill(kb, report, "action", action, provenance)
+    return report
+
+
+def _fill(kb: KnowledgeBase, report: Diagnosis, kind: str, name: str, provenance: str) -> None:
+    if kb.slots.index_of(kind, name) is not None:
+        return
+    try:
+        slot = kb.fill_placeholder(kind, name, provenance)
+        report.filled_slots.append(f"{kind}[{slot.index}]={name}")
+    except SlotsFull as err:  # the learner cannot see it; say so rather than fail the run
+        report.warnings.append(str(err))
+
+
+def _goal_text(failure: Failure) -> list[str]:
+    before, expected = failure.before, failure.expected
+    goal = [f"+{a}" for a in sorted(expected.atoms - before.atoms, key=str)]
+    goal += [f"-{a}" for a in sorted(before.atoms - expected.atoms, key=str)]
+    for ref in sorted(expected.values, key=str):
+        old, new = before.values.get(ref), expected.values[ref]
+        if old != new:
+            goal.append(f"{ref} {'>=' if old is None or new > old else '<='} {new}")
+    return goal

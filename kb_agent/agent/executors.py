@@ -1,0 +1,174 @@
+"""Executors: how an operator is carried out in the world, as the paper's triple (I, pi, beta).
+
+Every operator has one. Known operators get a :class:`ScriptedExecutor` from the domain
+folder's operator -> action mapping; operators written back after learning get a
+:class:`LearnedExecutor` whose policy is a trained network. Both run through a
+:class:`Session`, which holds the env, the last observation and info, and a log of every
+transition seen (the raw material for action-model learning).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import gymnasium as gym
+
+from kb_agent.agent.detector import Detector
+from kb_agent.agent.encoding import Goal, Layout
+from kb_agent.kb import KnowledgeBase, State
+
+
+@dataclass(frozen=True)
+class Transition:
+    """One env step in KB terms."""
+
+    action: str
+    before: State
+    after: State
+    effect: bool  # info["action_effect"]
+
+
+@dataclass
+class Session:
+    """An episode in progress: the env, its last observation and info, and what was seen."""
+
+    env: gym.Env
+    detector: Detector
+    obs: Any = None
+    info: dict[str, Any] = field(default_factory=dict)
+    steps: int = 0
+    max_steps: int = 1000
+    done: bool = False  # the world ended the episode (goal or step limit)
+    transitions: list[Transition] = field(default_factory=list)
+
+    def reset(self, seed: int | None = None, options: dict | None = None) -> None:
+        self.obs, self.info = self.env.reset(seed=seed, options=options)
+        self.steps, self.done = 0, False
+
+    @property
+    def state(self) -> State:
+        return self.detector.state(self.info)
+
+    def step(self, action: str) -> bool:
+        """Take a named action; False when this world has no such action."""
+        names = self.info["action_names"]
+        if action not in names:
+            return False
+        before = self.state
+        self.obs, _, terminated, truncated, self.info = self.env.step(names.index(action))
+        self.steps += 1
+        self.done = terminated or truncated or self.steps >= self.max_steps
+        self.transitions.append(Transition(action, before, self.state, bool(self.info["action_effect"])))
+        return True
+
+
+@dataclass
+class Outcome:
+    """How an executor's run ended."""
+
+    completed: bool  # beta reached (scripted: every action taken; learned: goal reached)
+    steps: int
+    message: str = ""
+
+
+class Executor(Protocol):
+    operator: str
+
+    def can_start(self, args: tuple[str, ...], state: State) -> bool: ...  # I
+
+    def run(self, session: Session, args: tuple[str, ...]) -> Outcome: ...  # pi until beta
+
+
+@dataclass
+class ScriptedExecutor:
+    """Env actions from a template such as ``["approach {to}"]`` for ``approach ?from ?to``."""
+
+    kb: KnowledgeBase
+    operator: str
+    template: tuple[str, ...]
+
+    def actions(self, args: tuple[str, ...]) -> list[str]:
+        op = self.kb.operators[self.operator]
+        names = {name.lstrip("?"): value for name, value in op.binding(args).items()}
+        return [action.format(**names) for action in self.template]
+
+    def can_start(self, args: tuple[str, ...], state: State) -> bool:
+        return self.kb.applicable(self.operator, args, state)
+
+    def run(self, session: Session, args: tuple[str, ...]) -> Outcome:
+        for i, action in enumerate(self.actions(args)):
+            if not session.step(action):
+                return Outcome(False, i, f"the world has no action {action!r}")
+            if session.done:
+                return Outcome(i == len(self.template) - 1, i + 1, "the episode ended")
+        return Outcome(True, len(self.template))
+
+
+@dataclass
+class LearnedExecutor:
+    """A trained goal-conditioned (or plain) policy run until its operator's effects hold."""
+
+    kb: KnowledgeBase
+    operator: str
+    learner: Any  # kb_agent.learning.DQN or HER
+    goal_operator: str  # whose effects are the goal: the initial-domain operator it stands in for
+    max_steps: int = 60
+
+    def can_start(self, args: tuple[str, ...], state: State) -> bool:
+        return self.kb.applicable(self.operator, args, state)
+
+    def goal(self, layout: Layout, args: tuple[str, ...], state: State) -> Goal:
+        return layout.goal(state, self.kb.apply(self.goal_operator, args, state))
+
+    def run(self, session: Session, args: tuple[str, ...]) -> Outcome:
+        layout = Layout(self.kb)
+        goal = self.goal(layout, args, session.state)
+        steps, reached = run_policy(session, self.learner, layout, goal, self.max_steps)
+        return Outcome(reached, steps, "" if reached else "the learned policy did not reach its goal")
+
+
+def run_policy(session: Session, learner: Any, layout: Layout, goal: Goal, max_steps: int) -> tuple[int, bool]:
+    """Act greedily with a learned policy until the goal holds, the episode ends or
+    ``max_steps`` pass; returns (steps taken, goal reached)."""
+    dead_ends = DeadEnds()
+    for step in range(max_steps + 1):
+        state = session.state
+        values = layout.feature_values(state)
+        if goal.reached(values):
+            return step, True
+        if step == max_steps or session.done:
+            return step, False
+        obs = {"observation": layout.observation(session.obs, session.info, values),
+               "desired_goal": goal.vector(), "achieved_goal": goal.achieved(values)}
+        mask = dead_ends.mask(state, layout.action_mask(session.info["action_names"]))
+        action = learner.act(obs, action_mask=mask, greedy=True)
+        session.step(layout.actions[action])
+        if not session.info["action_effect"]:
+            dead_ends.add(state, action)
+    return max_steps, False
+
+
+class DeadEnds:
+    """Actions that did nothing in a state: a deterministic greedy policy would repeat them
+    for ever, so they are masked until the state changes."""
+
+    def __init__(self) -> None:
+        self._tried: dict[State, set[int]] = {}
+
+    def add(self, state: State, action: int) -> None:
+        self._tried.setdefault(state, set()).add(action)
+
+    def mask(self, state: State, mask):
+        tried = self._tried.get(state)
+        if not tried:
+            return mask
+        narrowed = mask.copy()
+        narrowed[list(tried)] = False
+        return narrowed if narrowed.any() else mask
+
+
+def scripted_executors(kb: KnowledgeBase, mapping: dict[str, list[str]]) -> dict[str, ScriptedExecutor]:
+    """One scripted executor per operator that the mapping names."""
+    return {name: ScriptedExecutor(kb, name, tuple(actions)) for name, actions in mapping.items()
+            if name in kb.operators}

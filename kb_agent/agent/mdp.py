@@ -1,0 +1,111 @@
+"""The MDP formed on the fly at a failure: start at the failure state, reach the goal.
+
+Episodes reset the world to new seeded maps with a failure state's inventory, selected
+item, faced entity, entity counts and entity states (as far as the world allows); when an
+executor failed from several states, each episode draws one of them (with its own goal). The goal
+is the failed operator's expected effects; the reward is the relaxed HER reward (0 when the
+goal holds, -1 otherwise). Observations, goals and actions use the KB's placeholder
+layout, so their sizes are fixed across novelties.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from kb_agent.agent.detector import Detector
+from kb_agent.agent.encoding import Goal, Layout, compute_reward
+
+
+@dataclass(frozen=True)
+class StartState:
+    """What a reset reproduces: the world as the detector saw it when the operator failed."""
+
+    inventory: dict[str, int]
+    selected: str | None
+    facing: str | None
+    world: dict[str, int]
+    states: dict[str, list[str]] = field(default_factory=dict)
+
+    @classmethod
+    def from_info(cls, info: dict[str, Any]) -> StartState:
+        return cls(dict(info["inventory"]), info.get("selected"), info.get("facing"),
+                   dict(info["world"]), {k: list(v) for k, v in (info.get("states") or {}).items()})
+
+    def options(self) -> dict[str, Any]:
+        options: dict[str, Any] = {"inventory": self.inventory, "world": self.world, "states": self.states}
+        if self.selected:
+            options["selected"] = self.selected
+        if self.facing:
+            options["facing"] = self.facing
+        return options
+
+
+class ExecutorMDP(gym.Env):
+    """A goal-conditioned env over a world env, in the KB's slot layout."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, world: gym.Env, layout: Layout, detector: Detector,
+                 tasks: list[tuple[StartState | None, Goal]], max_steps: int = 50, seed: int = 0,
+                 hindsight_subgoals: bool = True):
+        if not tasks:
+            raise ValueError("an ExecutorMDP needs at least one (start, goal) task")
+        self.world, self.layout, self.detector = world, layout, detector
+        self.tasks, self.max_steps = list(tasks), max_steps
+        self.goal = self.tasks[0][1]
+        self.hindsight_subgoals = hindsight_subgoals
+        self._start_values: np.ndarray | None = None
+        self._rng = np.random.default_rng(seed)
+        box = lambda n: gym.spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)  # noqa: E731
+        self.observation_space = gym.spaces.Dict({"observation": box(layout.obs_dim),
+                                                  "achieved_goal": box(layout.goal_dim),
+                                                  "desired_goal": box(layout.goal_dim)})
+        self.action_space = gym.spaces.Discrete(layout.n_actions)
+        self._steps = 0
+        self._world_actions: dict[str, int] = {}
+        self.last_info: dict[str, Any] = {}
+
+    def compute_reward(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        return compute_reward(achieved_goal, desired_goal, info)
+
+    def _encode(self, obs, info) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        state = self.detector.state(info)
+        values = self.layout.feature_values(state)
+        if self._start_values is None:
+            self._start_values = values
+        achieved = self.goal.achieved(values, self._start_values if self.hindsight_subgoals else None)
+        desired = self.goal.vector()
+        success = bool(compute_reward(achieved, desired) == 0.0)
+        mask = self.layout.action_mask(info["action_names"])
+        self.last_info = info
+        return ({"observation": self.layout.observation(obs, info, values), "achieved_goal": achieved,
+                 "desired_goal": desired},
+                {"is_success": success, "action_mask": mask, "world": info, "state": state})
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self._rng = np.random.default_rng(seed)
+        self._steps = 0
+        self._start_values = None
+        world_seed = int(self._rng.integers(2**31 - 1))
+        start, self.goal = self.tasks[int(self._rng.integers(len(self.tasks)))]
+        obs, info = self.world.reset(seed=world_seed, options=start.options() if start else None)
+        self._world_actions = {name: i for i, name in enumerate(info["action_names"])}
+        return self._encode(obs, info)
+
+    def step(self, action: int):
+        name = self.layout.actions[int(action)]
+        if name is None or name not in self._world_actions:
+            raise ValueError(f"action slot {action} ({name!r}) is not available in this world (masked)")
+        obs, _, world_done, world_cut, info = self.world.step(self._world_actions[name])
+        self._steps += 1
+        encoded, out = self._encode(obs, info)
+        reward = float(compute_reward(encoded["achieved_goal"], encoded["desired_goal"]))
+        terminated = out["is_success"]
+        truncated = not terminated and (self._steps >= self.max_steps or world_done or world_cut)
+        return encoded, reward, terminated, truncated, out

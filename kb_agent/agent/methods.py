@@ -1,0 +1,74 @@
+"""The five methods of the paper, selectable by name, and the learners they build.
+
+``rapid_*`` plan with the KB and learn an executor only for a failed operator;
+``her`` learns the whole task with HER and no planner. ``_tl`` methods start each new
+executor from the previous executor's weights (transfer); the placeholder layout keeps the
+shapes equal, so this is always possible.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from kb_agent.errors import KBAgentError
+
+
+@dataclass(frozen=True)
+class Method:
+    name: str
+    learner: str  # "dqn" | "her"
+    transfer: bool
+    planning: bool = True
+    description: str = ""
+
+
+METHODS: dict[str, Method] = {m.name: m for m in (
+    Method("her", "her", transfer=True, planning=False,
+           description="HER alone on the whole task, adapting its one policy to each novelty"),
+    Method("rapid_dqn", "dqn", transfer=False, description="planning + DQN executors"),
+    Method("rapid_dqn_tl", "dqn", transfer=True, description="planning + DQN executors with transfer"),
+    Method("rapid_her", "her", transfer=False, description="planning + HER executors"),
+    Method("rapid_her_tl", "her", transfer=True, description="planning + HER executors with transfer (ours)"),
+)}
+
+
+def get_method(name: str) -> Method:
+    try:
+        return METHODS[name]
+    except KeyError:
+        raise KBAgentError(f"unknown method {name!r}; expected one of {', '.join(METHODS)}") from None
+
+
+@dataclass(frozen=True)
+class LearningBudget:
+    """What every method gets, so comparisons are fair: the same budget and stop rule."""
+
+    total_steps: int = 60_000
+    success_threshold: float = 0.99
+    success_window: int = 100
+    episode_steps: int = 40  # steps per learning episode (the MDP's step limit)
+    exploration_boost: float = 5.0  # weight of new actions in random exploration (1 = uniform)
+    overrides: dict[str, Any] = field(default_factory=dict)  # any other DQNConfig / HERConfig field
+
+
+def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim: int, n_actions: int,
+                 seed: int, previous: Any = None):
+    """A fresh learner for ``method``; with transfer, initialised from ``previous``'s weights."""
+    from kb_agent.learning import DQN, HER, DQNConfig, HERConfig
+
+    common = dict(total_steps=budget.total_steps, success_threshold=budget.success_threshold,
+                  success_window=budget.success_window, seed=seed, exploration_fraction=0.3,
+                  learning_starts=1000, target_update_interval=1000, exploration_final_eps=0.02,
+                  hidden_sizes=(128, 128))
+    common.update(budget.overrides)
+    if method.learner == "her":
+        learner = HER(HERConfig(**common), obs_dim=obs_dim, goal_dim=goal_dim, n_actions=n_actions)
+    else:
+        learner = DQN(DQNConfig(**common), obs_dim=obs_dim, n_actions=n_actions, goal_dim=goal_dim)
+    if method.transfer and previous is not None and type(previous) is type(learner):
+        learner.load_state_dict(previous.state_dict())
+    return learner
+
+
+__all__ = ["LearningBudget", "METHODS", "Method", "get_method", "make_learner"]

@@ -1,0 +1,102 @@
+"""Write-back: a learned executor becomes an operator of the KB, learned from what it did.
+
+In the spirit of SAM / N-SAM (Stern & Juba; Mordoch et al.), from the successful runs of the
+executor (start state, end state):
+
+- preconditions: the superseded operator's own (the planner's reason to choose it), plus
+  the literals over its predicates that held at *every* observed start (conservative);
+  numeric bounds only over fluents the superseded operator already tests, never over
+  static ones;
+- effects: what fits *every* run: an atom added by some run and true after all of them, an
+  atom deleted by some run and false after all of them, a numeric change of the same amount
+  every time; side effects included;
+- the number of runs that support it, kept in the operator's meta.
+
+Every new successful run refines the model (an effect not seen again is dropped), so a
+side effect of the first run (e.g. picking up the axe) does not stay an effect for ever.
+Arguments of the superseded operator are lifted back to its parameters.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from kb_agent.kb import (
+    Add, And, Atom, Delete, FluentRef, KnowledgeBase, Num, NumericEffect, Operator, State, conjuncts,
+)
+from kb_agent.kb.formulas import walk
+
+
+@dataclass
+class Evidence:
+    """Successful runs of an executor: (start, end) pairs in KB terms."""
+
+    runs: list[tuple[State, State]] = field(default_factory=list)
+
+    def add(self, start: State, end: State) -> None:
+        self.runs.append((start, end))
+
+
+def root_operator(kb: KnowledgeBase, name: str) -> str:
+    """The operator of the initial domain that a chain of learned operators supersedes."""
+    while "supersedes" in dict(kb.operators[name].meta):
+        name = dict(kb.operators[name].meta)["supersedes"]
+    return name
+
+
+def learned_name(kb: KnowledgeBase, superseded: str, gain: str | None) -> str:
+    """``learned_<operator>[_<what it yields>]_<n>``, unique in the KB (e.g.
+    ``learned_break_tree_log_1``)."""
+    base = f"learned_{root_operator(kb, superseded)}"
+    if gain and gain not in base:
+        base += f"_{gain}"
+    n = 1
+    while f"{base}_{n}" in kb.operators:
+        n += 1
+    return f"{base}_{n}"
+
+
+def _lift(name: str, lifting: dict[str, str]) -> str:
+    return lifting.get(name, name)
+
+
+def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...], evidence: Evidence,
+                   name: str, provenance: str) -> Operator:
+    """The operator model of an executor from its successful runs (see the module docstring)."""
+    if not evidence.runs:
+        raise ValueError("an operator cannot be learned from no successful run")
+    lifting = {arg: param for param, arg in zip(superseded.param_names, args)}
+    lift_atom = lambda a: Atom(a.predicate, tuple(_lift(x, lifting) for x in a.args))  # noqa: E731
+    lift_ref = lambda r: FluentRef(r.fluent, tuple(_lift(x, lifting) for x in r.args))  # noqa: E731
+    precondition = list(conjuncts(superseded.precondition))
+    tested = {n.predicate for n in walk(superseded.precondition) if isinstance(n, Atom)}
+    always_true = frozenset.intersection(*(start.atoms for start, _ in evidence.runs))
+    for atom in sorted(always_true, key=str):
+        lifted = lift_atom(atom)
+        if atom.predicate in tested and lifted not in precondition:
+            precondition.append(lifted)
+    # SAM's rule: an add effect is true after every run (and was added by some run); a delete
+    # effect is false after every run (and was deleted by some run)
+    true_after = frozenset.intersection(*(end.atoms for _, end in evidence.runs))
+    false_after = frozenset.union(*(start.atoms for start, _ in evidence.runs)) - frozenset.union(
+        *(end.atoms for _, end in evidence.runs))
+    adds = true_after & frozenset.union(*(end.atoms - start.atoms for start, end in evidence.runs))
+    deletes = false_after & frozenset.union(*(start.atoms - end.atoms for start, end in evidence.runs))
+    effects: list = [Delete(lift_atom(a)) for a in sorted(deletes, key=str)]
+    effects += [Add(lift_atom(a)) for a in sorted(adds, key=str)]
+    for ref, delta in _constant_deltas(evidence).items():
+        op = "increase" if delta > 0 else "decrease"
+        effects.append(NumericEffect(op, lift_ref(ref), Num(abs(delta))))
+    pre = And(tuple(precondition)) if len(precondition) != 1 else precondition[0]
+    op = Operator(name, superseded.params, pre, tuple(effects), provenance=provenance)
+    return op.with_meta(supersedes=superseded.name, support=len(evidence.runs))
+
+
+def _constant_deltas(evidence: Evidence) -> dict[FluentRef, int | float]:
+    """Fluents that changed by the same non-zero amount in every run."""
+    deltas: dict[FluentRef, int | float] | None = None
+    for start, end in evidence.runs:
+        run = {ref: end.values[ref] - start.values[ref] for ref in end.values
+               if ref in start.values and end.values[ref] != start.values[ref]}
+        deltas = run if deltas is None else {r: d for r, d in deltas.items() if run.get(r) == d}
+    return dict(sorted((deltas or {}).items(), key=lambda item: str(item[0])))

@@ -1,0 +1,48 @@
+"""`kb-agent run`: the agent through a curriculum of novelties, with a run directory on disk."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from kb_agent.agent.methods import METHODS
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("domain", nargs="?", help="domain folder (or give --curriculum)")
+    parser.add_argument("--novelty", action="append", default=[], metavar="NAME",
+                        help="a novelty to inject; repeat to stack them in order")
+    parser.add_argument("--curriculum", help="a curriculum YAML file instead of DOMAIN and --novelty")
+    parser.add_argument("--method", default="rapid_her_tl", choices=sorted(METHODS))
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt (default 60000)")
+    parser.add_argument("--episodes", type=int, default=3, help="task episodes per stage the agent may learn in")
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--run-dir", help="where the run is kept (default runs/<domain>-<method>-s<seed>)")
+    parser.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
+    parser.add_argument("--quiet", action="store_true", help="print stage summaries only")
+
+
+def run(args: argparse.Namespace) -> int:
+    from kb_agent.agent import Reporter
+    from kb_agent.errors import KBAgentError
+    from kb_agent.experiments.curriculum import from_novelties, load_curriculum
+    from kb_agent.experiments.report import print_summary, write_report
+    from kb_agent.experiments.runner import RunConfig, run_curriculum
+
+    if args.curriculum:
+        curriculum = load_curriculum(args.curriculum)
+    elif args.domain:
+        curriculum = from_novelties(args.domain, args.novelty, episodes=args.episodes)
+    else:
+        raise KBAgentError("give a DOMAIN folder (with --novelty NAME ...) or --curriculum FILE")
+    config = RunConfig(method=args.method, seed=args.seed, eval_episodes=args.eval_episodes,
+                       budget={"total_steps": args.budget})
+    name = f"{Path(curriculum.domain).name}-{args.method}-s{args.seed}"
+    run_dir = Path(args.run_dir or Path("runs") / name)
+    results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=not args.quiet),
+                             resume=args.resume)
+    print_summary(results)
+    report = write_report([run_dir], run_dir / "report.html")
+    print(f"run directory: {run_dir}\nreport: {report}")
+    return 0 if results and results[-1].eval_success > 0 else 1

@@ -1,0 +1,178 @@
+"""Run an agent through a curriculum, with everything on disk as it goes.
+
+A run directory holds ``config.json``; ``metrics.jsonl`` (one line per stage, appended and
+flushed when the stage ends); ``knowledge/NN_<stage>/`` with the KB as PDDL after that stage,
+its ``agent.yaml``, the learned executors' checkpoints, the readable diff from the stage
+before and the diagnoses; and ``report.html`` with its plots. A killed run resumes: finished
+stages are read back from ``knowledge/`` and skipped.
+
+Per stage the agent may learn during a few task episodes (the stage's ``episodes``), then it
+is evaluated, learning off, on ``eval_episodes`` fresh seeds.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from kb_agent.agent import Agent, LearningBudget, QuietReporter
+from kb_agent.errors import KBAgentError
+from kb_agent.experiments.curriculum import Curriculum
+from kb_agent.pddl import write
+
+
+@dataclass
+class RunConfig:
+    """Everything that decides a run (saved as config.json)."""
+
+    method: str = "rapid_her_tl"
+    seed: int = 0
+    eval_episodes: int = 100
+    budget: dict[str, Any] = field(default_factory=dict)  # LearningBudget fields
+    planner_timeout: float = 10.0
+    max_steps: int = 400  # env steps per task episode
+
+    def learning_budget(self) -> LearningBudget:
+        return LearningBudget(**self.budget)
+
+
+@dataclass
+class StageResult:
+    index: int
+    stage: str
+    novelties: list[str]
+    method: str
+    seed: int
+    learning_steps: int  # env steps spent learning executors in this stage
+    learning_episodes: int
+    recovered: bool  # every learning attempt of the stage reached the threshold
+    learned: list[str]  # operators written back
+    eval_success: float
+    eval_episodes: int
+    wall_time: float
+    curves: list[list[tuple[int, float]]]  # success curve of each learning attempt
+    operators: int  # operators in the KB after the stage (enabled)
+    diff: str
+
+
+def stage_dir(run_dir: Path, index: int, label: str) -> Path:
+    return run_dir / "knowledge" / f"{index:02d}_{label}"
+
+
+def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Path,
+                   reporter: QuietReporter | None = None, resume: bool = True) -> list[StageResult]:
+    """Run every stage not already on disk; returns the results of all stages."""
+    from kb_agent.planning import PlanCache, Planner
+    from kb_agent.world import make_env
+
+    run_dir = Path(run_dir)
+    reporter = reporter or QuietReporter()
+    _check_config(run_dir, curriculum, config, resume)
+    done = load_results(run_dir)
+    domain = curriculum.domain_dir()
+    planner = Planner(timeout=config.planner_timeout, cache=PlanCache(run_dir / "plan_cache"))
+    start_dir = stage_dir(run_dir, len(done) - 1, done[-1].stage) if done else domain
+    agent = Agent.from_domain(start_dir, method=config.method, budget=config.learning_budget(),
+                              planner=planner, seed=config.seed, reporter=reporter, max_steps=config.max_steps)
+    if done:
+        reporter.emit("message", f"resuming {run_dir}: {len(done)} stage(s) done, from {start_dir}")
+        agent.last_learner = _last_learner(agent)
+    results = list(done)
+    for index, stage in enumerate(curriculum.stages):
+        if index < len(done):
+            continue
+        novelties = curriculum.novelties_at(index)
+        env = make_env(domain, novelties, max_steps=config.max_steps)
+        result = run_stage(agent, env, index, stage.label, novelties, stage.episodes, config, reporter)
+        out = stage_dir(run_dir, index, stage.label)
+        save_knowledge(agent, out, domain, previous=results[-1] if results else None, result=result)
+        results.append(result)
+        with open(run_dir / "metrics.jsonl", "a", encoding="utf-8") as f:
+            f.write(json.dumps(asdict(result)) + "\n")
+            f.flush()
+    return results
+
+
+def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], episodes: int,
+              config: RunConfig, reporter: QuietReporter) -> StageResult:
+    """Learning episodes (until one succeeds with nothing new to learn), then evaluation."""
+    agent.label = label
+    start = time.perf_counter()
+    before = agent.kb.snapshot()
+    first_record = len(agent.records)
+    reporter.emit("message", f"\n== stage {index}: {label} (novelties: {', '.join(novelties) or 'none'})")
+    for episode in range(episodes):
+        outcome = agent.run_episode(env, seed=config.seed * 100_000 + index * 1000 + episode, learn=True)
+        reporter.emit("event", f"learning episode {episode}: {'success' if outcome.success else 'failure'} "
+                      f"in {outcome.steps} steps, learned {outcome.learned or 'nothing'}")
+        if outcome.success and not outcome.learned:
+            break
+    records = agent.records[first_record:]
+    successes = sum(agent.run_episode(env, seed=10_000_000 + config.seed * 100_000 + index * 1000 + k,
+                                      learn=False).success for k in range(config.eval_episodes))
+    rate = successes / config.eval_episodes if config.eval_episodes else 0.0
+    reporter.emit("message", f"stage {label}: evaluation success {rate:.2f} over {config.eval_episodes} episodes")
+    return StageResult(index, label, novelties, config.method, config.seed,
+                       sum(r.steps for r in records), sum(r.episodes for r in records),
+                       all(r.reached for r in records), [r.operator for r in records if r.operator],
+                       rate, config.eval_episodes, time.perf_counter() - start,
+                       [r.success_curve for r in records], len(agent.kb.enabled_operators()),
+                       str(before.diff(agent.kb)))
+
+
+def save_knowledge(agent: Agent, out: Path, domain: Path, previous, result: StageResult) -> None:
+    """The KB after a stage, as a domain folder a fresh agent can load and plan with."""
+    tmp = out.with_name(out.name + ".tmp")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir(parents=True)
+    agent.save_executors(tmp)
+    write(agent.kb, tmp)
+    shutil.copy(domain / "agent.yaml", tmp / "agent.yaml")
+    (tmp / "diff.txt").write_text(result.diff + "\n")
+    diagnoses = [r.diagnosis.as_dict() for r in agent.records if r.diagnosis and r.label == result.stage]
+    (tmp / "diagnoses.json").write_text(json.dumps(diagnoses, indent=2) + "\n")
+    if out.exists():
+        shutil.rmtree(out)
+    tmp.rename(out)  # a stage is on disk whole or not at all
+
+
+def load_results(run_dir: Path) -> list[StageResult]:
+    """The stages a run finished (those with both a metrics line and a knowledge folder)."""
+    path = run_dir / "metrics.jsonl"
+    if not path.is_file():
+        return []
+    results = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.strip():
+            data = json.loads(line)
+            data["curves"] = [[tuple(p) for p in c] for c in data["curves"]]
+            result = StageResult(**data)
+            if stage_dir(run_dir, result.index, result.stage).is_dir():
+                results.append(result)
+    return results
+
+
+def _check_config(run_dir: Path, curriculum: Curriculum, config: RunConfig, resume: bool) -> None:
+    run_dir.mkdir(parents=True, exist_ok=True)
+    path = run_dir / "config.json"
+    wanted = {"curriculum": curriculum.model_dump(), "config": asdict(config)}
+    if path.is_file():
+        saved = json.loads(path.read_text())
+        if not resume:
+            raise KBAgentError(f"{run_dir} already holds a run; pass --resume to continue it or pick another --run-dir")
+        if saved != json.loads(json.dumps(wanted)):
+            raise KBAgentError(f"{run_dir} holds a run with another configuration; pick another --run-dir")
+    else:
+        path.write_text(json.dumps(wanted, indent=2) + "\n")
+
+
+def _last_learner(agent: Agent):
+    from kb_agent.agent.executors import LearnedExecutor
+
+    learned = [e for e in agent.executors.values() if isinstance(e, LearnedExecutor)]
+    return learned[-1].learner if learned else None
