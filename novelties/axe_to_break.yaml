@@ -23,4 +23,13 @@ ground_truth:
   expected_failure: break
   failure_kind: precondition
   solution: [approach axe, break, select axe, approach tree, break]
+  learned_operator:
+    preconditions: ["(facing tree)"]
+    effects: ["(increase (inventory tree_log) 1)", "(decrease (world tree) 1)",
+              "(facing air)", "(not (facing tree))"]
+    # selecting the axe deselects whatever was held
+    side_effects: ["(holding axe)", "(not (holding air))", "(not (holding tree_log))",
+                   "(not (holding plank))", "(not (holding stick))", "(not (holding tree_tap))",
+                   "(not (holding rubber))", "(increase (inventory axe) 1)", "(decrease (world axe) 1)",
+                   "(increase (world air) 1)", "(increase (world air) 2)"]
   notes: break facing a tree does nothing unless the axe is in the inventory and selected.

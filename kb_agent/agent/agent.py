@@ -107,7 +107,7 @@ class Agent:
                 self.reporter.emit("event", result.events[-1])
                 break
             self.reporter.emit("plan", plan)
-            failure, start_info = self._execute(session, plan)
+            failure, start_info = self.execute(session, plan)
             if failure is None:
                 continue
             result.failures.append(failure)
@@ -145,7 +145,7 @@ class Agent:
             self.kb.fill_placeholder("entity", name, f"novelty:{self.label}")
         return True
 
-    def _execute(self, session: Session, plan: PlanResult) -> tuple[Failure | None, dict]:
+    def execute(self, session: Session, plan: PlanResult) -> tuple[Failure | None, dict]:
         """Run the plan's operators in turn; the first failure and the info it started from."""
         for step in plan.plan:
             executor = self.executors.get(step.operator)

@@ -1,26 +1,46 @@
-"""`kb-agent demo`: the main job on the built-in pogostick domain."""
+"""`kb-agent demo`: a short novelty curriculum on the built-in pogostick domain.
+
+The agent plans the task, meets `axe_to_break` (trees need an axe), diagnoses the failed
+operator, learns an executor with HER + transfer, writes it back into its PDDL domain and
+finishes the task; then it prints how its knowledge grew and writes a report.
+"""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from kb_agent.commands.plan import print_result
-from kb_agent.pddl import read_dir
-from kb_agent.planning import Planner
-
 POGOSTICK = Path(__file__).resolve().parents[2] / "domains" / "pogostick"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--domain", default=str(POGOSTICK), help="domain folder (default: pogostick)")
+    parser.add_argument("--novelty", action="append", metavar="NAME",
+                        help="novelties to inject, in order (default: axe_to_break)")
+    parser.add_argument("--method", default="rapid_her_tl")
+    parser.add_argument("--budget", type=int, default=40_000, help="env steps per learning attempt")
+    parser.add_argument("--eval-episodes", type=int, default=20)
+    parser.add_argument("--run-dir", default="runs/demo")
+    parser.add_argument("--fresh", action="store_true", help="start over instead of resuming runs/demo")
 
 
 def run(args: argparse.Namespace) -> int:
-    kb = read_dir(args.domain)
-    print(f"{kb}\nplanning {kb.problem} with ENHSP ...")
-    result = Planner().solve(kb)
-    print_result(result)
-    if result.solved:
-        print("plan validates against the KB's own semantics:", kb.validate_plan(result.as_pairs()))
-    return 0 if result.solved else 1
+    import shutil
+
+    from kb_agent.agent import Reporter
+    from kb_agent.experiments.curriculum import from_novelties
+    from kb_agent.experiments.report import print_summary, write_report
+    from kb_agent.experiments.runner import RunConfig, run_curriculum
+
+    run_dir = Path(args.run_dir)
+    if args.fresh and run_dir.exists():
+        shutil.rmtree(run_dir)
+    curriculum = from_novelties(POGOSTICK, args.novelty or ["axe_to_break"], episodes=3)
+    config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget={"total_steps": args.budget})
+    results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=True), resume=True)
+    print()
+    print_summary(results)
+    for r in results[1:]:
+        print(f"\nknowledge added by {r.stage}:\n{r.diff}")
+    report = write_report([run_dir], run_dir / "report.html")
+    print(f"\nthe KB after each stage: {run_dir / 'knowledge'}\nreport: {report}")
+    return 0 if results[-1].eval_success > 0 else 1

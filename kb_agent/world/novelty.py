@@ -41,6 +41,15 @@ class RulePatch(_Frozen):
     remove: list[str] = Field(default_factory=list)
 
 
+class OperatorTruth(_Frozen):
+    """The operator a learner should write back for this novelty, as PDDL literals, for
+    scoring write-back (precision and recall); never shown to the agent."""
+
+    preconditions: list[str] = Field(default_factory=list, description="literals it must test")
+    effects: list[str] = Field(default_factory=list, description="effects it must have")
+    side_effects: list[str] = Field(default_factory=list, description="true effects it may also have")
+
+
 class GroundTruth(_Frozen):
     """What the novelty makes new, for scoring a diagnosis; never shown to the agent."""
 
@@ -56,6 +65,7 @@ class GroundTruth(_Frozen):
     failure_kind: Literal["precondition", "missing_effect", "unexpected_effect", "none"] = "precondition"
     solution: list[str] = Field(
         default_factory=list, description="env actions that recover from the failure state")
+    learned_operator: OperatorTruth | None = None
     notes: str = ""
 
 

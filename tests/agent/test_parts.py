@@ -1,0 +1,118 @@
+"""The agent's parts on their own: monitor, encoding and rewards, the MDP, write-back."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from kb_agent.agent.detector import Detector
+from kb_agent.agent.encoding import Layout, compute_reward, squash
+from kb_agent.agent.mdp import ExecutorMDP, StartState
+from kb_agent.agent.monitor import FailureKind, check
+from kb_agent.agent.writeback import Evidence, learn_operator
+from kb_agent.kb import Add, Atom, Entity, FluentRef, NumericEffect, Num
+from kb_agent.world import make_env
+from tests.conftest import POGOSTICK
+
+
+def at_tree(kb):
+    return kb.apply("approach", ("air", "tree"), kb.task.init)
+
+
+def test_monitor_kinds(pogostick_kb):
+    kb = pogostick_kb
+    before = at_tree(kb)
+    expected = kb.apply("break", (), before)
+    assert check(kb, "break", (), before, expected, any_effect=True) is None
+    refused = check(kb, "break", (), before, before, any_effect=False, reason="no rule applies")
+    assert refused.kind is FailureKind.PRECONDITION and refused.blocking
+    assert "(= (inventory tree_log) 1)" in refused.missing
+    logs = FluentRef("inventory", ("tree_log",))
+    more = expected.with_changes(values={logs: 2})
+    extra = check(kb, "break", (), before, more, any_effect=True)
+    assert extra.kind is FailureKind.UNEXPECTED_EFFECT and not extra.blocking
+    partial = before.with_changes(values={logs: 1})
+    assert check(kb, "break", (), before, partial, any_effect=True).kind is FailureKind.MISSING_EFFECT
+
+
+def test_compute_reward_is_pure_and_vectorized(pogostick_kb):
+    layout = Layout(pogostick_kb)
+    before = at_tree(pogostick_kb)
+    goal = layout.goal(before, pogostick_kb.apply("break", (), before))
+    g = len(layout.features)
+    assert layout.goal_dim == 3 * g and goal.at_least.sum() >= 1
+    achieved_before = goal.achieved(layout.feature_values(before))
+    achieved_after = goal.achieved(layout.feature_values(pogostick_kb.apply("break", (), before)))
+    desired = goal.vector()
+    batch = compute_reward(np.stack([achieved_before, achieved_after]), np.stack([desired, desired]))
+    assert batch.tolist() == [-1.0, 0.0]
+    assert compute_reward(achieved_after, desired) == 0.0
+    assert desired.tolist() == goal.vector().tolist()  # nothing was changed in place
+
+
+def test_layout_keeps_its_sizes_when_slots_fill(pogostick_kb):
+    kb = pogostick_kb
+    kb.slots.capacity.update(entity=4, action=4, goal=2)
+    kb.add_action("forward", "initial")
+    sizes = Layout(kb).obs_dim, Layout(kb).goal_dim, Layout(kb).n_actions
+    kb.add_entity(Entity("axe", "physobj", True, "novelty:x"))
+    kb.fill_placeholder("entity", "axe", "novelty:x")
+    kb.add_action("approach axe", "novelty:x")
+    kb.fill_placeholder("action", "approach axe", "novelty:x")
+    layout = Layout(kb)
+    assert (layout.obs_dim, layout.goal_dim, layout.n_actions) == sizes
+    assert layout.actions.index("approach axe") == 1  # after the one initial action
+    assert layout.action_mask(["forward"]).tolist() == [True, False, False, False, False]
+
+
+def test_hindsight_goals_cover_the_sub_goals_reached(pogostick_kb):
+    layout = Layout(pogostick_kb)
+    before = at_tree(pogostick_kb)
+    goal = layout.goal(before, pogostick_kb.apply("break", (), before))
+    later = before.with_changes(values={FluentRef("inventory", ("plank",)): 3})
+    achieved = goal.achieved(layout.feature_values(later), start=layout.feature_values(before))
+    g = len(layout.features)
+    plank = next(i for i, f in enumerate(layout.features) if f and f.symbol == "inventory" and f.entity == "plank")
+    assert achieved[g + plank] == 1.0 and achieved[plank] == pytest.approx(float(squash(3)))
+    assert compute_reward(achieved, achieved) == 0.0  # relabelled with itself: reached
+
+
+def test_mdp_resets_to_the_failure_state_and_rewards_the_goal(pogostick_kb):
+    kb = pogostick_kb
+    env = make_env(POGOSTICK)
+    obs, info = env.reset(seed=0, options={"facing": "tree", "inventory": {"plank": 2}})
+    detector = Detector(kb)
+    for action in info["action_names"]:
+        kb.add_action(action, "initial")
+    state = detector.state(info)
+    layout = Layout(kb)
+    goal = layout.goal(state, kb.apply("break", (), state))
+    mdp = ExecutorMDP(env, layout, detector, [(StartState.from_info(info), goal)], max_steps=5, seed=1)
+    obs, info = mdp.reset(seed=2)
+    assert obs["observation"].shape == (layout.obs_dim,) and info["world"]["facing"] == "tree"
+    assert info["world"]["inventory"]["plank"] == 2 and not info["is_success"]
+    obs, reward, terminated, truncated, info = mdp.step(layout.actions.index("break"))
+    assert (reward, terminated) == (0.0, True)
+    assert mdp.observation_space.contains(obs)
+
+
+def test_write_back_follows_sam(pogostick_kb):
+    kb = pogostick_kb
+    kb.add_entity(Entity("axe", "physobj", True, "novelty:x"))
+    before = at_tree(kb)
+    first = kb.apply("break", (), before).with_changes(
+        add=[Atom("holding", ("axe",))], delete=[Atom("holding", ("air",))],
+        values={FluentRef("inventory", ("axe",)): 1})
+    second_start = first.with_changes(add=[Atom("facing", ("tree",))], delete=[Atom("facing", ("air",))])
+    second = kb.apply("break", (), second_start)
+    evidence = Evidence([(before.with_changes(values={FluentRef("inventory", ("axe",)): 0}), first)])
+    op = learn_operator(kb, kb.operators["break"], (), evidence, "learned_break_1", "learned:x")
+    assert NumericEffect("increase", FluentRef("inventory", ("axe",)), Num(1)) in op.effects
+    evidence.add(second_start, second)
+    op = learn_operator(kb, kb.operators["break"], (), evidence, "learned_break_1", "learned:x")
+    # picking up the axe happened once only: no longer an effect; holding it fits both runs
+    assert NumericEffect("increase", FluentRef("inventory", ("axe",)), Num(1)) not in op.effects
+    assert Add(Atom("holding", ("axe",))) in op.effects
+    assert NumericEffect("increase", FluentRef("inventory", ("tree_log",)), Num(1)) in op.effects
+    assert dict(op.meta) == {"supersedes": "break", "support": "2"}
+    kb.add_operator(op)  # the KB accepts it: every symbol is known

@@ -1,0 +1,72 @@
+"""Runs on disk: metrics as they go, knowledge per stage, resuming, reports, bad files."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from kb_agent.agent import QuietReporter
+from kb_agent.errors import KBAgentError, SourceError
+from kb_agent.experiments import runner
+from kb_agent.experiments.curriculum import from_novelties, load_curriculum
+from kb_agent.experiments.report import write_report
+from kb_agent.experiments.runner import RunConfig, load_results, run_curriculum
+from tests.conftest import POGOSTICK
+
+# double_logs breaks nothing: the stages run without learning, so the test is quick
+CURRICULUM = from_novelties(POGOSTICK, ["double_logs"], episodes=1)
+CONFIG = RunConfig(eval_episodes=2)
+
+
+def test_run_writes_metrics_knowledge_and_report(tmp_path):
+    results = run_curriculum(CURRICULUM, CONFIG, tmp_path, reporter=QuietReporter())
+    assert [r.stage for r in results] == ["initial", "double_logs"]
+    assert all(r.eval_success == 1.0 for r in results)
+    lines = (tmp_path / "metrics.jsonl").read_text().splitlines()
+    assert [json.loads(line)["stage"] for line in lines] == ["initial", "double_logs"]
+    knowledge = tmp_path / "knowledge" / "01_double_logs"
+    assert {p.name for p in knowledge.iterdir()} >= {"domain.pddl", "problem.pddl", "agent.yaml", "diff.txt"}
+    report = write_report([tmp_path], tmp_path / "report.html")
+    assert "knowledge growth" in report.read_text() and (tmp_path / "learning_curves.png").exists() is False
+
+
+def test_an_interrupted_run_resumes_where_it_stopped(tmp_path, monkeypatch):
+    real = runner.run_stage
+    calls = []
+
+    def crash_on_second(agent, env, index, *args, **kwargs):
+        calls.append(index)
+        if index == 1 and len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(agent, env, index, *args, **kwargs)
+
+    monkeypatch.setattr(runner, "run_stage", crash_on_second)
+    with pytest.raises(KeyboardInterrupt):
+        run_curriculum(CURRICULUM, CONFIG, tmp_path)
+    assert [r.stage for r in load_results(tmp_path)] == ["initial"]
+    results = run_curriculum(CURRICULUM, CONFIG, tmp_path, resume=True)
+    assert [r.stage for r in results] == ["initial", "double_logs"]
+    assert calls == [0, 1, 1]  # the finished stage was not run again
+
+
+def test_a_run_directory_is_not_silently_reused(tmp_path):
+    run_curriculum(from_novelties(POGOSTICK, [], episodes=1), CONFIG, tmp_path)
+    with pytest.raises(KBAgentError, match="--resume"):
+        run_curriculum(from_novelties(POGOSTICK, [], episodes=1), CONFIG, tmp_path, resume=False)
+    with pytest.raises(KBAgentError, match="another configuration"):
+        run_curriculum(CURRICULUM, RunConfig(eval_episodes=3), tmp_path, resume=True)
+
+
+@pytest.mark.parametrize("text, field", [
+    ("domain: domains/pogostick\nstages: []\n", "stages"),
+    ("domain: domains/pogostick\nstages:\n  - novelty: axe_to_break\n    episodes: 0\n", "stages.0.episodes"),
+    ("domain: domains/pogostick\nstages:\n  - novelty: axe_to_break\n    epsiodes: 2\n", "stages.0.epsiodes"),
+    ("domain: nowhere\nstages:\n  - novelty: axe_to_break\n", "domain"),
+])
+def test_bad_curriculum_files_name_file_and_field(tmp_path, text, field):
+    path = tmp_path / "curriculum.yaml"
+    path.write_text(text)
+    with pytest.raises(SourceError) as caught:
+        load_curriculum(path)
+    assert caught.value.field == field and caught.value.file == str(path)
