@@ -24,7 +24,8 @@ from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.writeback import Evidence, learn_operator, learned_name, root_operator
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import KnowledgeBase, State
+from kb_agent.kb import Atom, KnowledgeBase, State
+from kb_agent.kb.formulas import walk
 from kb_agent.pddl import format_operator, read_dir
 from kb_agent.planning import Planner, PlanResult
 
@@ -213,7 +214,8 @@ class Agent:
             return False
         tasks = (self.tasks[name] if refine else []) + [(StartState.from_info(start_info), goal)]
         previous = self.executors[name].learner if refine else self.last_learner
-        learner, result, mdp = self._learn(layout, tasks, env, previous, transfer=refine or self.method.transfer)
+        learner, result, mdp = self._learn(layout, tasks, env, previous, transfer=refine or self.method.transfer,
+                                           focus=self._focus(failure))
         record = LearningRecord(self.label, name, diagnosis, result.steps, result.episodes,
                                 result.reached, result.wall_time, result.success_curve)
         self.records.append(record)
@@ -231,14 +233,32 @@ class Agent:
             self._write_back(failure, root, learner, evidence, tasks, record)
         return True
 
-    def _learn(self, layout: Layout, tasks, env, previous, transfer: bool):
+    def _used_actions(self) -> set[str]:
+        """Env actions the KB's operators are carried out with (templates filled every way)."""
+        used = set()
+        for executor in self.executors.values():
+            for template in getattr(executor, "template", ()):
+                used |= {a for a in self.kb.actions if _fits(template, a)}
+        return used
+
+    def _focus(self, failure: Failure) -> set[str]:
+        """The failed operator's own actions and those acting on the entities whose facts
+        (predicates, not counts) it tests, e.g. ``approach crafting_table``."""
+        executor = self.executors.get(failure.operator)
+        focus = set(executor.actions(failure.args)) if hasattr(executor, "actions") else set()
+        op = self.kb.operators[failure.operator]
+        entities = {a for node in walk(op.precondition.bind(op.binding(failure.args)))
+                    if isinstance(node, Atom) for a in node.args if a in self.kb.entities}
+        return focus | {a for a in self.kb.actions if set(a.split()[1:]) & entities}
+
+    def _learn(self, layout: Layout, tasks, env, previous, transfer: bool, focus: set[str] = frozenset()):
         seed = self.seed + len(self.records)
         mdp = ExecutorMDP(copy.deepcopy(env), layout, self.detector, tasks,
                           max_steps=self.budget.episode_steps, seed=seed)
         learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
                                seed=seed, previous=previous if transfer else None)
         callback = self.reporter.learning(self.label, self.budget.total_steps)
-        weights = exploration_weights(layout, self.kb, self.budget.exploration_boost)
+        weights = exploration_weights(layout, self.kb, self.budget.exploration_boost, focus, self._used_actions())
         try:
             result = learner.learn(mdp, callback=callback, exploration_weights=weights)
         finally:
@@ -344,18 +364,32 @@ def task_goal(layout: Layout, kb: KnowledgeBase, state: State) -> Goal:
     return layout.goal(state, State(frozenset(atoms), values))
 
 
-def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 3.0) -> np.ndarray:
+def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
+                        focus: set[str] = frozenset(), used: set[str] = frozenset()) -> np.ndarray:
     """Knowledge-guided exploration: random actions favour what the diagnosis marked as new
-    (actions in filled slots, and actions that name a new entity)."""
+    (actions in filled slots, actions that name a new entity) and what the failed operator
+    itself involves (``focus``: its own actions, and actions on the entities it tests), and
+    disfavour known actions that no operator of the KB uses (``used`` lists those that are)."""
     new_entities = {e for e, ent in kb.entities.items() if ent.provenance != "initial"}
     weights = np.ones(layout.n_actions, dtype=np.float64)
     for i, action in enumerate(layout.actions):
         if action is None:
             continue
-        novel = kb.actions.get(action, "initial") != "initial" or any(w in new_entities for w in action.split())
-        if novel:
+        words = set(action.split())
+        if kb.actions.get(action, "initial") != "initial" or words & new_entities or action in focus:
             weights[i] = boost
+        elif used and action not in used:
+            weights[i] = 1.0 / boost
     return weights
+
+
+def _fits(template: str, action: str) -> bool:
+    """Whether an env action name is an instance of a template such as ``approach {to}``."""
+    import re
+
+    pattern = re.escape(template)
+    pattern = re.sub(r"\\\{[^}]*\\\}", r"\\S+", pattern)
+    return re.fullmatch(pattern, action) is not None
 
 
 def collect_evidence(learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tuple[Evidence, float]:

@@ -1,0 +1,63 @@
+"""`kb-agent bench agent`: steps to the success threshold per novelty, per method.
+
+Each (method, seed) is a resumable run under ``--out`` with the same curriculum, budget and
+evaluation; the table reports measured numbers only, and a combined report is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from kb_agent.agent.methods import METHODS
+
+POGOSTICK = Path(__file__).resolve().parents[2] / "domains" / "pogostick"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--domain", default=str(POGOSTICK))
+    parser.add_argument("--novelty", action="append", metavar="NAME",
+                        help="novelties in order (default: axe_to_break dynamite fire)")
+    parser.add_argument("--method", action="append", choices=sorted(METHODS),
+                        help="methods to compare (default: all five)")
+    parser.add_argument("--seeds", type=int, default=1)
+    parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt")
+    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--out", default="runs/bench")
+
+
+def run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.table import Table
+
+    from kb_agent.agent import QuietReporter
+    from kb_agent.experiments.curriculum import from_novelties
+    from kb_agent.experiments.report import write_report
+    from kb_agent.experiments.runner import RunConfig, run_curriculum
+
+    novelties = args.novelty or ["axe_to_break", "dynamite", "fire"]
+    methods = args.method or list(METHODS)
+    curriculum = from_novelties(args.domain, novelties)
+    out = Path(args.out)
+    rows: dict[tuple[str, int], list] = {}
+    console = Console()
+    for method in methods:
+        for seed in range(args.seeds):
+            config = RunConfig(method=method, seed=seed, eval_episodes=args.eval_episodes,
+                               budget={"total_steps": args.budget})
+            with console.status(f"{method} seed {seed} ..."):
+                rows[(method, seed)] = run_curriculum(curriculum, config, out / f"{method}-s{seed}",
+                                                      reporter=QuietReporter(), resume=True)
+    table = Table(title=f"env steps to {0.99} (budget {args.budget:,} per attempt) and evaluation success")
+    table.add_column("method")
+    table.add_column("seed")
+    for novelty in novelties:
+        table.add_column(novelty)
+    for (method, seed), results in rows.items():
+        cells = {r.stage: f"{r.learning_steps:,}{'' if r.recovered else ' (not reached)'}  eval {r.eval_success:.2f}"
+                 for r in results}
+        table.add_row(method, str(seed), *(cells.get(n, "-") for n in novelties))
+    console.print(table)
+    report = write_report([out / f"{m}-s{s}" for m, s in rows], out / "report.html")
+    console.print(f"report: {report}")
+    return 0
