@@ -11,15 +11,15 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import Diagnosis, diagnose
-from kb_agent.agent.encoding import Goal, Layout
-from kb_agent.agent.executors import DeadEnds, LearnedExecutor, Session, run_policy, scripted_executors
+from kb_agent.agent.encoding import Layout
+from kb_agent.agent.executors import LearnedExecutor, Session, run_policy, scripted_executors
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.methods import LearningBudget, get_method, make_learner
 from kb_agent.agent.monitor import Failure, FailureKind, check
+from kb_agent.agent.recovery import collect_evidence, exploration_weights, fits, gain, task_goal
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.writeback import Evidence, learn_operator, learned_name, root_operator
@@ -238,7 +238,7 @@ class Agent:
         used = set()
         for executor in self.executors.values():
             for template in getattr(executor, "template", ()):
-                used |= {a for a in self.kb.actions if _fits(template, a)}
+                used |= {a for a in self.kb.actions if fits(template, a)}
         return used
 
     def _focus(self, failure: Failure) -> set[str]:
@@ -285,7 +285,7 @@ class Agent:
     def _write_back(self, failure: Failure, root: str, learner, evidence: Evidence, tasks,
                     record: LearningRecord) -> None:
         provenance = f"learned:{self.label}"
-        name = learned_name(self.kb, failure.operator, _gain(self.kb, root, failure, self.detector))
+        name = learned_name(self.kb, failure.operator, gain(self.kb, root, failure, self.detector))
         op = learn_operator(self.kb, self.kb.operators[failure.operator], failure.args, evidence, name, provenance)
         op = op.with_meta(success_rate=f"{record.evaluation:.2f}", learn_steps=record.steps)
         self.kb.add_operator(op)
@@ -347,77 +347,3 @@ def _load_learner(path: Path, classes):
         except CheckpointError as err:
             errors.append(str(err))
     raise CheckpointError(errors[0])
-
-
-def task_goal(layout: Layout, kb: KnowledgeBase, state: State) -> Goal:
-    """The task goal (a conjunction of atoms and comparisons with numbers) as a slot goal."""
-    from kb_agent.kb import Atom, Compare, FluentRef, Num, conjuncts
-
-    atoms, values = set(state.atoms), dict(state.values)
-    for part in conjuncts(kb.task.goal):
-        if isinstance(part, Atom):
-            atoms.add(part)
-        elif isinstance(part, Compare) and isinstance(part.left, FluentRef) and isinstance(part.right, Num):
-            values[part.left] = part.right.value + (1 if part.op == ">" else 0)
-        else:
-            raise KBAgentError(f"the her baseline supports goals of atoms and (>= (f ..) n), not {part}")
-    return layout.goal(state, State(frozenset(atoms), values))
-
-
-def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
-                        focus: set[str] = frozenset(), used: set[str] = frozenset()) -> np.ndarray:
-    """Knowledge-guided exploration: random actions favour what the diagnosis marked as new
-    (actions in filled slots, actions that name a new entity) and what the failed operator
-    itself involves (``focus``: its own actions, and actions on the entities it tests), and
-    disfavour known actions that no operator of the KB uses (``used`` lists those that are)."""
-    new_entities = {e for e, ent in kb.entities.items() if ent.provenance != "initial"}
-    weights = np.ones(layout.n_actions, dtype=np.float64)
-    for i, action in enumerate(layout.actions):
-        if action is None:
-            continue
-        words = set(action.split())
-        if kb.actions.get(action, "initial") != "initial" or words & new_entities or action in focus:
-            weights[i] = boost
-        elif used and action not in used:
-            weights[i] = 1.0 / boost
-    return weights
-
-
-def _fits(template: str, action: str) -> bool:
-    """Whether an env action name is an instance of a template such as ``approach {to}``."""
-    import re
-
-    pattern = re.escape(template)
-    pattern = re.sub(r"\\\{[^}]*\\\}", r"\\S+", pattern)
-    return re.fullmatch(pattern, action) is not None
-
-
-def collect_evidence(learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tuple[Evidence, float]:
-    """Run the greedy policy; successful runs (start, end) are the evidence for write-back."""
-    evidence = Evidence()
-    successes = 0
-    for k in range(episodes):
-        obs, info = mdp.reset(seed=10_000 + seed * 1000 + k)
-        start = info["state"]
-        done, dead_ends = False, DeadEnds()
-        while not done:
-            state = info["state"]
-            action = learner.act(obs, action_mask=dead_ends.mask(state, info["action_mask"]), greedy=True)
-            obs, _, terminated, truncated, info = mdp.step(action)
-            if not info["world"]["action_effect"]:
-                dead_ends.add(state, action)
-            done = terminated or truncated
-        if info["is_success"]:
-            successes += 1
-            evidence.add(start, info["state"])
-    return evidence, successes / episodes
-
-
-def _gain(kb: KnowledgeBase, root: str, failure: Failure, detector: Detector) -> str | None:
-    """What the operator is for: the entity whose inventory it grows (for its name)."""
-    expected = kb.apply(root, failure.args, failure.before)
-    for ref, value in sorted(expected.values.items(), key=lambda item: str(item[0])):
-        old = failure.before.values.get(ref)
-        if ref.fluent == detector.names.inventory and old is not None and value > old:
-            return ref.args[0]
-    return None
