@@ -219,8 +219,7 @@ class Agent:
         record = LearningRecord(self.label, name, diagnosis, result.steps, result.episodes,
                                 result.reached, result.wall_time, result.success_curve)
         self.records.append(record)
-        evidence, record.evaluation = collect_evidence(learner, mdp, episodes=30, seed=self.seed) \
-            if result.reached else (Evidence(), 0.0)
+        evidence, record.evaluation = self._evaluate(learner, mdp, record) if result.reached else (Evidence(), 0.0)
         if not evidence.runs:
             self.kb.restore(snapshot)
             self.reporter.emit("warning", f"learning for {name} used {result.steps} of its "
@@ -232,6 +231,24 @@ class Agent:
         else:
             self._write_back(failure, root, learner, evidence, tasks, record)
         return True
+
+    def _evaluate(self, learner, mdp: ExecutorMDP, record: LearningRecord) -> tuple[Evidence, float]:
+        """Greedy evaluation of a learner that reached the threshold while exploring; while it
+        falls short greedily and budget is left, it trains on with exploration at its floor."""
+        evidence, rate = collect_evidence(learner, mdp, episodes=30, seed=self.seed)
+        while rate < self.budget.success_threshold and record.steps < self.budget.total_steps:
+            floor = learner.config.exploration_final_eps
+            learner.config = replace(learner.config, total_steps=self.budget.total_steps - record.steps,
+                                     exploration_initial_eps=floor)
+            more = learner.learn(mdp, callback=self.reporter.learning(self.label, learner.config.total_steps),
+                                 exploration_weights=learner.exploration_weights)
+            self.reporter.close_learning()
+            record.steps += more.steps
+            record.episodes += more.episodes
+            record.wall_time += more.wall_time
+            record.success_curve += [(record.steps - more.steps + s, v) for s, v in more.success_curve]
+            evidence, rate = collect_evidence(learner, mdp, episodes=30, seed=self.seed)
+        return evidence, rate
 
     def _used_actions(self) -> set[str]:
         """Env actions the KB's operators are carried out with (templates filled every way)."""
@@ -254,7 +271,7 @@ class Agent:
     def _learn(self, layout: Layout, tasks, env, previous, transfer: bool, focus: set[str] = frozenset()):
         seed = self.seed + len(self.records)
         mdp = ExecutorMDP(copy.deepcopy(env), layout, self.detector, tasks,
-                          max_steps=self.budget.episode_steps, seed=seed)
+                          max_steps=self.budget.episode_steps, seed=seed, return_share=self.budget.return_share)
         learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
                                seed=seed, previous=previous if transfer else None)
         callback = self.reporter.learning(self.label, self.budget.total_steps)

@@ -35,6 +35,11 @@ class StartState:
         return cls(dict(info["inventory"]), info.get("selected"), info.get("facing"),
                    dict(info["world"]), {k: list(v) for k, v in (info.get("states") or {}).items()})
 
+    def key(self) -> tuple:
+        """A hashable summary, for counting visits."""
+        return (tuple(sorted((k, v) for k, v in self.inventory.items() if v)), self.selected, self.facing,
+                tuple(sorted(self.world.items())), tuple(sorted((k, tuple(v)) for k, v in self.states.items())))
+
     def options(self) -> dict[str, Any]:
         options: dict[str, Any] = {"inventory": self.inventory, "world": self.world, "states": self.states}
         if self.selected:
@@ -51,13 +56,17 @@ class ExecutorMDP(gym.Env):
 
     def __init__(self, world: gym.Env, layout: Layout, detector: Detector,
                  tasks: list[tuple[StartState | None, Goal]], max_steps: int = 50, seed: int = 0,
-                 hindsight_subgoals: bool = True):
+                 hindsight_subgoals: bool = True, return_share: float = 0.0):
         if not tasks:
             raise ValueError("an ExecutorMDP needs at least one (start, goal) task")
         self.world, self.layout, self.detector = world, layout, detector
         self.tasks, self.max_steps = list(tasks), max_steps
         self.goal = self.tasks[0][1]
         self.hindsight_subgoals = hindsight_subgoals
+        # Go-Explore's "return, then explore": a share of episodes start from a state reached
+        # before (rarely visited ones first), through the same reset options as the failure state
+        self.return_share = return_share
+        self.archive: dict[tuple, list] = {}  # key -> [StartState, goal, visits]
         self._start_values: np.ndarray | None = None
         self._rng = np.random.default_rng(seed)
         box = lambda n: gym.spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)  # noqa: E731
@@ -93,10 +102,23 @@ class ExecutorMDP(gym.Env):
         self._steps = 0
         self._start_values = None
         world_seed = int(self._rng.integers(2**31 - 1))
-        start, self.goal = self.tasks[int(self._rng.integers(len(self.tasks)))]
+        start, self.goal = self._draw_start()
         obs, info = self.world.reset(seed=world_seed, options=start.options() if start else None)
         self._world_actions = {name: i for i, name in enumerate(info["action_names"])}
         return self._encode(obs, info)
+
+    def _draw_start(self) -> tuple[StartState | None, Goal]:
+        if self.archive and self._rng.random() < self.return_share:
+            entries = list(self.archive.values())
+            weights = np.array([1.0 / np.sqrt(e[2]) for e in entries])
+            start, goal, _ = entries[int(self._rng.choice(len(entries), p=weights / weights.sum()))]
+            return start, goal
+        return self.tasks[int(self._rng.integers(len(self.tasks)))]
+
+    def _remember(self, info: dict[str, Any]) -> None:
+        start = StartState.from_info(info)
+        entry = self.archive.setdefault(start.key(), [start, self.goal, 0])
+        entry[2] += 1
 
     def step(self, action: int):
         name = self.layout.actions[int(action)]
@@ -104,6 +126,8 @@ class ExecutorMDP(gym.Env):
             raise ValueError(f"action slot {action} ({name!r}) is not available in this world (masked)")
         obs, _, world_done, world_cut, info = self.world.step(self._world_actions[name])
         self._steps += 1
+        if self.return_share and info["action_effect"]:
+            self._remember(info)
         encoded, out = self._encode(obs, info)
         reward = float(compute_reward(encoded["achieved_goal"], encoded["desired_goal"]))
         terminated = out["is_success"]

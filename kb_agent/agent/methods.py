@@ -49,6 +49,7 @@ class LearningBudget:
     success_window: int = 100
     episode_steps: int = 40  # steps per learning episode (the MDP's step limit)
     exploration_boost: float = 5.0  # weight of new actions in random exploration (1 = uniform)
+    return_share: float = 0.0  # share of learning episodes started from states reached before (Go-Explore)
     overrides: dict[str, Any] = field(default_factory=dict)  # any other DQNConfig / HERConfig field
 
 

@@ -62,6 +62,7 @@ def collect_evidence(learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tup
     """Run the greedy policy; successful runs (start, end) are the evidence for write-back."""
     evidence = Evidence()
     successes = 0
+    share, mdp.return_share = mdp.return_share, 0.0  # evaluate from the true failure states only
     for k in range(episodes):
         obs, info = mdp.reset(seed=10_000 + seed * 1000 + k)
         start = info["state"]
@@ -76,6 +77,7 @@ def collect_evidence(learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tup
         if info["is_success"]:
             successes += 1
             evidence.add(start, info["state"])
+    mdp.return_share = share
     return evidence, successes / episodes
 
 

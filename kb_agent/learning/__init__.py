@@ -27,6 +27,7 @@ _EXPORTS = {
     "DQN": "kb_agent.learning.dqn",
     "HER": "kb_agent.learning.her",
     "BitFlipEnv": "kb_agent.learning.bitflip",
+    "load_learner": "kb_agent.learning.checkpoint",
 }
 
 __all__ = sorted(_EXPORTS)

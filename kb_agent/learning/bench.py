@@ -46,26 +46,33 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--learners", nargs="+", choices=LEARNERS, default=list(LEARNERS),
                         help="which learners to run (default: both)")
     parser.add_argument("--jobs", type=int, default=2, help="runs in parallel processes (default: 2)")
+    parser.add_argument("--final-eps", type=float, default=0.02,
+                        help="exploration epsilon after its decay (default: 0.02). Large n need more: "
+                             "measured, n=50 with --final-eps 0.2 --batch-size 256 --steps 250000 ends at "
+                             "0.96 greedy success (0.02 at the defaults); with so much exploration the "
+                             "0.99 training threshold is rarely reached, so runs use their whole budget")
+    parser.add_argument("--batch-size", type=int, default=128, help="transitions per gradient step (default: 128)")
 
 
-def bench_config(kind: str, total_steps: int, seed: int):
+def bench_config(kind: str, total_steps: int, seed: int, final_eps: float = 0.02, batch_size: int = 128):
     """The settings both learners share on bit-flipping (after the HER paper: one 256 layer, gamma 0.98)."""
     from kb_agent.learning.config import DQNConfig, HERConfig
 
     shared = dict(total_steps=total_steps, hidden_sizes=(256,), gamma=0.98, learning_rate=1e-3,
-                  buffer_size=100_000, batch_size=128, learning_starts=500, train_freq=4,
+                  buffer_size=100_000, batch_size=batch_size, learning_starts=500, train_freq=4,
                   gradient_steps=1, target_update_interval=500, exploration_initial_eps=1.0,
-                  exploration_final_eps=0.02, exploration_fraction=0.2, seed=seed, num_threads=1)
+                  exploration_final_eps=final_eps, exploration_fraction=0.2, seed=seed, num_threads=1)
     return HERConfig(**shared) if kind == "her" else DQNConfig(**shared)
 
 
-def run_one(kind: str, n_bits: int, total_steps: int, seed: int, eval_episodes: int) -> BenchRow:
+def run_one(kind: str, n_bits: int, total_steps: int, seed: int, eval_episodes: int,
+            final_eps: float = 0.02, batch_size: int = 128) -> BenchRow:
     """Train one learner on n bits, then measure its greedy success rate on fresh episodes."""
     from kb_agent.learning.bitflip import BitFlipEnv
     from kb_agent.learning.dqn import DQN
     from kb_agent.learning.her import HER
 
-    config = bench_config(kind, total_steps, seed)
+    config = bench_config(kind, total_steps, seed, final_eps, batch_size)
     if kind == "her":
         learner = HER(config, obs_dim=n_bits, goal_dim=n_bits, n_actions=n_bits)
     else:  # the UVFA baseline of the HER paper: the goal is an input, but nothing is relabelled
@@ -81,25 +88,28 @@ def run(args: argparse.Namespace) -> int:
 
     from kb_agent.errors import KBAgentError
 
-    if min(args.bits) < 1 or (args.steps is not None and args.steps < 1) or args.jobs < 1:
-        raise KBAgentError("bench her: --bits, --steps and --jobs must be >= 1")
+    if min(args.bits) < 1 or (args.steps is not None and args.steps < 1) or min(args.jobs, args.batch_size) < 1:
+        raise KBAgentError("bench her: --bits, --steps, --jobs and --batch-size must be >= 1")
+    if not 0.0 <= args.final_eps <= 1.0:
+        raise KBAgentError(f"bench her: --final-eps must be in [0, 1], got {args.final_eps}")
+    settings = (args.seed, args.eval_episodes, args.final_eps, args.batch_size)
     console = Console()
     # Longest runs first, so parallel workers finish together.
     runs = sorted(((learner, n, args.steps or STEPS_PER_BIT * n) for n in args.bits for learner in args.learners),
                   key=lambda r: -r[2])
-    console.print(f"bit-flipping: {len(runs)} runs, seed {args.seed}, {args.jobs} job(s)")
+    console.print(f"bit-flipping: {len(runs)} runs, seed {args.seed}, final epsilon {args.final_eps}, "
+                  f"batch {args.batch_size}, {args.jobs} job(s)")
     start = time.perf_counter()
     rows = []
     if args.jobs == 1:
         for learner, n, steps in runs:
-            rows.append(_report(console, run_one(learner, n, steps, args.seed, args.eval_episodes)))
+            rows.append(_report(console, run_one(learner, n, steps, *settings)))
     else:
         import multiprocessing
 
         # spawn: a forked child would inherit torch's thread pool state from the parent
         with ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = [pool.submit(run_one, learner, n, steps, args.seed, args.eval_episodes)
-                       for learner, n, steps in runs]
+            futures = [pool.submit(run_one, learner, n, steps, *settings) for learner, n, steps in runs]
             rows = [_report(console, f.result()) for f in as_completed(futures)]
     console.print(_table(rows))
     console.print(f"total wall time {time.perf_counter() - start:.0f} s")

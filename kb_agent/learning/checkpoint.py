@@ -33,8 +33,8 @@ def write(path: str | os.PathLike, learner_class: str, obs_dim: int, goal_dim: i
     return path
 
 
-def read(path: str | os.PathLike, learner_class: str) -> dict:
-    """The checkpoint's contents, checked to be a `learner_class` checkpoint of this format."""
+def read(path: str | os.PathLike, learner_class: str | None = None) -> dict:
+    """The checkpoint's contents, checked to be of this format (and of `learner_class`, if given)."""
     path = Path(path)
     if not path.is_file():
         raise CheckpointError(path, "no such checkpoint file")
@@ -49,6 +49,18 @@ def read(path: str | os.PathLike, learner_class: str) -> dict:
     for key, kind in REQUIRED.items():
         if not isinstance(payload.get(key), kind):
             raise CheckpointError(path, f"field {key!r} is missing or not a {kind.__name__}")
-    if payload["class"] != learner_class:
+    if learner_class is not None and payload["class"] != learner_class:
         raise CheckpointError(path, f"holds a {payload['class']} learner, not a {learner_class}")
     return payload
+
+
+def load_learner(path: str | os.PathLike, device: str | None = None):
+    """The learner saved at `path`, of whichever class saved it (DQN or HER)."""
+    from kb_agent.learning.dqn import DQN
+    from kb_agent.learning.her import HER
+
+    classes = {cls.__name__: cls for cls in (DQN, HER)}
+    name = read(path)["class"]
+    if name not in classes:
+        raise CheckpointError(path, f"holds a {name} learner; known learners: {', '.join(classes)}")
+    return classes[name].load(path, device=device)
