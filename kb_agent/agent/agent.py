@@ -13,7 +13,7 @@ from typing import Any
 
 
 from kb_agent.agent.detector import Detector
-from kb_agent.agent.diagnosis import Diagnosis, diagnose
+from kb_agent.agent.diagnosis import Diagnosis, diagnose, entity_type
 from kb_agent.agent.encoding import Layout
 from kb_agent.agent.executors import LearnedExecutor, Session, run_policy, scripted_executors
 from kb_agent.agent.mdp import ExecutorMDP, StartState
@@ -24,7 +24,7 @@ from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.writeback import Evidence, learn_operator, learned_name, root_operator
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import Atom, KnowledgeBase, State
+from kb_agent.kb import Atom, Entity, KnowledgeBase, State
 from kb_agent.kb.formulas import walk
 from kb_agent.pddl import format_operator, read_dir
 from kb_agent.planning import Planner, PlanResult
@@ -74,6 +74,7 @@ class Agent:
         self.records: list[LearningRecord] = []
         self.last_learner = None
         self.task_executor = None  # the "her" method's one learner for the whole task
+        self._task_label: str | None = None  # the novelty it last learned for
         self.label = "initial"
         if not any(kb.slots.capacity.values()):
             p = spec.placeholders
@@ -132,18 +133,19 @@ class Agent:
         self.kb.set_task(replace(self.kb.task, init=state))
         return self.planner.solve(self.kb)
 
-    def _adopt_unknowns(self, info: dict[str, Any]) -> bool:
-        """When no plan exists and the world shows unknown entities (e.g. the agent faces one),
-        give them KB names so the state can be said; True if anything was added."""
+    def _adopt_unknowns(self, info: dict[str, Any], actions: bool = False) -> bool:
+        """Give unknown entities (and, if asked, actions) KB names and slots, e.g. when no plan
+        exists because the agent faces an entity the KB cannot name; True if any were added."""
         unknowns = self.detector.unknowns(info)
-        if not unknowns.entities:
+        if not unknowns.entities and not (actions and unknowns.actions):
             return False
-        from kb_agent.agent.diagnosis import entity_type
-        from kb_agent.kb import Entity
-
+        provenance = f"novelty:{self.label}"
         for name in sorted(unknowns.entities):
-            self.kb.add_entity(Entity(name, entity_type(self.kb, self.detector), True, f"novelty:{self.label}"))
-            self.kb.fill_placeholder("entity", name, f"novelty:{self.label}")
+            self.kb.add_entity(Entity(name, entity_type(self.kb, self.detector), True, provenance))
+            self.kb.fill_placeholder("entity", name, provenance)
+        for name in sorted(unknowns.actions) if actions else ():
+            self.kb.add_action(name, provenance)
+            self.kb.fill_placeholder("action", name, provenance)
         return True
 
     def execute(self, session: Session, plan: PlanResult) -> tuple[Failure | None, dict]:
@@ -317,9 +319,11 @@ class Agent:
     # --- the "her" baseline: one policy for the whole task ------------------------
 
     def _run_policy_episode(self, session: Session, env, learn: bool) -> EpisodeResult:
+        self._adopt_unknowns(session.info, actions=True)  # what the policy sees needs slots too
         layout = Layout(self.kb)
         goal = task_goal(layout, self.kb, session.state)
-        if self.task_executor is None and learn:
+        if learn and self._task_label != self.label:  # a new novelty: adapt the one policy to it
+            self._task_label = self.label
             learner, result, _ = self._learn(layout, [(None, goal)], env, self.last_learner, self.method.transfer)
             self.records.append(LearningRecord(self.label, "task", None, result.steps, result.episodes,
                                                result.reached, result.wall_time, result.success_curve))

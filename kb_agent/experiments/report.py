@@ -25,7 +25,7 @@ def print_summary(results: list[StageResult]) -> None:
         table.add_row(r.stage, r.method, f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
                       f"{r.eval_success:.2f} / {r.eval_episodes}", str(r.operators),
                       ", ".join(r.learned) or "-", f"{r.wall_time:.0f} s")
-    Console().print(table)
+    Console(width=max(Console().width, 120)).print(table)
 
 
 def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
