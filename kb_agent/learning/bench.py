@@ -48,8 +48,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--jobs", type=int, default=2, help="runs in parallel processes (default: 2)")
     parser.add_argument("--final-eps", type=float, default=0.02,
                         help="exploration epsilon after its decay (default: 0.02). Large n need more: "
-                             "measured, n=50 with --final-eps 0.2 --batch-size 256 --steps 250000 ends at "
-                             "0.96 greedy success (0.02 at the defaults); with so much exploration the "
+                             "measured, at n=50 with --final-eps 0.2 --batch-size 256 --steps 250000 HER ends at "
+                             "0.95 greedy success (DQN: 0.00; HER at the defaults: 0.02); with so much exploration the "
                              "0.99 training threshold is rarely reached, so runs use their whole budget")
     parser.add_argument("--batch-size", type=int, default=128, help="transitions per gradient step (default: 128)")
 

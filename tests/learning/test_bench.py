@@ -1,0 +1,25 @@
+"""`kb-agent bench her` runs end to end on a tiny budget (its numbers are measured, not asserted)."""
+
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+
+from kb_agent.learning import bench
+
+
+def test_bench_prints_a_row_per_learner_and_n(capsys):
+    parser = argparse.ArgumentParser()
+    bench.add_arguments(parser)
+    args = parser.parse_args(["--bits", "3", "--steps", "600", "--eval-episodes", "5", "--jobs", "1"])
+    assert bench.run(args) == 0
+    out = capsys.readouterr().out
+    assert re.search(r"3 .*DQN", out) and re.search(r"3 .*HER", out)
+
+
+def test_learning_does_not_import_the_world_the_agent_or_the_planner():
+    package = Path(bench.__file__).parent
+    forbidden = re.compile(r"^\s*(from|import)\s+kb_agent\.(world|agent|planning|pddl)\b", re.MULTILINE)
+    offenders = [p.name for p in package.glob("*.py") if forbidden.search(p.read_text())]
+    assert offenders == []
