@@ -344,27 +344,13 @@ class Agent:
                 self.kb.operators[name] = self.kb.operators[name].with_meta(executor=f"executors/{name}.pt")
 
     def load_executors(self, directory: Path) -> None:
-        from kb_agent.learning import DQN, HER
+        from kb_agent.learning.checkpoint import load_learner
 
         for name, op in self.kb.operators.items():
             meta = dict(op.meta)
             if "executor" not in meta or not op.enabled:
                 continue
-            path = directory / meta["executor"]
-            learner_class = HER if self.method.learner == "her" else DQN
-            learner = _load_learner(path, (learner_class, HER, DQN))
+            learner = load_learner(directory / meta["executor"])
             root = root_operator(self.kb, name)
             self.executors[name] = LearnedExecutor(self.kb, name, learner, root, self.budget.episode_steps)
             self.evidence[name] = Evidence()
-
-
-def _load_learner(path: Path, classes):
-    from kb_agent.learning import CheckpointError
-
-    errors = []
-    for cls in classes:
-        try:
-            return cls.load(path)
-        except CheckpointError as err:
-            errors.append(str(err))
-    raise CheckpointError(errors[0])

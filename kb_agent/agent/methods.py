@@ -65,8 +65,8 @@ def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim:
     common.update(budget.overrides)
     if method.learner == "her":
         learner = HER(HERConfig(**common), obs_dim=obs_dim, goal_dim=goal_dim, n_actions=n_actions)
-    else:
-        learner = DQN(DQNConfig(**common), obs_dim=obs_dim, n_actions=n_actions, goal_dim=goal_dim)
+    else:  # the paper's DQN baseline sees the observation only: one executor, one goal
+        learner = DQN(DQNConfig(**common), obs_dim=obs_dim, n_actions=n_actions)
     if method.transfer and previous is not None and type(previous) is type(learner):
         learner.load_state_dict(previous.state_dict())
     return learner
