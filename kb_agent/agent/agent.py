@@ -24,7 +24,7 @@ from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.writeback import Evidence, learn_operator, learned_name, root_operator
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import Atom, Entity, KnowledgeBase, State
+from kb_agent.kb import Atom, Entity, KnowledgeBase, SlotsFull, State
 from kb_agent.kb.formulas import walk
 from kb_agent.pddl import format_operator, read_dir
 from kb_agent.planning import Planner, PlanResult
@@ -140,12 +140,15 @@ class Agent:
         if not unknowns.entities and not (actions and unknowns.actions):
             return False
         provenance = f"novelty:{self.label}"
-        for name in sorted(unknowns.entities):
-            self.kb.add_entity(Entity(name, entity_type(self.kb, self.detector), True, provenance))
-            self.kb.fill_placeholder("entity", name, provenance)
-        for name in sorted(unknowns.actions) if actions else ():
-            self.kb.add_action(name, provenance)
-            self.kb.fill_placeholder("action", name, provenance)
+        try:
+            for name in sorted(unknowns.entities):
+                self.kb.add_entity(Entity(name, entity_type(self.kb, self.detector), True, provenance))
+                self.kb.fill_placeholder("entity", name, provenance)
+            for name in sorted(unknowns.actions) if actions else ():
+                self.kb.add_action(name, provenance)
+                self.kb.fill_placeholder("action", name, provenance)
+        except SlotsFull as err:  # the KB can name it, but no network will see it
+            self.reporter.emit("warning", str(err))
         return True
 
     def execute(self, session: Session, plan: PlanResult) -> tuple[Failure | None, dict]:

@@ -27,7 +27,7 @@ from kb_agent.kb.formulas import (
     Atom, Equals, FluentRef, ForallEffect, Imply, Not, Or, Quantified, When, walk,
 )
 from kb_agent.kb.slots import PlaceholderSlots, Slot
-from kb_agent.kb.state import State, Universe
+from kb_agent.kb.state import State, Universe, holds
 
 
 class KBError(KBAgentError):
@@ -245,8 +245,6 @@ class KnowledgeBase:
 
     def validate_plan(self, plan: Iterable[tuple[str, tuple[str, ...]]]) -> bool:
         """Whether the plan applies step by step from the initial state and reaches the goal."""
-        from kb_agent.kb.state import holds
-
         final, failed = self.simulate(plan)
         return failed is None and holds(self.task.goal, final, self.universe())
 
