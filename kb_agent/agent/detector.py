@@ -38,19 +38,21 @@ class Detector:
 
     def state(self, info: Mapping[str, Any]) -> State:
         """The symbolic state: facing, holding, world and inventory counts, entity states."""
-        known = self.kb.entities
+        known, predicates = self.kb.entities, self.kb.predicates
         n = self.names
         atoms = set()
         facing = info.get("facing") or n.nothing
-        if facing in known:
+        if facing in known and n.facing in predicates:
             atoms.add(Atom(n.facing, (facing,)))
         selected = info.get("selected") or n.nothing
-        if selected in known:
+        if selected in known and n.selected in predicates:  # a domain may have no `holding`
             atoms.add(Atom(n.selected, (selected,)))
         for entity, states in (info.get("states") or {}).items():
             atoms |= {Atom(s, (entity,)) for s in states if s in self.kb.predicates and entity in known}
         values = {}
         for fluent, counts in ((n.world, info.get("world") or {}), (n.inventory, info.get("inventory") or {})):
+            if fluent not in self.kb.fluents:
+                continue
             for entity in known:
                 values[FluentRef(fluent, (entity,))] = int(counts.get(entity, 0))
         return State(frozenset(atoms), values)
