@@ -46,8 +46,10 @@ def run(args: argparse.Namespace) -> int:
             config = RunConfig(method=method, seed=seed, eval_episodes=args.eval_episodes,
                                budget={"total_steps": args.budget})
             with console.status(f"{method} seed {seed} ..."):
+                # one plan cache for all: every method meets the same plans, so the same failures
                 rows[(method, seed)] = run_curriculum(curriculum, config, out / f"{method}-s{seed}",
-                                                      reporter=QuietReporter(), resume=True)
+                                                      reporter=QuietReporter(), resume=True,
+                                                      plan_cache=out / "plan_cache")
     table = Table(title=f"env steps to {0.99} (budget {args.budget:,} per attempt) and evaluation success")
     table.add_column("method")
     table.add_column("seed")

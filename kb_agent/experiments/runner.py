@@ -64,8 +64,12 @@ def stage_dir(run_dir: Path, index: int, label: str) -> Path:
 
 
 def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Path,
-                   reporter: QuietReporter | None = None, resume: bool = True) -> list[StageResult]:
-    """Run every stage not already on disk; returns the results of all stages."""
+                   reporter: QuietReporter | None = None, resume: bool = True,
+                   plan_cache: Path | None = None) -> list[StageResult]:
+    """Run every stage not already on disk; returns the results of all stages.
+
+    ENHSP's plans can differ from one call to the next, so plans are cached on disk (in the
+    run directory, or in ``plan_cache`` shared by runs that should meet the same plans)."""
     from kb_agent.planning import PlanCache, Planner
     from kb_agent.world import make_env
 
@@ -74,7 +78,7 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     _check_config(run_dir, curriculum, config, resume)
     done = load_results(run_dir)
     domain = curriculum.domain_dir()
-    planner = Planner(timeout=config.planner_timeout, cache=PlanCache(run_dir / "plan_cache"))
+    planner = Planner(timeout=config.planner_timeout, cache=PlanCache(plan_cache or run_dir / "plan_cache"))
     start_dir = stage_dir(run_dir, len(done) - 1, done[-1].stage) if done else domain
     agent = Agent.from_domain(start_dir, method=config.method, budget=config.learning_budget(),
                               planner=planner, seed=config.seed, reporter=reporter, max_steps=config.max_steps)
