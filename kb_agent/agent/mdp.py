@@ -63,10 +63,12 @@ class ExecutorMDP(gym.Env):
         self.tasks, self.max_steps = list(tasks), max_steps
         self.goal = self.tasks[0][1]
         self.hindsight_subgoals = hindsight_subgoals
-        # Go-Explore's "return, then explore": a share of episodes start from a state reached
-        # before (rarely visited ones first), through the same reset options as the failure state
+        # Go-Explore's "return, then explore" with a reverse curriculum: a share of episodes
+        # start from a state reached before, through the same reset options as the failure
+        # state, favouring states of intermediate difficulty (sometimes but not always solved)
         self.return_share = return_share
-        self.archive: dict[tuple, list] = {}  # key -> [StartState, goal, visits]
+        self.archive: dict[tuple, list] = {}  # key -> [StartState, goal, visits, tries, successes]
+        self._from: list | None = None  # the archive entry this episode started from
         self._start_values: np.ndarray | None = None
         self._rng = np.random.default_rng(seed)
         box = lambda n: gym.spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)  # noqa: E731
@@ -108,17 +110,24 @@ class ExecutorMDP(gym.Env):
         return self._encode(obs, info)
 
     def _draw_start(self) -> tuple[StartState | None, Goal]:
+        self._from = None
         if self.archive and self._rng.random() < self.return_share:
             entries = list(self.archive.values())
-            weights = np.array([1.0 / np.sqrt(e[2]) for e in entries])
-            start, goal, _ = entries[int(self._rng.choice(len(entries), p=weights / weights.sum()))]
-            return start, goal
+            weights = np.array([_frontier_weight(e) for e in entries])
+            self._from = entries[int(self._rng.choice(len(entries), p=weights / weights.sum()))]
+            return self._from[0], self._from[1]
         return self.tasks[int(self._rng.integers(len(self.tasks)))]
 
     def _remember(self, info: dict[str, Any]) -> None:
         start = StartState.from_info(info)
-        entry = self.archive.setdefault(start.key(), [start, self.goal, 0])
+        entry = self.archive.setdefault(start.key(), [start, self.goal, 0, 0, 0])
         entry[2] += 1
+
+    def _episode_end(self, success: bool) -> None:
+        if self._from is not None:
+            self._from[3] += 1
+            self._from[4] += int(success)
+            self._from = None
 
     def step(self, action: int):
         name = self.layout.actions[int(action)]
@@ -132,4 +141,17 @@ class ExecutorMDP(gym.Env):
         reward = float(compute_reward(encoded["achieved_goal"], encoded["desired_goal"]))
         terminated = out["is_success"]
         truncated = not terminated and (self._steps >= self.max_steps or world_done or world_cut)
+        out["counts_for_success"] = self._from is None  # practice from the archive does not count
+        if terminated or truncated:
+            self._episode_end(terminated)
         return encoded, reward, terminated, truncated, out
+
+
+def _frontier_weight(entry: list) -> float:
+    """Rarely visited states first; among tried ones, those solved sometimes but not always."""
+    _, _, visits, tries, successes = entry
+    novelty = 1.0 / np.sqrt(visits)
+    if tries < 3:
+        return novelty
+    rate = successes / tries
+    return novelty * (1.0 if 0.1 <= rate <= 0.9 else 0.1)

@@ -206,7 +206,10 @@ class DQN:
         self._end_episode()
         self.num_episodes += 1
         success = bool(info.get("is_success", False))
-        window.add(success)
+        # practice episodes (e.g. started from a state reached before) do not count toward
+        # the stop rule, which is about the task as posed: info["counts_for_success"] = False
+        if info.get("counts_for_success", True):
+            window.add(success)
         result.episodes += 1
         result.episode_successes.append(success)
         result.episode_lengths.append(length)

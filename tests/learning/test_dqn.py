@@ -11,6 +11,7 @@ from kb_agent.learning.config import DQNConfig, HERConfig
 from kb_agent.learning.dqn import DQN
 from kb_agent.learning.her import HER
 from kb_agent.learning.progress import Progress
+from tests.learning.conftest import ChainEnv
 
 
 def make(kind: str, config, n_obs: int, n_actions: int):
@@ -120,3 +121,28 @@ def test_config_is_validated():
         HERConfig(goal_selection_strategy="episode")
     with pytest.raises(KBAgentError, match="needs a HERConfig"):
         HER(DQNConfig(), obs_dim=2, goal_dim=2, n_actions=2)
+
+
+
+class _OneStepEnv(ChainEnv):
+    """Every episode lasts one step; odd episodes are practice and fail, even ones succeed."""
+
+    def __init__(self):
+        super().__init__(length=2, max_steps=1)
+        self.episode = 0
+
+    def reset(self, *, seed=None, options=None):
+        self.episode += 1
+        return super().reset(seed=seed, options=options)
+
+    def step(self, action):
+        obs, _, _, _, info = super().step(action)
+        counted = self.episode % 2 == 0
+        return obs, 0.0, True, False, {**info, "is_success": counted, "counts_for_success": counted}
+
+
+def test_practice_episodes_do_not_count_toward_the_stop_rule():
+    learner = DQN(DQNConfig(total_steps=1_000, learning_starts=10_000, seed=0), obs_dim=2, n_actions=3)
+    result = learner.learn(_OneStepEnv())
+    # half the episodes fail, but they are practice: the counted ones all succeed
+    assert result.reached and result.episodes == 200
