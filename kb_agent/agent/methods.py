@@ -49,7 +49,9 @@ class LearningBudget:
     success_window: int = 100
     episode_steps: int = 40  # steps per learning episode (the MDP's step limit)
     exploration_boost: float = 5.0  # weight of new actions in random exploration (1 = uniform)
-    return_share: float = 0.0  # share of learning episodes started from states reached before (Go-Explore)
+    # share of learning episodes started from a state reached before, favouring states of
+    # intermediate difficulty (Go-Explore's return + a reverse curriculum); 0 turns it off
+    return_share: float = 0.5
     overrides: dict[str, Any] = field(default_factory=dict)  # any other DQNConfig / HERConfig field
 
 
