@@ -19,10 +19,9 @@ def test_axe_to_break_reaches_099_over_100_evaluation_episodes(method, tmp_path)
 
 
 def test_axe_dynamite_fire_with_rapid_her_tl(tmp_path):
-    """The issue's target. At the time of writing dynamite is not learned within this
-    budget (see the issue notes); this test says so when it fails."""
+    """The issue's target: every stage at 0.99 over 100 evaluation episodes."""
     results = run_curriculum(from_novelties(POGOSTICK, ["axe_to_break", "dynamite", "fire"]),
                              RunConfig(method="rapid_her_tl", eval_episodes=100,
-                                       budget={"total_steps": 300_000, "episode_steps": 80}), tmp_path)
+                                       budget={"total_steps": 400_000, "episode_steps": 60}), tmp_path)
     assert [r.eval_success >= 0.99 for r in results] == [True] * len(results), \
         [(r.stage, r.learning_steps, r.eval_success) for r in results]
