@@ -31,4 +31,14 @@ ground_truth:
   failure_kind: precondition
   solution: [approach dynamite, break, select dynamite, approach iron_ore, blast,
              approach crafting_table, craft_pogo_stick]
+  learned_operator:
+    preconditions: ["(facing crafting_table)"]
+    effects: ["(increase (inventory pogo_stick) 1)", "(decrease (inventory stick) 4)",
+              "(decrease (inventory plank) 2)", "(decrease (inventory rubber) 1)"]
+    # the blast leaves 3 of its 4 iron after crafting, takes one ore and one dynamite, and
+    # frees their cells; the dynamite is used up, so nothing stays selected
+    side_effects: ["(increase (inventory iron) 3)", "(decrease (world iron_ore) 1)",
+                   "(decrease (world dynamite) 1)", "(increase (world air) 2)", "(holding air)",
+                   "(not (holding tree_log))", "(not (holding plank))", "(not (holding stick))",
+                   "(not (holding tree_tap))", "(not (holding rubber))", "(not (holding axe))"]
   notes: craft_pogo_stick needs 1 iron; iron comes only from blasting iron ore.

@@ -5,7 +5,7 @@ Pure Python; the UP bridge lives in :mod:`kb_agent.planning`.
 
 from kb_agent.pddl.reader import parse_domain, parse_problem, read
 from kb_agent.pddl.sexpr import Source
-from kb_agent.pddl.writer import format_domain, format_effects_list, format_operator, format_problem, write
+from kb_agent.pddl.writer import format_domain, format_operator, format_problem, write
 
 
 def read_dir(directory) -> "KnowledgeBase":  # noqa: F821
@@ -21,5 +21,5 @@ def round_trip(kb):
     return read(Source(format_domain(kb), "<written domain>"), Source(format_problem(kb), "<written problem>"))
 
 
-__all__ = ["Source", "format_domain", "format_effects_list", "format_operator", "format_problem", "parse_domain", "parse_problem", "read",
+__all__ = ["Source", "format_domain", "format_operator", "format_problem", "parse_domain", "parse_problem", "read",
            "read_dir", "round_trip", "write"]

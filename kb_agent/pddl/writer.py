@@ -35,11 +35,6 @@ def _typed_params(params) -> str:
     return " ".join(f"{name} - {type_}" for name, type_ in params)
 
 
-def format_effects_list(effects) -> list[str]:
-    """Each effect as its own PDDL text, e.g. ``(increase (inventory plank) 4)``."""
-    return [str(e) for e in effects]
-
-
 def format_operator(op: Operator, indent: str = INDENT) -> str:
     lines = [f"{indent}(:action {op.name}", f"{indent}  :parameters ({_typed_params(op.params)})"]
     if op.precondition != TRUE:

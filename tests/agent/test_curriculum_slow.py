@@ -5,6 +5,9 @@ from __future__ import annotations
 import pytest
 
 from kb_agent.experiments.curriculum import from_novelties
+from kb_agent.pddl import read_dir
+from kb_agent.world import load_novelty
+from tests.agent.scoring import score
 from kb_agent.experiments.runner import RunConfig, run_curriculum
 from tests.conftest import POGOSTICK
 
@@ -25,3 +28,8 @@ def test_axe_dynamite_fire_with_rapid_her_tl(tmp_path):
                                        budget={"total_steps": 400_000, "episode_steps": 60}), tmp_path)
     assert [r.eval_success >= 0.99 for r in results] == [True] * len(results), \
         [(r.stage, r.learning_steps, r.eval_success) for r in results]
+    kb = read_dir(tmp_path / "knowledge" / "03_fire")
+    for novelty in ("axe_to_break", "dynamite"):
+        truth = load_novelty(novelty).ground_truth.learned_operator
+        learned = [op for op in kb.operators.values() if op.provenance == f"learned:{novelty}"]
+        assert learned and score(learned[0], truth)[1] == 1.0

@@ -11,8 +11,9 @@ from __future__ import annotations
 import pytest
 
 from kb_agent.agent import Agent, LearningBudget
-from kb_agent.pddl import format_effects_list, write
+from kb_agent.pddl import write
 from kb_agent.world import load_novelty, make_env
+from tests.agent.scoring import score
 from tests.conftest import POGOSTICK
 
 
@@ -46,12 +47,8 @@ def test_learned_operator_matches_the_ground_truth(learned):
     agent, _, _, _ = learned
     truth = load_novelty("axe_to_break").ground_truth.learned_operator
     op = agent.kb.operators["learned_break_tree_log_1"]
-    effects = set(format_effects_list(op.effects))
-    recall = len(effects & set(truth.effects)) / len(truth.effects)
-    precision = len(effects & set(truth.effects + truth.side_effects)) / len(effects)
-    assert recall == 1.0, effects
-    assert precision == 1.0, effects - set(truth.effects + truth.side_effects)
-    assert set(truth.preconditions) <= {str(p) for p in getattr(op.precondition, "parts", (op.precondition,))}
+    precision, recall, missing = score(op, truth)
+    assert (precision, recall, missing) == (1.0, 1.0, set()), [str(e) for e in op.effects]
 
 
 def test_a_fresh_agent_plans_with_the_written_back_domain(learned, planner):
