@@ -20,6 +20,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "bench": ("kb_agent.commands.bench", "measure speed and sample efficiency"),
     "run": ("kb_agent.commands.run", "run the agent on a domain through a curriculum of novelties"),
     "demo": ("kb_agent.commands.demo", "a short novelty curriculum on the pogostick domain"),
+    "inspect": ("kb_agent.commands.inspect", "how a KB grew: operators, provenance, slots, diffs"),
+    "report": ("kb_agent.commands.report", "an HTML report with plots for one or several runs"),
 }
 
 

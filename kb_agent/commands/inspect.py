@@ -1,0 +1,50 @@
+"""`kb-agent inspect`: how a KB grew: operators with provenance, slots, stage by stage diffs.
+
+Give a domain folder (e.g. ``runs/demo/knowledge/01_axe_to_break``) or a run directory (every
+stage's KB in turn).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from kb_agent.errors import SourceError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("path", help="a domain folder, or a run directory with knowledge/")
+
+
+def run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.table import Table
+
+    from kb_agent.pddl import read_dir
+
+    path = Path(args.path)
+    folders = sorted((path / "knowledge").iterdir()) if (path / "knowledge").is_dir() else [path]
+    folders = [f for f in folders if (f / "domain.pddl").is_file()]
+    if not folders:
+        raise SourceError("no domain.pddl here, nor a knowledge/ folder of a run", file=str(path))
+    console = Console(width=max(Console().width, 120))
+    previous = None
+    for folder in folders:
+        kb = read_dir(folder)
+        table = Table(title=f"{folder.name}: operators")
+        for column in ("operator", "provenance", "status", "support", "success", "executor"):
+            table.add_column(column)
+        for op in kb.operators.values():
+            meta = dict(op.meta)
+            status = "enabled" if op.enabled else "disabled (superseded)" if any(
+                dict(o.meta).get("supersedes") == op.name for o in kb.operators.values()) else "disabled"
+            table.add_row(op.name, op.provenance, status, meta.get("support", "-"), meta.get("success_rate", "-"),
+                          meta.get("executor", "scripted"))
+        console.print(table)
+        slots = ", ".join(f"{s.kind}[{s.index}]={s.name}" for s in kb.slots.filled) or "-"
+        console.print(f"placeholder slots filled: {slots}")
+        if previous is not None:
+            console.print(f"changes since {previous[0]}:\n{previous[1].diff(kb)}")
+        previous = (folder.name, kb)
+        console.print()
+    return 0
