@@ -70,3 +70,15 @@ def test_bad_curriculum_files_name_file_and_field(tmp_path, text, field):
     with pytest.raises(SourceError) as caught:
         load_curriculum(path)
     assert caught.value.field == field and caught.value.file == str(path)
+
+
+def test_inspect_and_report_commands(tmp_path, capsys):
+    from kb_agent.cli import main
+
+    run_curriculum(CURRICULUM, CONFIG, tmp_path / "run")
+    assert main(["inspect", str(tmp_path / "run")]) == 0
+    out = capsys.readouterr().out
+    assert "00_initial: operators" in out and "01_double_logs: operators" in out
+    assert main(["report", str(tmp_path / "run"), "--out", str(tmp_path / "r" / "report.html")]) == 0
+    assert (tmp_path / "r" / "report.html").is_file()
+    assert main(["report", str(tmp_path)]) == 2  # not a run directory: one clear line
