@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from kb_agent.kb import Atom, Not
+from kb_agent.kb import Atom
 from kb_agent.pddl import read_dir
 from kb_agent.planning import PlanCache, Planner, PlanStatus
 from kb_agent.planning import planner as planner_module
@@ -22,8 +22,8 @@ def test_unsolvable_is_a_status_not_a_crash(pogostick_kb):
     from dataclasses import replace
 
     kb = pogostick_kb
-    kb.set_task(replace(kb.task, goal=Not(Atom("holding", ("air",)))) if False else
-                replace(kb.task, goal=Atom("holding", ("pogo_stick",))))
+    # without its only maker, a pogo stick cannot be held
+    kb.set_task(replace(kb.task, goal=Atom("holding", ("pogo_stick",))))
     kb.disable_operator("craft_pogo_stick", "test")
     result = Planner(timeout=30).solve(kb)
     assert result.status is PlanStatus.UNSOLVABLE, result.message
