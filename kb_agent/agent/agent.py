@@ -344,6 +344,7 @@ class Agent:
         for name, executor in self.executors.items():
             if isinstance(executor, LearnedExecutor):
                 executor.learner.save(directory / "executors" / f"{name}.pt")
+                self.evidence[name].save(directory / "executors" / f"{name}.evidence.json")
                 self.kb.operators[name] = self.kb.operators[name].with_meta(executor=f"executors/{name}.pt")
 
     def load_executors(self, directory: Path) -> None:
@@ -356,4 +357,4 @@ class Agent:
             learner = load_learner(directory / meta["executor"])
             root = root_operator(self.kb, name)
             self.executors[name] = LearnedExecutor(self.kb, name, learner, root, self.budget.episode_steps)
-            self.evidence[name] = Evidence()
+            self.evidence[name] = Evidence.load(directory / "executors" / f"{name}.evidence.json")

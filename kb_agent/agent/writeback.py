@@ -19,8 +19,11 @@ Arguments of the superseded operator are lifted back to its parameters.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
+from pathlib import Path
 
+from kb_agent.errors import KBAgentError
 from kb_agent.kb import (
     Add, And, Atom, Delete, FluentRef, KnowledgeBase, Num, NumericEffect, Operator, State, conjuncts,
 )
@@ -35,6 +38,30 @@ class Evidence:
 
     def add(self, start: State, end: State) -> None:
         self.runs.append((start, end))
+
+    def save(self, path: Path) -> None:
+        """As JSON beside the executor's checkpoint, so a resumed run keeps refining from
+        all the runs seen, not from none."""
+        path.write_text(json.dumps([[_state_data(a), _state_data(b)] for a, b in self.runs]))
+
+    @classmethod
+    def load(cls, path: Path) -> Evidence:
+        if not path.is_file():
+            return cls()
+        try:
+            return cls([(_state(a), _state(b)) for a, b in json.loads(path.read_text())])
+        except (ValueError, TypeError, KeyError) as err:
+            raise KBAgentError(f"{path}: not an evidence file ({err})") from None
+
+
+def _state_data(state: State) -> dict:
+    return {"atoms": sorted([a.predicate, *a.args] for a in state.atoms),
+            "values": sorted([r.fluent, *r.args, v] for r, v in state.values.items())}
+
+
+def _state(data: dict) -> State:
+    atoms = frozenset(Atom(a[0], tuple(a[1:])) for a in data["atoms"])
+    return State(atoms, {FluentRef(v[0], tuple(v[1:-1])): v[-1] for v in data["values"]})
 
 
 def root_operator(kb: KnowledgeBase, name: str) -> str:

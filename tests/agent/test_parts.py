@@ -11,6 +11,7 @@ from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import FailureKind, check
 from kb_agent.agent.writeback import Evidence, learn_operator
 from kb_agent.kb import Add, Atom, Entity, FluentRef, NumericEffect, Num
+from kb_agent.errors import KBAgentError
 from kb_agent.world import make_env
 from tests.conftest import POGOSTICK
 
@@ -116,3 +117,14 @@ def test_write_back_follows_sam(pogostick_kb):
     assert NumericEffect("increase", FluentRef("inventory", ("tree_log",)), Num(1)) in op.effects
     assert dict(op.meta) == {"supersedes": "break", "support": "2"}
     kb.add_operator(op)  # the KB accepts it: every symbol is known
+
+
+def test_evidence_survives_saving(pogostick_kb, tmp_path):
+    before = at_tree(pogostick_kb)
+    evidence = Evidence([(before, pogostick_kb.apply("break", (), before))])
+    evidence.save(tmp_path / "e.json")
+    assert Evidence.load(tmp_path / "e.json") == evidence
+    assert Evidence.load(tmp_path / "missing.json") == Evidence()
+    (tmp_path / "bad.json").write_text("{")
+    with pytest.raises(KBAgentError, match="bad.json"):
+        Evidence.load(tmp_path / "bad.json")
