@@ -82,3 +82,10 @@ def test_inspect_and_report_commands(tmp_path, capsys):
     assert main(["report", str(tmp_path / "run"), "--out", str(tmp_path / "r" / "report.html")]) == 0
     assert (tmp_path / "r" / "report.html").is_file()
     assert main(["report", str(tmp_path)]) == 2  # not a run directory: one clear line
+
+
+def test_the_example_curriculum_loads():
+    from tests.conftest import ROOT
+
+    curriculum = load_curriculum(ROOT / "examples" / "pogostick_curriculum.yaml")
+    assert curriculum.novelties_at(3) == ["axe_to_break", "dynamite", "fire"]
