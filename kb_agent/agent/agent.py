@@ -24,7 +24,7 @@ from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.writeback import Evidence, learn_operator, learned_name, root_operator
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import Atom, Entity, KnowledgeBase, SlotsFull, State
+from kb_agent.kb import Atom, Entity, KnowledgeBase, Operator, SlotsFull, State
 from kb_agent.kb.formulas import walk
 from kb_agent.pddl import format_operator, read_dir
 from kb_agent.planning import Planner, PlanResult
@@ -180,20 +180,27 @@ class Agent:
                 return None
             root = self.executors[name].goal_operator
             failure = check(self.kb, root, args, before, observed, any_effect, reason)
-            kind = failure.kind if failure and failure.kind is not FailureKind.UNEXPECTED_EFFECT else FailureKind.MISSING_EFFECT
-            return Failure(kind, name, tuple(args), before, self.kb.apply(root, args, before), observed,
-                           failure.missing if failure else (), failure.unexpected if failure else (), reason)
+            if failure is None:  # the root's effects all hold, yet the executor's goal was not met
+                return Failure(FailureKind.MISSING_EFFECT, name, tuple(args), before, observed, observed,
+                               reason=reason)
+            # an executor that stopped short failed, even where the world changed more than expected
+            kind = FailureKind.MISSING_EFFECT if failure.kind is FailureKind.UNEXPECTED_EFFECT else failure.kind
+            return replace(failure, kind=kind, operator=name)
         return check(self.kb, name, args, before, observed, any_effect, reason)
 
     def _refine(self, name: str, args, before: State, observed: State) -> None:
-        evidence = self.evidence[name]
-        evidence.add(before, observed)
+        self.evidence[name].add(before, observed)
+        self._remodel(name, args)
+
+    def _remodel(self, name: str, args, **meta: str) -> Operator:
+        """Learn a learned operator's model again from all its evidence, keeping its meta."""
         op = self.kb.operators[name]
         superseded = self.kb.operators[dict(op.meta)["supersedes"]]
-        new = learn_operator(self.kb, superseded, args, evidence, name, op.provenance)
-        new = new.with_meta(**{k: v for k, v in op.meta if k not in ("support",)})
+        new = learn_operator(self.kb, superseded, args, self.evidence[name], name, op.provenance)
+        new = new.with_meta(**{**{k: v for k, v in op.meta if k != "support"}, **meta})
         if new != op:
             self.kb.replace_operator(name, new)
+        return new
 
     # --- recovery: diagnose, learn, write back -------------------------------------
 
@@ -294,12 +301,7 @@ class Agent:
         self.tasks[name] = tasks
         for start, end in evidence.runs:
             self.evidence[name].add(start, end)
-        op = self.kb.operators[name]
-        superseded = self.kb.operators[dict(op.meta)["supersedes"]]
-        new = learn_operator(self.kb, superseded, args, self.evidence[name], name, op.provenance)
-        new = new.with_meta(**{**dict(op.meta), "support": len(self.evidence[name].runs),
-                               "success_rate": f"{record.evaluation:.2f}"})
-        self.kb.replace_operator(name, new)
+        new = self._remodel(name, args, success_rate=f"{record.evaluation:.2f}")
         self.last_learner = learner
         record.operator = name
         self.reporter.emit("learned", format_operator(new))

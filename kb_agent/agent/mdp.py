@@ -78,7 +78,6 @@ class ExecutorMDP(gym.Env):
         self.action_space = gym.spaces.Discrete(layout.n_actions)
         self._steps = 0
         self._world_actions: dict[str, int] = {}
-        self.last_info: dict[str, Any] = {}
 
     def compute_reward(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
         return compute_reward(achieved_goal, desired_goal, info)
@@ -92,7 +91,6 @@ class ExecutorMDP(gym.Env):
         desired = self.goal.vector()
         success = bool(compute_reward(achieved, desired) == 0.0)
         mask = self.layout.action_mask(info["action_names"])
-        self.last_info = info
         return ({"observation": self.layout.observation(obs, info, values), "achieved_goal": achieved,
                  "desired_goal": desired},
                 {"is_success": success, "action_mask": mask, "world": info, "state": state})
