@@ -7,15 +7,19 @@
 from __future__ import annotations
 
 import copy
+import itertools
+import re
+import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 
+from kb_agent.agent.action_models import TransitionLog, learn_rules, operator_name
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import Diagnosis, diagnose, entity_type
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.executors import LearnedExecutor, Session, run_policy, scripted_executors
+from kb_agent.agent.executors import LearnedExecutor, ScriptedExecutor, Session, run_policy, scripted_executors
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.methods import LearningBudget, get_method, make_learner
 from kb_agent.agent.monitor import Failure, FailureKind, check
@@ -52,8 +56,9 @@ class LearningRecord:
     reached: bool
     wall_time: float
     success_curve: list[tuple[int, float]]
-    operator: str | None = None  # the written-back operator, when learning reached the threshold
+    operator: str | None = None  # the written-back operator(s), when the gap was closed
     evaluation: float = 0.0  # greedy success rate of the executor after learning
+    closed_by: str = "rl"  # "rl": a learned executor; "models": the planner with observed action models
 
 
 class Agent:
@@ -72,10 +77,12 @@ class Agent:
         self.evidence: dict[str, Evidence] = {}  # successful runs of each learned executor
         self.tasks: dict[str, list] = {}  # (start, goal) pairs each learned executor trains on
         self.records: list[LearningRecord] = []
+        self.models = TransitionLog()  # every transition seen, for action models
         self.last_learner = None
         self.task_executor = None  # the "her" method's one learner for the whole task
         self._task_label: str | None = None  # the novelty it last learned for
         self.label = "initial"
+        self._episode_start: dict[str, Any] = {}
         if not any(kb.slots.capacity.values()):
             p = spec.placeholders
             kb.slots.capacity.update(entity=p.entities, action=p.actions, goal=p.goals)
@@ -91,9 +98,13 @@ class Agent:
 
     def run_episode(self, env, seed: int | None = None, learn: bool = True) -> EpisodeResult:
         """One task episode: plan, act, and (when ``learn``) recover from failures."""
-        session = Session(env, self.detector, max_steps=self.max_steps)
+        session = Session(env, self.detector, max_steps=self.max_steps,
+                          log=self.models if self.budget.action_models else None)
         session.reset(seed=seed)
         self.meet(session.info)
+        self._episode_start = session.info  # a gap closed by models must be closed from here too
+        self.models.start_era(self.label)
+        self.models.set_words([*self.kb.predicates, *self.kb.entities])
         if not self.method.planning:
             return self._run_policy_episode(session, env, learn)
         result = EpisodeResult(False, 0)
@@ -149,6 +160,7 @@ class Agent:
                 self.kb.fill_placeholder("action", name, provenance)
         except SlotsFull as err:  # the KB can name it, but no network will see it
             self.reporter.emit("warning", str(err))
+        self.models.set_words([*self.kb.predicates, *self.kb.entities])
         return True
 
     def execute(self, session: Session, plan: PlanResult) -> tuple[Failure | None, dict]:
@@ -213,6 +225,7 @@ class Agent:
         novelty gets a new executor (starting from the last one's weights with transfer)."""
         snapshot = self.kb.snapshot()
         diagnosis = diagnose(self.kb, self.detector, failure, info, self.label)
+        self.models.set_words([*self.kb.predicates, *self.kb.entities])
         self.reporter.emit("diagnosis", diagnosis)
         name = failure.operator
         refine = name in self.evidence and self.kb.operators[name].provenance == f"learned:{self.label}"
@@ -224,10 +237,21 @@ class Agent:
             self.reporter.emit("warning", f"{name}: its effects give no learnable goal")
             self.kb.restore(snapshot)
             return False
+        # in the KB's new terms: where the episode began, where the operator began, and now
+        states = list(dict.fromkeys(self.detector.state(i) for i in (self._episode_start, start_info, info)))
+        started = time.perf_counter()
+        if self.budget.action_models and self._close_with_models(name, states, diagnosis, 0, 0, started, []):
+            return True
         tasks = (self.tasks[name] if refine else []) + [(StartState.from_info(start_info), goal)]
         previous = self.executors[name].learner if refine else self.last_learner
+        check = self._model_check(name, states) if self.budget.action_models else None
         learner, result, mdp = self._learn(layout, tasks, env, previous, transfer=refine or self.method.transfer,
-                                           focus=self._focus(failure))
+                                           focus=self._focus(failure), check=check)
+        if check is not None and check.closed:
+            self.last_learner = learner  # what it learned still seeds the next executor (TL)
+            self._record_models(name, diagnosis, check.closed, result.steps, result.episodes, started,
+                                result.success_curve)
+            return True
         record = LearningRecord(self.label, name, diagnosis, result.steps, result.episodes,
                                 result.reached, result.wall_time, result.success_curve)
         self.records.append(record)
@@ -280,13 +304,16 @@ class Agent:
                     if isinstance(node, Atom) for a in node.args if a in self.kb.entities}
         return focus | {a for a in self.kb.actions if set(a.split()[1:]) & entities}
 
-    def _learn(self, layout: Layout, tasks, env, previous, transfer: bool, focus: set[str] = frozenset()):
+    def _learn(self, layout: Layout, tasks, env, previous, transfer: bool, focus: set[str] = frozenset(),
+               check=None):
         seed = self.seed + len(self.records)
         mdp = ExecutorMDP(copy.deepcopy(env), layout, self.detector, tasks,
-                          max_steps=self.budget.episode_steps, seed=seed, return_share=self.budget.return_share)
+                          max_steps=self.budget.episode_steps, seed=seed, return_share=self.budget.return_share,
+                          log=self.models if self.budget.action_models else None)
         learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
                                seed=seed, previous=previous if transfer else None)
-        callback = self.reporter.learning(self.label, self.budget.total_steps)
+        progress = self.reporter.learning(self.label, self.budget.total_steps)
+        callback = progress if check is None else (lambda p: progress(p) is not False and not check(p.steps))
         weights = exploration_weights(layout, self.kb, self.budget.exploration_boost, focus, self._used_actions())
         try:
             result = learner.learn(mdp, callback=callback, exploration_weights=weights)
@@ -321,6 +348,116 @@ class Agent:
         record.operator = name
         self.reporter.emit("learned", format_operator(self.kb.operators[name]))
 
+    # --- action models: the planner closes the gap with what exploration saw ------
+    #
+    # Every transition (plans and RL exploration alike) goes to ``self.models``. At a failure,
+    # and again while an executor learns whenever the evidence shows a new kind of outcome,
+    # the agent learns rules for the env's actions (kb_agent.agent.action_models) and asks the
+    # planner for a plan with them from the failure states. If one exists, the gap is closed:
+    # the rules the plan uses join the KB as operators, RL stops, the agent goes on.
+
+    def _model_check(self, failed: str, states: list[State]):
+        """A check for a learner's callback: plan with action models when the evidence shows
+        a new kind of outcome (after 2,000 steps, then 4,000 ...), or every ``model_check_every``."""
+        agent, last = self, {"steps": 0, "classes": self.models.classes(), "gap": 2000}
+
+        def check(steps: int) -> bool:
+            classes, since = agent.models.classes(), steps - last["steps"]
+            if not ((classes > last["classes"] and since >= last["gap"]) or since >= agent.budget.model_check_every):
+                return False
+            # each check that finds no plan waits longer for the next (up to model_check_every)
+            last.update(steps=steps, classes=classes, gap=min(2 * last["gap"], agent.budget.model_check_every))
+            check.closed = agent.close_by_models(failed, states)
+            return bool(check.closed)
+        check.closed = []
+        return check
+
+    def _close_with_models(self, failed: str, states: list[State], diagnosis, steps: int, episodes: int,
+                           started: float, curve) -> bool:
+        used = self.close_by_models(failed, states)
+        if used:
+            self._record_models(failed, diagnosis, used, steps, episodes, started, curve)
+        return bool(used)
+
+    def _record_models(self, failed: str, diagnosis, used: list[str], steps: int, episodes: int, started: float,
+                       curve) -> None:
+        record = LearningRecord(self.label, failed, diagnosis, steps, episodes, True, time.perf_counter() - started,
+                                curve, operator=", ".join(used), evaluation=float("nan"), closed_by="models")
+        self.records.append(record)
+        self.reporter.emit("event", f"the planner closed the gap of {failed} after {steps} learning steps, "
+                           f"with observed action models: {record.operator}")
+        for name in used:
+            self.reporter.emit("learned", format_operator(self.kb.operators[name]))
+
+    def close_by_models(self, failed: str, states: list[State]) -> list[str]:
+        """Learn action models from all evidence; if the planner, with them and without the
+        failed operator, reaches the goal from every state in ``states``, put the rules its
+        plans use into the KB (and refine the observed operators already there) and return
+        the names of the observed operators the plans use; otherwise change nothing, return []."""
+        rules = learn_rules(self.models, lambda *t: self._explained(*t, failed=failed))
+        trial = self.kb.snapshot()
+        self._apply_models(trial, rules, failed, None)
+        used: set[str] = set()
+        for state in states:
+            trial.set_task(replace(trial.task, init=state))
+            plan = self.planner.solve(trial)
+            if not plan.solved:
+                return []
+            used |= {step.operator for step in plan.plan if step.operator.startswith("observed_")}
+        self._apply_models(self.kb, rules, failed, used)
+        for name in sorted(used):
+            self.executors[name] = ScriptedExecutor(self.kb, name, (dict(self.kb.operators[name].meta)["action"],))
+        return sorted(used)
+
+    def _apply_models(self, kb: KnowledgeBase, rules, failed: str, keep: set[str] | None) -> None:
+        """Refine the observed operators of ``kb`` with ``rules`` (one whose rule is gone is
+        disabled), add the other rules as new operators (only those named in ``keep``, unless
+        it is None) and disable the failed operator (unless it is an observed one: those are
+        refined instead). Names are given in the same order every time, so a trial KB and
+        the KB agree on them."""
+        provenance = f"observed:{self.label}"
+        fresh = list(rules)
+        for name, op in list(kb.operators.items()):
+            if not (op.enabled and op.provenance.startswith("observed:")):
+                continue
+            same = [r for r in fresh if r.action == dict(op.meta).get("action")
+                    and r.operator(name, op.provenance).effects == op.effects]
+            if not same:
+                kb.disable_operator(name, provenance)
+                continue
+            fresh.remove(same[0])
+            new = same[0].operator(name, op.provenance)
+            if new != op:
+                kb.replace_operator(name, new)
+        taken = set(kb.operators)
+        for rule in fresh:
+            n = 1
+            while operator_name(rule.action, n) in taken:
+                n += 1
+            name = operator_name(rule.action, n)
+            taken.add(name)
+            if keep is None or name in keep:
+                kb.add_operator(rule.operator(name, provenance))
+        op = kb.operators.get(failed)
+        if op is not None and op.enabled and not op.provenance.startswith("observed:"):
+            kb.disable_operator(failed, provenance)
+
+    def _explained(self, action: str, before: State, after: State, failed: str = "") -> bool:
+        """Whether an enabled operator of the KB (not an observed one) carried out by this one
+        action predicts the transition; free parameters range over the entities in the
+        state's facts (e.g. ``approach ?from ?to``: ``?from`` is what the agent faces)."""
+        context = sorted({x for atom in before.atoms for x in atom.args})
+        for name, executor in self.executors.items():
+            op = self.kb.operators.get(name)
+            if (op is None or not op.enabled or op.provenance.startswith("observed:") or name == failed
+                    or not isinstance(executor, ScriptedExecutor) or len(executor.template) != 1
+                    or not fits(executor.template[0], action)):
+                continue
+            for args in _groundings(op, executor.template[0], action, context):
+                if self.kb.applicable(name, args, before) and self.kb.apply(name, args, before) == after:
+                    return True
+        return False
+
     # --- the "her" baseline: one policy for the whole task ------------------------
 
     def _run_policy_episode(self, session: Session, env, learn: bool) -> EpisodeResult:
@@ -343,6 +480,7 @@ class Agent:
     def save_executors(self, directory: Path) -> None:
         """Checkpoints of the learned executors next to a written domain; meta says where."""
         (directory / "executors").mkdir(parents=True, exist_ok=True)
+        self.models.save(directory / "transitions.json.gz")
         for name, executor in self.executors.items():
             if isinstance(executor, LearnedExecutor):
                 executor.learner.save(directory / "executors" / f"{name}.pt")
@@ -352,11 +490,31 @@ class Agent:
     def load_executors(self, directory: Path) -> None:
         from kb_agent.learning.checkpoint import load_learner
 
+        self.models = TransitionLog.load(directory / "transitions.json.gz")
         for name, op in self.kb.operators.items():
             meta = dict(op.meta)
+            if "action" in meta and op.enabled:  # an observed action model: one env action
+                self.executors[name] = ScriptedExecutor(self.kb, name, (meta["action"],))
             if "executor" not in meta or not op.enabled:
                 continue
             learner = load_learner(directory / meta["executor"])
             root = root_operator(self.kb, name)
             self.executors[name] = LearnedExecutor(self.kb, name, learner, root, self.budget.episode_steps)
             self.evidence[name] = Evidence.load(directory / "executors" / f"{name}.evidence.json")
+
+
+def _groundings(op: Operator, template: str, action: str, context: list[str]):
+    """Arguments of ``op`` under which ``template`` names ``action``: parameters the template
+    shows are read off the action, the others range over ``context``."""
+    names = [name.lstrip("?") for name in op.param_names]
+    pattern = re.escape(template)
+    for name in names:
+        pattern = pattern.replace(re.escape("{" + name + "}"), f"(?P<{name}>\\S+)")
+    match = re.fullmatch(pattern, action)
+    if match is None:
+        return
+    shown = match.groupdict()
+    free = [n for n in names if n not in shown]
+    for values in itertools.product(context, repeat=len(free)):
+        binding = {**shown, **dict(zip(free, values))}
+        yield tuple(binding[n] for n in names)

@@ -41,6 +41,7 @@ class Session:
     max_steps: int = 1000
     done: bool = False  # the world ended the episode (goal or step limit)
     transitions: list[Transition] = field(default_factory=list)
+    log: Any = None  # a TransitionLog every step is also told to (action-model learning)
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> None:
         self.obs, self.info = self.env.reset(seed=seed, options=options)
@@ -59,7 +60,10 @@ class Session:
         self.obs, _, terminated, truncated, self.info = self.env.step(names.index(action))
         self.steps += 1
         self.done = terminated or truncated or self.steps >= self.max_steps
-        self.transitions.append(Transition(action, before, self.state, bool(self.info["action_effect"])))
+        after = self.state
+        self.transitions.append(Transition(action, before, after, bool(self.info["action_effect"])))
+        if self.log is not None:
+            self.log.add(action, before, after)
         return True
 
 

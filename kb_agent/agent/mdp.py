@@ -56,7 +56,7 @@ class ExecutorMDP(gym.Env):
 
     def __init__(self, world: gym.Env, layout: Layout, detector: Detector,
                  tasks: list[tuple[StartState | None, Goal]], max_steps: int = 50, seed: int = 0,
-                 hindsight_subgoals: bool = True, return_share: float = 0.0):
+                 hindsight_subgoals: bool = True, return_share: float = 0.0, log=None):
         if not tasks:
             raise ValueError("an ExecutorMDP needs at least one (start, goal) task")
         self.world, self.layout, self.detector = world, layout, detector
@@ -67,6 +67,8 @@ class ExecutorMDP(gym.Env):
         # start from a state reached before, through the same reset options as the failure
         # state, favouring states of intermediate difficulty (sometimes but not always solved)
         self.return_share = return_share
+        self.log = log  # a TransitionLog: every step is evidence for action models too
+        self._state = None
         self.archive: dict[tuple, list] = {}  # key -> [StartState, goal, visits, tries, successes]
         self._from: list | None = None  # the archive entry this episode started from
         self._start_values: np.ndarray | None = None
@@ -105,7 +107,9 @@ class ExecutorMDP(gym.Env):
         start, self.goal = self._draw_start()
         obs, info = self.world.reset(seed=world_seed, options=start.options() if start else None)
         self._world_actions = {name: i for i, name in enumerate(info["action_names"])}
-        return self._encode(obs, info)
+        encoded, out = self._encode(obs, info)
+        self._state = out["state"]
+        return encoded, out
 
     def _draw_start(self) -> tuple[StartState | None, Goal]:
         self._from = None
@@ -136,6 +140,9 @@ class ExecutorMDP(gym.Env):
         if self.return_share and info["action_effect"]:
             self._remember(info)
         encoded, out = self._encode(obs, info)
+        if self.log is not None:
+            self.log.add(name, self._state, out["state"])
+        self._state = out["state"]
         reward = float(compute_reward(encoded["achieved_goal"], encoded["desired_goal"]))
         terminated = out["is_success"]
         truncated = not terminated and (self._steps >= self.max_steps or world_done or world_cut)

@@ -52,6 +52,10 @@ class LearningBudget:
     # share of learning episodes started from a state reached before, favouring states of
     # intermediate difficulty (Go-Explore's return + a reverse curriculum); 0 turns it off
     return_share: float = 0.5
+    # learn action models from every transition and let the planner close a gap with them
+    # (beyond the paper); RL stops as soon as a plan with them exists. False: the paper's way
+    action_models: bool = True
+    model_check_every: int = 20_000  # env steps between plan checks, besides new evidence
     overrides: dict[str, Any] = field(default_factory=dict)  # any other DQNConfig / HERConfig field
 
 

@@ -17,6 +17,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt (default 60000)")
     parser.add_argument("--episode-steps", type=int, default=40, help="steps per learning episode (default 40)")
+    parser.add_argument("--no-action-models", dest="action_models", action="store_false",
+                        help="close gaps with RL executors only, as the paper does (default: the planner "
+                             "also tries action models learned from every transition)")
     parser.add_argument("--episodes", type=int, default=3, help="task episodes per stage the agent may learn in")
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--run-dir", help="where the run is kept (default runs/<domain>-<method>-s<seed>)")
@@ -38,7 +41,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         raise KBAgentError("give a DOMAIN folder (with --novelty NAME ...) or --curriculum FILE")
     config = RunConfig(method=args.method, seed=args.seed, eval_episodes=args.eval_episodes,
-                       budget={"total_steps": args.budget, "episode_steps": args.episode_steps})
+                       budget={"total_steps": args.budget, "episode_steps": args.episode_steps,
+                               "action_models": args.action_models})
     name = f"{Path(curriculum.domain).name}-{args.method}-s{args.seed}"
     run_dir = Path(args.run_dir or Path("runs") / name)
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=not args.quiet),

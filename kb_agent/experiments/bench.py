@@ -23,6 +23,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seeds", type=int, default=1)
     parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt")
     parser.add_argument("--episode-steps", type=int, default=40, help="steps per learning episode")
+    parser.add_argument("--no-action-models", dest="action_models", action="store_false",
+                        help="close gaps with RL executors only, as the paper does (default: the planner "
+                             "also tries action models learned from every transition)")
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--out", default="runs/bench")
 
@@ -45,7 +48,8 @@ def run(args: argparse.Namespace) -> int:
     for method in methods:
         for seed in range(args.seeds):
             config = RunConfig(method=method, seed=seed, eval_episodes=args.eval_episodes,
-                               budget={"total_steps": args.budget, "episode_steps": args.episode_steps})
+                               budget={"total_steps": args.budget, "episode_steps": args.episode_steps,
+                               "action_models": args.action_models})
             with console.status(f"{method} seed {seed} ..."):
                 # one plan cache for all: every method meets the same plans, so the same failures
                 rows[(method, seed)] = run_curriculum(curriculum, config, out / f"{method}-s{seed}",

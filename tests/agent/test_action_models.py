@@ -1,0 +1,141 @@
+"""Action models from transitions: effects grouped, rules by sequential covering, the log."""
+
+from __future__ import annotations
+
+import itertools
+
+from kb_agent.agent.action_models import TransitionLog, effect_of, learn_rules, operator_name
+from kb_agent.kb import Atom, FluentRef, State, holds
+
+WATER, BOWL = FluentRef("inventory", ("water",)), FluentRef("inventory", ("bowl",))
+FACING_TAP = Atom("facing", ("water_tap",))
+
+
+def tap_world(water: int, bowl: int, facing_tap: bool) -> State:
+    """The fire novelty's tap: +1 water when facing it, up to 5 with a bowl, else up to 1."""
+    return State(frozenset({FACING_TAP} if facing_tap else {Atom("facing", ("air",))}), {WATER: water, BOWL: bowl})
+
+
+def tap_step(state: State) -> State:
+    water, bowl = state.values[WATER], state.values[BOWL]
+    if FACING_TAP in state.atoms and water < (5 if bowl else 1):
+        return State(state.atoms, {WATER: water + 1, BOWL: bowl})
+    return state
+
+
+def tap_log() -> TransitionLog:
+    log = TransitionLog()
+    for water, bowl, facing in itertools.product(range(6), (0, 1), (True, False)):
+        before = tap_world(water, bowl, facing)
+        log.add("collect_water", before, tap_step(before))
+    return log
+
+
+def test_effects_are_grouped_by_what_changed():
+    before = tap_world(0, 1, True)
+    adds, deletes, deltas = effect_of(before, tap_step(before))
+    assert not adds and not deletes and deltas == ((WATER, 1),)
+    assert effect_of(before, before) is None
+
+
+def test_rules_predict_the_tap_exactly_on_every_state():
+    rules = learn_rules(tap_log(), min_support=1)
+    assert {r.action for r in rules} == {"collect_water"}
+    ops = [r.operator(operator_name(r.action, i + 1), "observed:test") for i, r in enumerate(rules)]
+    for water, bowl, facing in itertools.product(range(6), (0, 1), (True, False)):
+        state = tap_world(water, bowl, facing)
+        changes = tap_step(state) != state
+        applicable = [op for op in ops if holds(op.precondition, state)]
+        assert bool(applicable) == changes, (state, [str(op.precondition) for op in ops])
+        for op in applicable:
+            assert op.apply((), state) == tap_step(state)
+
+
+def test_a_rule_needs_the_count_it_spends_and_is_named_after_its_action():
+    log = TransitionLog()
+    for water in range(8):
+        before = State(frozenset({Atom("facing", ("crafting_table",)), Atom("on_fire", ("crafting_table",))}),
+                       {WATER: water})
+        after = State(frozenset({Atom("facing", ("crafting_table",))}), {WATER: water - 5}) if water >= 5 else before
+        log.add("extinguish", before, after)
+    [rule] = learn_rules(log)
+    op = rule.operator(operator_name("extinguish", 1), "observed:fire")
+    assert op.name == "observed_extinguish_1" and dict(op.meta) == {"action": "extinguish", "support": "3"}
+    assert "(>= (inventory water) 5)" in str(op.precondition)
+    assert "(not (on_fire crafting_table))" in " ".join(map(str, op.effects))
+
+
+def test_an_action_whose_outcome_is_not_a_function_of_the_state_gets_no_rule():
+    log = TransitionLog()
+    here = State(frozenset({Atom("facing", ("air",))}), {WATER: 0})
+    for k in range(40):  # `forward` lands on whatever the map holds
+        log.add("forward", here, State(frozenset({Atom("facing", ("tree" if k % 2 else "wall",))}), {WATER: 0}))
+    assert not log.deterministic("forward")
+    assert learn_rules(log, min_support=1) == []
+
+
+def test_what_the_kb_already_predicts_makes_no_rule():
+    assert learn_rules(tap_log(), explained=lambda action, before, after: True) == []
+
+
+def test_the_newest_outcome_from_a_state_wins():
+    log = TransitionLog()
+    before = tap_world(0, 0, True)
+    log.add("collect_water", before, tap_step(before))
+    log.add("collect_water", before, before)  # the world changed: the tap is dry now
+    assert before not in log.effective["collect_water"] and before in log.ineffective["collect_water"]
+    assert log.conflicts["collect_water"] == 1
+
+
+def test_the_log_round_trips_through_disk(tmp_path):
+    log = tap_log()
+    log.save(tmp_path / "t.json.gz")
+    back = TransitionLog.load(tmp_path / "t.json.gz")
+    assert back.effective == log.effective and back.ineffective == log.ineffective
+    assert back.classes(1) == log.classes(1) == 1
+    assert [str(r) for r in learn_rules(back, min_support=1)] == [str(r) for r in learn_rules(log, min_support=1)]
+
+
+def test_a_bad_log_file_is_refused_with_its_name(tmp_path):
+    import pytest
+
+    from kb_agent.errors import KBAgentError
+
+    path = tmp_path / "t.json.gz"
+    path.write_bytes(b"not gzip")
+    with pytest.raises(KBAgentError, match="t.json.gz"):
+        TransitionLog.load(path)
+
+
+def test_an_outcome_only_a_past_era_showed_is_dropped():
+    log, log_count, air = TransitionLog(), FluentRef("inventory", ("tree_log",)), FluentRef("world", ("air",))
+    log.start_era("initial")
+    for n in range(5):
+        before = State(frozenset({Atom("facing", ("tree",))}), {log_count: n, air: 93})
+        log.add("break", before, State(frozenset({Atom("facing", ("air",))}), {log_count: n + 1, air: 94}))
+    assert [r.conditions for r in learn_rules(log)] == [()]
+    log.start_era("axe_to_break")  # an axe now fills a cell, and bare hands fell no tree
+    log.add("break", State(frozenset({Atom("facing", ("tree",))}), {log_count: 0, air: 92}),
+            State(frozenset({Atom("facing", ("tree",))}), {log_count: 0, air: 92}))
+    assert learn_rules(log) == []
+
+
+def test_a_fact_the_kb_had_no_word_for_is_unknown_not_false():
+    """A tap that fails at a burning table, seen before `on_fire` was a predicate: that
+    counter-example must not make the era the only explanation of the failure."""
+    log, fire = TransitionLog(), Atom("on_fire", ("crafting_table",))
+    tap, plank = FluentRef("inventory", ("tree_tap",)), FluentRef("inventory", ("plank",))
+    facing = Atom("facing", ("crafting_table",))
+    log.set_words({"facing", "crafting_table", "plank", "tree_tap"})
+    log.start_era("axe")
+    for n in range(4, 8):
+        log.add("craft_tree_tap", State(frozenset({facing}), {plank: n, tap: 0}),
+                State(frozenset({facing}), {plank: n - 4, tap: 1}))
+    log.start_era("fire")
+    burning = State(frozenset({facing}), {plank: 6, tap: 0})  # seen before the diagnosis
+    log.add("craft_tree_tap", burning, burning)
+    log.set_words({"facing", "crafting_table", "plank", "tree_tap", "on_fire"})
+    burning = State(frozenset({facing, fire}), {plank: 5, tap: 0})
+    log.add("craft_tree_tap", burning, burning)
+    [rule] = learn_rules(log)
+    assert "(not (on_fire crafting_table))" in map(str, rule.conditions)
