@@ -15,9 +15,9 @@ POGOSTICK = Path(__file__).resolve().parents[2] / "domains" / "pogostick"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--novelty", action="append", metavar="NAME",
-                        help="novelties to inject, in order (default: axe_to_break)")
+                        help="novelties to inject, in order (default: axe_to_break dynamite)")
     parser.add_argument("--method", default="rapid_her_tl")
-    parser.add_argument("--budget", type=int, default=40_000, help="env steps per learning attempt")
+    parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt")
     parser.add_argument("--eval-episodes", type=int, default=20)
     parser.add_argument("--run-dir", default="runs/demo")
     parser.add_argument("--fresh", action="store_true", help="start over instead of resuming runs/demo")
@@ -34,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
     run_dir = Path(args.run_dir)
     if args.fresh and run_dir.exists():
         shutil.rmtree(run_dir)
-    curriculum = from_novelties(POGOSTICK, args.novelty or ["axe_to_break"], episodes=3)
+    curriculum = from_novelties(POGOSTICK, args.novelty or ["axe_to_break", "dynamite"], episodes=3)
     config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget={"total_steps": args.budget})
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=True), resume=True)
     print()
