@@ -26,6 +26,20 @@ def domain_files(args: argparse.Namespace) -> tuple[Path, Path]:
     return domain, Path(args.problem)
 
 
+def add_budget_arguments(parser: argparse.ArgumentParser) -> None:
+    """What a learning attempt may spend, and whether action models may close gaps."""
+    parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt (default 60000)")
+    parser.add_argument("--episode-steps", type=int, default=40, help="steps per learning episode (default 40)")
+    parser.add_argument("--no-action-models", dest="action_models", action="store_false",
+                        help="close gaps with RL executors only, as the paper does (default: the planner "
+                             "also tries action models learned from every transition)")
+
+
+def budget_of(args: argparse.Namespace) -> dict:
+    """The LearningBudget fields those arguments give (for RunConfig.budget)."""
+    return {"total_steps": args.budget, "episode_steps": args.episode_steps, "action_models": args.action_models}
+
+
 def add_planner_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--engine", default="enhsp", help="UP planning engine (default: enhsp)")
     parser.add_argument("--timeout", type=float, default=10.0, help="planner timeout in seconds (default: 10)")

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import METHODS
+from kb_agent.commands._domain_args import add_budget_arguments, budget_of
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -15,11 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--curriculum", help="a curriculum YAML file instead of DOMAIN and --novelty")
     parser.add_argument("--method", default="rapid_her_tl", choices=sorted(METHODS))
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt (default 60000)")
-    parser.add_argument("--episode-steps", type=int, default=40, help="steps per learning episode (default 40)")
-    parser.add_argument("--no-action-models", dest="action_models", action="store_false",
-                        help="close gaps with RL executors only, as the paper does (default: the planner "
-                             "also tries action models learned from every transition)")
+    add_budget_arguments(parser)
     parser.add_argument("--episodes", type=int, default=3, help="task episodes per stage the agent may learn in")
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--run-dir", help="where the run is kept (default runs/<domain>-<method>-s<seed>)")
@@ -41,8 +38,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         raise KBAgentError("give a DOMAIN folder (with --novelty NAME ...) or --curriculum FILE")
     config = RunConfig(method=args.method, seed=args.seed, eval_episodes=args.eval_episodes,
-                       budget={"total_steps": args.budget, "episode_steps": args.episode_steps,
-                               "action_models": args.action_models})
+                       budget=budget_of(args))
     name = f"{Path(curriculum.domain).name}-{args.method}-s{args.seed}"
     run_dir = Path(args.run_dir or Path("runs") / name)
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=not args.quiet),

@@ -10,6 +10,7 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import METHODS
+from kb_agent.commands._domain_args import add_budget_arguments, budget_of
 
 POGOSTICK = Path(__file__).resolve().parents[2] / "domains" / "pogostick"
 
@@ -21,11 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--method", action="append", choices=sorted(METHODS),
                         help="methods to compare (default: all five)")
     parser.add_argument("--seeds", type=int, default=1)
-    parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt")
-    parser.add_argument("--episode-steps", type=int, default=40, help="steps per learning episode")
-    parser.add_argument("--no-action-models", dest="action_models", action="store_false",
-                        help="close gaps with RL executors only, as the paper does (default: the planner "
-                             "also tries action models learned from every transition)")
+    add_budget_arguments(parser)
     parser.add_argument("--eval-episodes", type=int, default=100)
     parser.add_argument("--out", default="runs/bench")
 
@@ -48,8 +45,7 @@ def run(args: argparse.Namespace) -> int:
     for method in methods:
         for seed in range(args.seeds):
             config = RunConfig(method=method, seed=seed, eval_episodes=args.eval_episodes,
-                               budget={"total_steps": args.budget, "episode_steps": args.episode_steps,
-                               "action_models": args.action_models})
+                               budget=budget_of(args))
             with console.status(f"{method} seed {seed} ..."):
                 # one plan cache for all: every method meets the same plans, so the same failures
                 rows[(method, seed)] = run_curriculum(curriculum, config, out / f"{method}-s{seed}",
