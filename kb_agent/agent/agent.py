@@ -7,8 +7,6 @@
 from __future__ import annotations
 
 import copy
-import itertools
-import re
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -23,7 +21,7 @@ from kb_agent.agent.executors import LearnedExecutor, ScriptedExecutor, Session,
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.methods import LearningBudget, get_method, make_learner
 from kb_agent.agent.monitor import Failure, FailureKind, check
-from kb_agent.agent.recovery import collect_evidence, exploration_weights, fits, gain, task_goal
+from kb_agent.agent.recovery import collect_evidence, exploration_weights, fits, gain, groundings, task_goal
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.writeback import Evidence, learn_operator, learned_name, root_operator
@@ -104,7 +102,7 @@ class Agent:
         self.meet(session.info)
         self._episode_start = session.info  # a gap closed by models must be closed from here too
         self.models.start_era(self.label)
-        self.models.set_words([*self.kb.predicates, *self.kb.entities])
+        self._tell_words()
         if not self.method.planning:
             return self._run_policy_episode(session, env, learn)
         result = EpisodeResult(False, 0)
@@ -160,7 +158,7 @@ class Agent:
                 self.kb.fill_placeholder("action", name, provenance)
         except SlotsFull as err:  # the KB can name it, but no network will see it
             self.reporter.emit("warning", str(err))
-        self.models.set_words([*self.kb.predicates, *self.kb.entities])
+        self._tell_words()
         return True
 
     def execute(self, session: Session, plan: PlanResult) -> tuple[Failure | None, dict]:
@@ -225,7 +223,7 @@ class Agent:
         novelty gets a new executor (starting from the last one's weights with transfer)."""
         snapshot = self.kb.snapshot()
         diagnosis = diagnose(self.kb, self.detector, failure, info, self.label)
-        self.models.set_words([*self.kb.predicates, *self.kb.entities])
+        self._tell_words()
         self.reporter.emit("diagnosis", diagnosis)
         name = failure.operator
         refine = name in self.evidence and self.kb.operators[name].provenance == f"learned:{self.label}"
@@ -442,6 +440,10 @@ class Agent:
         if op is not None and op.enabled and not op.provenance.startswith("observed:"):
             kb.disable_operator(failed, provenance)
 
+    def _tell_words(self) -> None:
+        """The transition log describes what it sees next in the KB's words as they are now."""
+        self.models.set_words([*self.kb.predicates, *self.kb.entities])
+
     def _explained(self, action: str, before: State, after: State, failed: str = "") -> bool:
         """Whether an enabled operator of the KB (not an observed one) carried out by this one
         action predicts the transition; free parameters range over the entities in the
@@ -450,10 +452,9 @@ class Agent:
         for name, executor in self.executors.items():
             op = self.kb.operators.get(name)
             if (op is None or not op.enabled or op.provenance.startswith("observed:") or name == failed
-                    or not isinstance(executor, ScriptedExecutor) or len(executor.template) != 1
-                    or not fits(executor.template[0], action)):
+                    or not isinstance(executor, ScriptedExecutor) or len(executor.template) != 1):
                 continue
-            for args in _groundings(op, executor.template[0], action, context):
+            for args in groundings(op, executor.template[0], action, context):
                 if self.kb.applicable(name, args, before) and self.kb.apply(name, args, before) == after:
                     return True
         return False
@@ -502,19 +503,3 @@ class Agent:
             self.executors[name] = LearnedExecutor(self.kb, name, learner, root, self.budget.episode_steps)
             self.evidence[name] = Evidence.load(directory / "executors" / f"{name}.evidence.json")
 
-
-def _groundings(op: Operator, template: str, action: str, context: list[str]):
-    """Arguments of ``op`` under which ``template`` names ``action``: parameters the template
-    shows are read off the action, the others range over ``context``."""
-    names = [name.lstrip("?") for name in op.param_names]
-    pattern = re.escape(template)
-    for name in names:
-        pattern = pattern.replace(re.escape("{" + name + "}"), f"(?P<{name}>\\S+)")
-    match = re.fullmatch(pattern, action)
-    if match is None:
-        return
-    shown = match.groupdict()
-    free = [n for n in names if n not in shown]
-    for values in itertools.product(context, repeat=len(free)):
-        binding = {**shown, **dict(zip(free, values))}
-        yield tuple(binding[n] for n in names)

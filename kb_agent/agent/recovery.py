@@ -5,6 +5,7 @@ Helpers of :mod:`kb_agent.agent.agent`, kept apart so the loop reads top to bott
 
 from __future__ import annotations
 
+import itertools
 import re
 
 import numpy as np
@@ -16,7 +17,7 @@ from kb_agent.agent.mdp import ExecutorMDP
 from kb_agent.agent.monitor import Failure
 from kb_agent.agent.writeback import Evidence
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import Atom, Compare, FluentRef, KnowledgeBase, Num, State, conjuncts
+from kb_agent.kb import Atom, Compare, FluentRef, KnowledgeBase, Num, Operator, State, conjuncts
 
 
 def task_goal(layout: Layout, kb: KnowledgeBase, state: State) -> Goal:
@@ -51,11 +52,30 @@ def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
     return weights
 
 
+def template_match(template: str, action: str) -> dict[str, str] | None:
+    """The parameter values under which a template such as ``approach {to}`` names an env
+    action (``{"to": "tree"}``), or None when it does not."""
+    pattern = re.sub(r"\\\{([^}]*)\\\}", r"(?P<\1>\\S+)", re.escape(template))
+    match = re.fullmatch(pattern, action)
+    return None if match is None else match.groupdict()
+
+
 def fits(template: str, action: str) -> bool:
     """Whether an env action name is an instance of a template such as ``approach {to}``."""
-    pattern = re.escape(template)
-    pattern = re.sub(r"\\\{[^}]*\\\}", r"\\S+", pattern)
-    return re.fullmatch(pattern, action) is not None
+    return template_match(template, action) is not None
+
+
+def groundings(op: Operator, template: str, action: str, context: list[str]):
+    """Arguments of ``op`` under which ``template`` names ``action``: parameters the template
+    shows are read off the action, the others range over ``context``."""
+    shown = template_match(template, action)
+    if shown is None:
+        return
+    names = [name.lstrip("?") for name in op.param_names]
+    free = [n for n in names if n not in shown]
+    for values in itertools.product(context, repeat=len(free)):
+        binding = {**shown, **dict(zip(free, values))}
+        yield tuple(binding[n] for n in names)
 
 
 def collect_evidence(learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tuple[Evidence, float]:
