@@ -64,7 +64,15 @@ def effect_of(before: State, after: State) -> Effect | None:
     return frozenset(adds), frozenset(deletes), deltas
 
 
-_UNSEEN = object()
+@dataclass
+class Seen:
+    """What the log knows of one start state of an action: the newest outcome from it, how
+    often that outcome was seen, and the era and vocabulary it was last seen in."""
+
+    effect: Effect | None
+    times: int
+    era: int
+    words: int  # index into TransitionLog.words
 
 
 class TransitionLog:
@@ -76,17 +84,14 @@ class TransitionLog:
 
     def __init__(self, cap: int = 3000):
         self.cap = cap
-        self.effective: dict[str, OrderedDict[State, Effect]] = {}
-        self.ineffective: dict[str, OrderedDict[State, None]] = {}
+        self.effective: dict[str, OrderedDict[State, Seen]] = {}  # states the action changed
+        self.ineffective: dict[str, OrderedDict[State, Seen]] = {}  # states it did nothing in
         self.conflicts: Counter[str] = Counter()
         self.seen: Counter[str] = Counter()
-        self.times: dict[str, Counter[State]] = {}  # how often each state's outcome was seen
         self.support: Counter[tuple[str, Effect]] = Counter()  # how often each effect was seen
-        self.eras: dict[str, dict[State, int]] = {}  # the era each state's outcome was last seen in
         self.era, self.era_label = 0, ""
         self.words: list[frozenset[str] | None] = [None]  # vocabularies (None: everything)
         self.words_era: list[int] = [0]  # the era each vocabulary began in
-        self.said_in: dict[str, dict[State, int]] = {}  # the vocabulary each state was seen in
 
     def set_words(self, names) -> None:
         """The names of the KB's predicates and entities, for the states seen from now on."""
@@ -112,27 +117,21 @@ class TransitionLog:
         self.seen[action] += 1
         effective = self.effective.setdefault(action, OrderedDict())
         ineffective = self.ineffective.setdefault(action, OrderedDict())
-        old = effective[before] if before in effective else None if before in ineffective else _UNSEEN
-        if old is not _UNSEEN and old != effect:
-            self.conflicts[action] += 1
-        times = self.times.setdefault(action, Counter())
-        self.eras.setdefault(action, {})[before] = self.era
-        self.said_in.setdefault(action, {})[before] = len(self.words) - 1
+        old = effective.get(before) or ineffective.get(before)
         if effect is not None:
             self.support[action, effect] += 1
-        if old == effect:
-            times[before] += 1
+        if old is not None and old.effect == effect:
+            old.times += 1
+            old.era, old.words = self.era, len(self.words) - 1
             return
-        times[before] = 1
-        effective.pop(before, None)
-        ineffective.pop(before, None)
+        if old is not None:
+            self.conflicts[action] += 1
+            effective.pop(before, None)
+            ineffective.pop(before, None)
         table = effective if effect is not None else ineffective
-        table[before] = effect
+        table[before] = Seen(effect, 1, self.era, len(self.words) - 1)
         if len(table) > self.cap:
-            gone = table.popitem(last=False)[0]
-            times.pop(gone, None)
-            self.eras[action].pop(gone, None)
-            self.said_in[action].pop(gone, None)
+            table.popitem(last=False)
 
     def classes(self, min_support: int = 3) -> int:
         """How many (action, effect) pairs have been seen from ``min_support`` states: when it
@@ -154,15 +153,15 @@ class TransitionLog:
     # --- on disk: beside a written domain, so a resumed run learns from all it saw ---------
 
     def save(self, path: Path) -> None:
-        def row(action: str, state: State) -> list:
-            return [_state_data(state), self.times[action][state],
-                    [self.eras[action][state], self.said_in[action][state]]]
+        def row(state: State, seen: Seen) -> list:
+            return [_state_data(state), seen.times, [seen.era, seen.words]]
         data = {"cap": self.cap, "conflicts": dict(self.conflicts), "seen": dict(self.seen), "era": self.era,
                 "era_label": self.era_label, "words": [None if w is None else sorted(w) for w in self.words],
                 "words_era": self.words_era,
                 "actions": {
-                    action: {"effective": [[*row(action, s), _effect_data(e)] for s, e in self.effective[action].items()],
-                             "ineffective": [row(action, s) for s in self.ineffective.get(action, ())]}
+                    action: {"effective": [[*row(s, seen), _effect_data(seen.effect)]
+                                           for s, seen in self.effective[action].items()],
+                             "ineffective": [row(s, seen) for s, seen in self.ineffective.get(action, {}).items()]}
                     for action in self.effective}}
         with gzip.open(path, "wt") as f:
             json.dump(data, f)
@@ -181,15 +180,12 @@ class TransitionLog:
             log.conflicts.update(data["conflicts"])
             log.seen.update(data["seen"])
             for action, tables in data["actions"].items():
-                effective = [(_state(s), n, era, _effect(e)) for s, n, era, e in tables["effective"]]
-                ineffective = [(_state(s), n, era, None) for s, n, era in tables["ineffective"]]
-                log.effective[action] = OrderedDict((s, e) for s, _, _, e in effective)
-                log.ineffective[action] = OrderedDict((s, None) for s, _, _, _ in ineffective)
-                log.times[action] = Counter({s: n for s, n, _, _ in effective + ineffective})
-                log.eras[action] = {s: era for s, _, (era, _), _ in effective + ineffective}
-                log.said_in[action] = {s: words for s, _, (_, words), _ in effective + ineffective}
-                for _, n, _, e in effective:
-                    log.support[action, e] += n
+                log.effective[action] = OrderedDict((_state(s), Seen(_effect(e), n, era, words))
+                                                    for s, n, (era, words), e in tables["effective"])
+                log.ineffective[action] = OrderedDict((_state(s), Seen(None, n, era, words))
+                                                      for s, n, (era, words) in tables["ineffective"])
+                for seen in log.effective[action].values():
+                    log.support[action, seen.effect] += seen.times
         except (OSError, ValueError, TypeError, KeyError) as err:
             raise KBAgentError(f"{path}: not a transition log ({err})") from None
         return log
@@ -292,11 +288,11 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
         effective = log.effective.get(action) or {}
         if not effective or not log.deterministic(action):
             continue
-        states = list(effective) + list(log.ineffective.get(action) or ())
-        effects = list(effective.values()) + [None] * (len(states) - len(effective))
-        times = np.array([log.times[action][s] for s in states], dtype=np.float64)
-        eras = [log.eras[action][s] for s in states]
-        features = _Features(states, eras, [log.unknown_then(log.said_in[action][s], e) for s, e in zip(states, eras)])
+        table = {**effective, **(log.ineffective.get(action) or {})}
+        states, seen = list(table), list(table.values())
+        effects = [x.effect for x in seen]
+        times = np.array([x.times for x in seen], dtype=np.float64)
+        features = _Features(states, [x.era for x in seen], [log.unknown_then(x.words, x.era) for x in seen])
         by_effect: dict[Effect, list[int]] = {}
         for i, effect in enumerate(effects[:len(effective)]):
             by_effect.setdefault(effect, []).append(i)
