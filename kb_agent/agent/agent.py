@@ -238,7 +238,8 @@ class Agent:
         # in the KB's new terms: where the episode began, where the operator began, and now
         states = list(dict.fromkeys(self.detector.state(i) for i in (self._episode_start, start_info, info)))
         started = time.perf_counter()
-        if self.budget.action_models and self._close_with_models(name, states, diagnosis, 0, 0, started, []):
+        if self.budget.action_models and (used := self.close_by_models(name, states)):
+            self._record_models(name, diagnosis, used, 0, 0, started, [])
             return True
         tasks = (self.tasks[name] if refine else []) + [(StartState.from_info(start_info), goal)]
         previous = self.executors[name].learner if refine else self.last_learner
@@ -357,25 +358,18 @@ class Agent:
     def _model_check(self, failed: str, states: list[State]):
         """A check for a learner's callback: plan with action models when the evidence shows
         a new kind of outcome (after 2,000 steps, then 4,000 ...), or every ``model_check_every``."""
-        agent, last = self, {"steps": 0, "classes": self.models.classes(), "gap": 2000}
+        last, every = {"steps": 0, "classes": self.models.classes(), "gap": 2000}, self.budget.model_check_every
 
         def check(steps: int) -> bool:
-            classes, since = agent.models.classes(), steps - last["steps"]
-            if not ((classes > last["classes"] and since >= last["gap"]) or since >= agent.budget.model_check_every):
+            classes, since = self.models.classes(), steps - last["steps"]
+            if not ((classes > last["classes"] and since >= last["gap"]) or since >= every):
                 return False
             # each check that finds no plan waits longer for the next (up to model_check_every)
-            last.update(steps=steps, classes=classes, gap=min(2 * last["gap"], agent.budget.model_check_every))
-            check.closed = agent.close_by_models(failed, states)
+            last.update(steps=steps, classes=classes, gap=min(2 * last["gap"], every))
+            check.closed = self.close_by_models(failed, states)
             return bool(check.closed)
         check.closed = []
         return check
-
-    def _close_with_models(self, failed: str, states: list[State], diagnosis, steps: int, episodes: int,
-                           started: float, curve) -> bool:
-        used = self.close_by_models(failed, states)
-        if used:
-            self._record_models(failed, diagnosis, used, steps, episodes, started, curve)
-        return bool(used)
 
     def _record_models(self, failed: str, diagnosis, used: list[str], steps: int, episodes: int, started: float,
                        curve) -> None:
@@ -401,7 +395,7 @@ class Agent:
             plan = self.planner.solve(trial)
             if not plan.solved:
                 return []
-            used |= {step.operator for step in plan.plan if step.operator.startswith("observed_")}
+            used |= {step.operator for step in plan.plan if _observed(trial.operators[step.operator])}
         self._apply_models(self.kb, rules, failed, used)
         for name in sorted(used):
             self.executors[name] = ScriptedExecutor(self.kb, name, (dict(self.kb.operators[name].meta)["action"],))
@@ -416,7 +410,7 @@ class Agent:
         provenance = f"observed:{self.label}"
         fresh = list(rules)
         for name, op in list(kb.operators.items()):
-            if not (op.enabled and op.provenance.startswith("observed:")):
+            if not (op.enabled and _observed(op)):
                 continue
             same = [r for r in fresh if r.action == dict(op.meta).get("action")
                     and r.operator(name, op.provenance).effects == op.effects]
@@ -437,7 +431,7 @@ class Agent:
             if keep is None or name in keep:
                 kb.add_operator(rule.operator(name, provenance))
         op = kb.operators.get(failed)
-        if op is not None and op.enabled and not op.provenance.startswith("observed:"):
+        if op is not None and op.enabled and not _observed(op):
             kb.disable_operator(failed, provenance)
 
     def _tell_words(self) -> None:
@@ -451,7 +445,7 @@ class Agent:
         context = sorted({x for atom in before.atoms for x in atom.args})
         for name, executor in self.executors.items():
             op = self.kb.operators.get(name)
-            if (op is None or not op.enabled or op.provenance.startswith("observed:") or name == failed
+            if (op is None or not op.enabled or _observed(op) or name == failed
                     or not isinstance(executor, ScriptedExecutor) or len(executor.template) != 1):
                 continue
             for args in groundings(op, executor.template[0], action, context):
@@ -503,3 +497,7 @@ class Agent:
             self.executors[name] = LearnedExecutor(self.kb, name, learner, root, self.budget.episode_steps)
             self.evidence[name] = Evidence.load(directory / "executors" / f"{name}.evidence.json")
 
+
+def _observed(op: Operator) -> bool:
+    """Whether an operator is an action model the agent learned from transitions."""
+    return op.provenance.startswith("observed:")
