@@ -9,14 +9,20 @@ transition seen (the raw material for action-model learning).
 
 from __future__ import annotations
 
+import itertools
+import re
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Iterator, Protocol
 
 import gymnasium as gym
 
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout
-from kb_agent.kb import KnowledgeBase, State
+from kb_agent.kb import KnowledgeBase, Operator, State
+
+if TYPE_CHECKING:
+    from kb_agent.agent.action_models import TransitionLog
+    from kb_agent.learning import Learner
 
 
 @dataclass(frozen=True)
@@ -41,7 +47,7 @@ class Session:
     max_steps: int = 1000
     done: bool = False  # the world ended the episode (goal or step limit)
     transitions: list[Transition] = field(default_factory=list)
-    log: Any = None  # a TransitionLog every step is also told to (action-model learning)
+    log: TransitionLog | None = None  # every step is also told to it (action-model learning)
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> None:
         self.obs, self.info = self.env.reset(seed=seed, options=options)
@@ -77,7 +83,12 @@ class Outcome:
 
 
 class Executor(Protocol):
+    """How one operator is carried out: the paper's initiation set, policy and termination."""
+
     operator: str
+    template: tuple[str, ...]  # env action templates it runs in order (empty: a learned policy)
+
+    def actions(self, args: tuple[str, ...]) -> list[str]: ...  # the env actions, when known ahead
 
     def can_start(self, args: tuple[str, ...], state: State) -> bool: ...  # I
 
@@ -115,9 +126,13 @@ class LearnedExecutor:
 
     kb: KnowledgeBase
     operator: str
-    learner: Any  # kb_agent.learning.DQN or HER
+    learner: Learner
     goal_operator: str  # whose effects are the goal: the initial-domain operator it stands in for
     max_steps: int = 60
+    template: tuple[str, ...] = ()
+
+    def actions(self, args: tuple[str, ...]) -> list[str]:
+        return []  # a policy's actions depend on what it sees
 
     def can_start(self, args: tuple[str, ...], state: State) -> bool:
         return self.kb.applicable(self.operator, args, state)
@@ -132,7 +147,7 @@ class LearnedExecutor:
         return Outcome(reached, steps, "" if reached else "the learned policy did not reach its goal")
 
 
-def run_policy(session: Session, learner: Any, layout: Layout, goal: Goal, max_steps: int) -> tuple[int, bool]:
+def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, max_steps: int) -> tuple[int, bool]:
     """Act greedily with a learned policy until the goal holds, the episode ends or
     ``max_steps`` pass; returns (steps taken, goal reached)."""
     dead_ends = DeadEnds()
@@ -176,3 +191,24 @@ def scripted_executors(kb: KnowledgeBase, mapping: dict[str, list[str]]) -> dict
     """One scripted executor per operator that the mapping names."""
     return {name: ScriptedExecutor(kb, name, tuple(actions)) for name, actions in mapping.items()
             if name in kb.operators}
+
+
+def template_match(template: str, action: str) -> dict[str, str] | None:
+    """The parameter values under which a template such as ``approach {to}`` names an env
+    action (``{"to": "tree"}``), or None when it does not."""
+    pattern = re.sub(r"\\\{([^}]*)\\\}", r"(?P<\1>\\S+)", re.escape(template))
+    match = re.fullmatch(pattern, action)
+    return None if match is None else match.groupdict()
+
+
+def groundings(op: Operator, template: str, action: str, context: list[str]) -> Iterator[tuple[str, ...]]:
+    """Arguments of ``op`` under which ``template`` names ``action``: parameters the template
+    shows are read off the action, the others range over ``context``."""
+    shown = template_match(template, action)
+    if shown is None:
+        return
+    names = [name.lstrip("?") for name in op.param_names]
+    free = [n for n in names if n not in shown]
+    for values in itertools.product(context, repeat=len(free)):
+        binding = {**shown, **dict(zip(free, values))}
+        yield tuple(binding[n] for n in names)

@@ -9,9 +9,12 @@ shapes equal, so this is always possible.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from kb_agent.errors import KBAgentError
+
+if TYPE_CHECKING:
+    from kb_agent.learning import Learner
 
 
 @dataclass(frozen=True)
@@ -55,19 +58,26 @@ class LearningBudget:
     # learn action models from every transition and let the planner close a gap with them
     # (beyond the paper); RL stops as soon as a plan with them exists. False: the paper's way
     action_models: bool = True
+    model_check_first: int = 2_000  # env steps of RL before the first plan check on new evidence
     model_check_every: int = 20_000  # env steps between plan checks, besides new evidence
+    evidence_episodes: int = 30  # greedy episodes that test a learned executor and give its evidence
     overrides: dict[str, Any] = field(default_factory=dict)  # any other DQNConfig / HERConfig field
 
 
+# The executors' learner settings, the same for every method (each may be overridden through
+# LearningBudget.overrides); the rest are DQNConfig's / HERConfig's defaults.
+EXECUTOR_SETTINGS: dict[str, Any] = dict(exploration_fraction=0.3, learning_starts=1000,
+                                         target_update_interval=1000, exploration_final_eps=0.02,
+                                         hidden_sizes=(128, 128))
+
+
 def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim: int, n_actions: int,
-                 seed: int, previous: Any = None):
+                 seed: int, previous: Learner | None = None) -> Learner:
     """A fresh learner for ``method``; with transfer, initialised from ``previous``'s weights."""
     from kb_agent.learning import DQN, HER, DQNConfig, HERConfig
 
     common = dict(total_steps=budget.total_steps, success_threshold=budget.success_threshold,
-                  success_window=budget.success_window, seed=seed, exploration_fraction=0.3,
-                  learning_starts=1000, target_update_interval=1000, exploration_final_eps=0.02,
-                  hidden_sizes=(128, 128))
+                  success_window=budget.success_window, seed=seed, **EXECUTOR_SETTINGS)
     common.update(budget.overrides)
     if method.learner == "her":
         learner = HER(HERConfig(**common), obs_dim=obs_dim, goal_dim=goal_dim, n_actions=n_actions)
@@ -78,4 +88,4 @@ def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim:
     return learner
 
 
-__all__ = ["LearningBudget", "METHODS", "Method", "get_method", "make_learner"]
+__all__ = ["EXECUTOR_SETTINGS", "LearningBudget", "METHODS", "Method", "get_method", "make_learner"]

@@ -1,111 +1,155 @@
-"""How recovery learns: knowledge-guided exploration, the evidence for write-back, goals.
+"""Recovery from a failed operator: diagnose, close the gap, write back.
 
-Helpers of :mod:`kb_agent.agent.agent`, kept apart so the loop reads top to bottom.
+One failure, top to bottom (:meth:`Recovery.recover`):
+
+1. **diagnose**: what failed, what was expected and observed, what is new; unknown things
+   get placeholder slots (:mod:`kb_agent.agent.diagnosis`);
+2. **close the gap with action models** if the planner can, from every state the gap must
+   be closed from (:mod:`kb_agent.agent.action_models`);
+3. otherwise **learn an executor by RL** (:mod:`kb_agent.agent.rl`), asking the models
+   again on a schedule while it learns;
+4. **write back** the learned executor as an operator (:mod:`kb_agent.agent.writeback`), or
+   refine the one it was, or leave the KB as it was when learning fell short.
 """
 
 from __future__ import annotations
 
-import itertools
-import re
+import time
+from dataclasses import dataclass
 
-import numpy as np
-
+from kb_agent.agent.action_models import ModelCheck, ModelGaps, TransitionLog
 from kb_agent.agent.detector import Detector
-from kb_agent.agent.encoding import Goal, Layout
-from kb_agent.agent.executors import DeadEnds
-from kb_agent.agent.mdp import ExecutorMDP
+from kb_agent.agent.diagnosis import Diagnosis, diagnose
+from kb_agent.agent.encoding import Layout
+from kb_agent.agent.mdp import StartState
+from kb_agent.agent.methods import LearningBudget, Method
 from kb_agent.agent.monitor import Failure
-from kb_agent.agent.writeback import Evidence
-from kb_agent.errors import KBAgentError
-from kb_agent.kb import Atom, Compare, FluentRef, KnowledgeBase, Num, Operator, State, conjuncts
+from kb_agent.agent.reporter import QuietReporter
+from kb_agent.agent.rl import ExecutorTrainer, exploration_weights, focus
+from kb_agent.agent.store import ExecutorStore
+from kb_agent.agent.writeback import Evidence, learn_operator, learned_name, remodel, root_operator
+from kb_agent.kb import KnowledgeBase, Provenance, State
+from kb_agent.learning import Learner
+from kb_agent.pddl import format_operator
 
 
-def task_goal(layout: Layout, kb: KnowledgeBase, state: State) -> Goal:
-    """The task goal (a conjunction of atoms and comparisons with numbers) as a slot goal."""
-    atoms, values = set(state.atoms), dict(state.values)
-    for part in conjuncts(kb.task.goal):
-        if isinstance(part, Atom):
-            atoms.add(part)
-        elif isinstance(part, Compare) and isinstance(part.left, FluentRef) and isinstance(part.right, Num):
-            values[part.left] = part.right.value + (1 if part.op == ">" else 0)
+@dataclass
+class LearningRecord:
+    """One recovery attempt: what failed, what was learned, at what cost."""
+
+    label: str
+    failed_operator: str
+    diagnosis: Diagnosis | None
+    steps: int
+    episodes: int
+    reached: bool
+    wall_time: float
+    success_curve: list[tuple[int, float]]
+    operators: list[str] | None = None  # the written-back operator(s), when the gap was closed
+    evaluation: float = 0.0  # greedy success rate of the executor after learning
+    closed_by: str = "rl"  # "rl": a learned executor; "models": the planner with observed action models
+
+    def __post_init__(self) -> None:
+        self.operators = list(self.operators or [])
+
+
+class Recovery:
+    """Closes the gap a failed operator opened (see the module docstring)."""
+
+    def __init__(self, kb: KnowledgeBase, detector: Detector, store: ExecutorStore, models: TransitionLog,
+                 gaps: ModelGaps, trainer: ExecutorTrainer, method: Method, budget: LearningBudget,
+                 reporter: QuietReporter):
+        self.kb, self.detector, self.store, self.models, self.gaps = kb, detector, store, models, gaps
+        self.trainer, self.method, self.budget, self.reporter = trainer, method, budget, reporter
+        self.records: list[LearningRecord] = []
+
+    def recover(self, label: str, failure: Failure, infos: tuple[dict, dict, dict], env) -> bool:
+        """Close the gap of ``failure`` and write it back; False (KB unchanged) when learning
+        does not reach the threshold within the budget. ``infos``: the env's info where the
+        episode began, where the operator began, and now.
+
+        A learned operator that fails in the novelty it was learned for is *refined*: its
+        executor trains on, from all the states it failed from. One that fails in a later
+        novelty gets a new executor (starting from the last one's weights with transfer)."""
+        snapshot = self.kb.snapshot()
+        diagnosis = diagnose(self.kb, self.detector, failure, infos[2], label)
+        self.models.follow(self.kb)
+        self.reporter.emit("diagnosis", diagnosis)
+        name, start_info = failure.operator, infos[1]
+        refine = name in self.store.evidence and self.kb.operators[name].provenance == Provenance("learned", label)
+        layout = Layout(self.kb)
+        root = root_operator(self.kb, name)
+        before = self.detector.state(start_info)
+        goal = layout.goal(before, self.kb.apply(root, failure.args, before))
+        if not (goal.at_least.any() or goal.at_most.any()):
+            self.reporter.emit("warning", f"{name}: its effects give no learnable goal")
+            self.kb.restore(snapshot)
+            return False
+        # in the KB's new terms: where the episode began, where the operator began, and now
+        states = list(dict.fromkeys(self.detector.state(i) for i in infos))
+        started = time.perf_counter()
+        observed = Provenance("observed", label)
+        if self.budget.action_models and (used := self.gaps.close(name, states, observed)):
+            self._record_models(label, name, diagnosis, used, 0, 0, started, [])
+            return True
+        tasks = (self.store.tasks[name] if refine else []) + [(StartState.from_info(start_info), goal)]
+        previous = self.store.learned(name).learner if refine else self.store.last_learner
+        check = (ModelCheck(self.gaps, name, states, observed, self.budget.model_check_first,
+                            self.budget.model_check_every) if self.budget.action_models else None)
+        weights = exploration_weights(layout, self.kb, self.budget.exploration_boost,
+                                      focus(self.kb, self.store, failure), self.store.used_actions())
+        learner, result, mdp = self.trainer.train(label, len(self.records), layout, tasks, env, previous,
+                                                  transfer=refine or self.method.transfer, weights=weights,
+                                                  stop=check)
+        if check is not None and check.closed:
+            self.store.last_learner = learner  # what it learned still seeds the next executor (TL)
+            self._record_models(label, name, diagnosis, check.closed, result.steps, result.episodes, started,
+                                result.success_curve)
+            return True
+        record = LearningRecord(label, name, diagnosis, result.steps, result.episodes,
+                                result.reached, result.wall_time, result.success_curve)
+        self.records.append(record)
+        evidence, record.evaluation = (self.trainer.evaluate(label, learner, mdp, record) if result.reached
+                                       else (Evidence(), 0.0))
+        if not evidence.runs:
+            self.kb.restore(snapshot)
+            self.reporter.emit("warning", f"learning for {name} used {result.steps} of its "
+                               f"{self.budget.total_steps} steps without reaching {self.budget.success_threshold}: "
+                               "the KB is left as it was")
+            return False
+        if refine:
+            self.store.retrain(name, learner, evidence, tasks)
+            new = remodel(self.kb, name, failure.args, self.store.evidence[name],
+                          success_rate=round(record.evaluation, 2))
         else:
-            raise KBAgentError(f"the her baseline supports goals of atoms and (>= (f ..) n), not {part}")
-    return layout.goal(state, State(frozenset(atoms), values))
+            new = self._write_back(label, failure, learner, evidence, tasks, record)
+        record.operators = [new.name]
+        self.reporter.emit("learned", format_operator(new))
+        return True
 
+    def _write_back(self, label: str, failure: Failure, learner: Learner, evidence: Evidence, tasks,
+                    record: LearningRecord):
+        provenance = Provenance("learned", label)
+        name = learned_name(self.kb, failure.operator, failure.args, failure.before,
+                            self.detector.names.inventory)
+        op = learn_operator(self.kb, self.kb.operators[failure.operator], failure.args, evidence, name, provenance)
+        op = op.with_meta(success_rate=round(record.evaluation, 2), learn_steps=record.steps)
+        self.kb.add_operator(op)
+        self.kb.disable_operator(failure.operator, provenance)
+        self.store.add_learned(name, learner, evidence, tasks)
+        return op
 
-def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
-                        focus: set[str] = frozenset(), used: set[str] = frozenset()) -> np.ndarray:
-    """Knowledge-guided exploration: random actions favour what the diagnosis marked as new
-    (actions in filled slots, actions that name a new entity) and what the failed operator
-    itself involves (``focus``: its own actions, and actions on the entities it tests), and
-    disfavour known actions that no operator of the KB uses (``used`` lists those that are)."""
-    new_entities = {e for e, ent in kb.entities.items() if ent.provenance != "initial"}
-    weights = np.ones(layout.n_actions, dtype=np.float64)
-    for i, action in enumerate(layout.actions):
-        if action is None:
-            continue
-        words = set(action.split())
-        if kb.actions.get(action, "initial") != "initial" or words & new_entities or action in focus:
-            weights[i] = boost
-        elif used and action not in used:
-            weights[i] = 1.0 / boost
-    return weights
+    def _record_models(self, label: str, failed: str, diagnosis: Diagnosis, used: list[str], steps: int,
+                       episodes: int, started: float, curve) -> None:
+        record = LearningRecord(label, failed, diagnosis, steps, episodes, True, time.perf_counter() - started,
+                                curve, operators=used, evaluation=float("nan"), closed_by="models")
+        self.records.append(record)
+        self.reporter.emit("event", f"the planner closed the gap of {failed} after {steps} learning steps, "
+                           f"with observed action models: {', '.join(used)}")
+        for name in used:
+            self.reporter.emit("learned", format_operator(self.kb.operators[name]))
 
-
-def template_match(template: str, action: str) -> dict[str, str] | None:
-    """The parameter values under which a template such as ``approach {to}`` names an env
-    action (``{"to": "tree"}``), or None when it does not."""
-    pattern = re.sub(r"\\\{([^}]*)\\\}", r"(?P<\1>\\S+)", re.escape(template))
-    match = re.fullmatch(pattern, action)
-    return None if match is None else match.groupdict()
-
-
-def fits(template: str, action: str) -> bool:
-    """Whether an env action name is an instance of a template such as ``approach {to}``."""
-    return template_match(template, action) is not None
-
-
-def groundings(op: Operator, template: str, action: str, context: list[str]):
-    """Arguments of ``op`` under which ``template`` names ``action``: parameters the template
-    shows are read off the action, the others range over ``context``."""
-    shown = template_match(template, action)
-    if shown is None:
-        return
-    names = [name.lstrip("?") for name in op.param_names]
-    free = [n for n in names if n not in shown]
-    for values in itertools.product(context, repeat=len(free)):
-        binding = {**shown, **dict(zip(free, values))}
-        yield tuple(binding[n] for n in names)
-
-
-def collect_evidence(learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tuple[Evidence, float]:
-    """Run the greedy policy; successful runs (start, end) are the evidence for write-back."""
-    evidence = Evidence()
-    successes = 0
-    share, mdp.return_share = mdp.return_share, 0.0  # evaluate from the true failure states only
-    for k in range(episodes):
-        obs, info = mdp.reset(seed=10_000 + seed * 1000 + k)
-        start = info["state"]
-        done, dead_ends = False, DeadEnds()
-        while not done:
-            state = info["state"]
-            action = learner.act(obs, action_mask=dead_ends.mask(state, info["action_mask"]), greedy=True)
-            obs, _, terminated, truncated, info = mdp.step(action)
-            if not info["world"]["action_effect"]:
-                dead_ends.add(state, action)
-            done = terminated or truncated
-        if info["is_success"]:
-            successes += 1
-            evidence.add(start, info["state"])
-    mdp.return_share = share
-    return evidence, successes / episodes
-
-
-def gain(kb: KnowledgeBase, root: str, failure: Failure, detector: Detector) -> str | None:
-    """What the operator is for: the entity whose inventory it grows (for its name)."""
-    expected = kb.apply(root, failure.args, failure.before)
-    for ref, value in sorted(expected.values.items(), key=lambda item: str(item[0])):
-        old = failure.before.values.get(ref)
-        if ref.fluent == detector.names.inventory and old is not None and value > old:
-            return ref.args[0]
-    return None
+    def refine_on_success(self, name: str, args: tuple[str, ...], before: State, observed: State) -> None:
+        """A learned executor reached its goal: its run is one more piece of evidence."""
+        self.store.evidence[name].add(before, observed)
+        remodel(self.kb, name, args, self.store.evidence[name])

@@ -20,14 +20,14 @@ Arguments of the superseded operator are lifted back to its parameters.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from kb_agent.errors import KBAgentError
 from kb_agent.kb import (
-    Add, And, Atom, Delete, FluentRef, KnowledgeBase, Num, NumericEffect, Operator, State, conjuncts,
+    Add, And, Atom, Delete, FluentRef, KnowledgeBase, Num, NumericEffect, Operator, Provenance, State, conjuncts,
+    walk,
 )
-from kb_agent.kb.formulas import walk
 
 
 @dataclass
@@ -42,45 +42,55 @@ class Evidence:
     def save(self, path: Path) -> None:
         """As JSON beside the executor's checkpoint, so a resumed run keeps refining from
         all the runs seen, not from none."""
-        path.write_text(json.dumps([[_state_data(a), _state_data(b)] for a, b in self.runs]))
+        path.write_text(json.dumps([[a.to_data(), b.to_data()] for a, b in self.runs]))
 
     @classmethod
     def load(cls, path: Path) -> Evidence:
         if not path.is_file():
             return cls()
         try:
-            return cls([(_state(a), _state(b)) for a, b in json.loads(path.read_text())])
-        except (ValueError, TypeError, KeyError) as err:
+            return cls([(State.from_data(a), State.from_data(b)) for a, b in json.loads(path.read_text())])
+        except (ValueError, TypeError, KeyError, IndexError) as err:
             raise KBAgentError(f"{path}: not an evidence file ({err})") from None
-
-
-def _state_data(state: State) -> dict:
-    return {"atoms": sorted([a.predicate, *a.args] for a in state.atoms),
-            "values": sorted([r.fluent, *r.args, v] for r, v in state.values.items())}
-
-
-def _state(data: dict) -> State:
-    atoms = frozenset(Atom(a[0], tuple(a[1:])) for a in data["atoms"])
-    return State(atoms, {FluentRef(v[0], tuple(v[1:-1])): v[-1] for v in data["values"]})
 
 
 def root_operator(kb: KnowledgeBase, name: str) -> str:
     """The operator of the initial domain that a chain of learned operators supersedes."""
-    while "supersedes" in dict(kb.operators[name].meta):
-        name = dict(kb.operators[name].meta)["supersedes"]
+    while kb.operators[name].meta.supersedes is not None:
+        name = kb.operators[name].meta.supersedes
     return name
 
 
-def learned_name(kb: KnowledgeBase, superseded: str, gain: str | None) -> str:
+def learned_name(kb: KnowledgeBase, superseded: str, args: tuple[str, ...], before: State, inventory: str) -> str:
     """``learned_<operator>[_<what it yields>]_<n>``, unique in the KB (e.g.
-    ``learned_break_tree_log_1``)."""
-    base = f"learned_{root_operator(kb, superseded)}"
+    ``learned_break_tree_log_1``): what it yields is the item whose ``inventory`` count the
+    superseded operator grows from ``before``."""
+    root = root_operator(kb, superseded)
+    base, gain = f"learned_{root}", _gain(kb, root, args, before, inventory)
     if gain and gain not in base:
         base += f"_{gain}"
-    n = 1
-    while f"{base}_{n}" in kb.operators:
-        n += 1
-    return f"{base}_{n}"
+    return kb.fresh_operator_name(base)
+
+
+def _gain(kb: KnowledgeBase, root: str, args: tuple[str, ...], before: State, inventory: str) -> str | None:
+    expected = kb.apply(root, args, before)
+    for ref, value in sorted(expected.values.items(), key=lambda item: str(item[0])):
+        old = before.values.get(ref)
+        if ref.fluent == inventory and old is not None and value > old:
+            return ref.args[0]
+    return None
+
+
+def remodel(kb: KnowledgeBase, name: str, args: tuple[str, ...], evidence: Evidence, **meta) -> Operator:
+    """Learn a learned operator's model again from all its evidence, keeping its meta
+    (``support`` follows the evidence; ``meta`` sets more)."""
+    op = kb.operators[name]
+    superseded = kb.operators[op.meta.supersedes]
+    new = learn_operator(kb, superseded, args, evidence, name, op.provenance)
+    new = replace(new, meta=replace(op.meta, support=new.meta.support, **meta))
+    if new != op:
+        kb.replace_operator(name, new)
+    return new
 
 
 def _lift(name: str, lifting: dict[str, str]) -> str:
@@ -88,7 +98,7 @@ def _lift(name: str, lifting: dict[str, str]) -> str:
 
 
 def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...], evidence: Evidence,
-                   name: str, provenance: str) -> Operator:
+                   name: str, provenance: Provenance) -> Operator:
     """The operator model of an executor from its successful runs (see the module docstring)."""
     if not evidence.runs:
         raise ValueError("an operator cannot be learned from no successful run")

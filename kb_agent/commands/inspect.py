@@ -35,11 +35,11 @@ def run(args: argparse.Namespace) -> int:
         for column in ("operator", "provenance", "status", "support", "success", "executor"):
             table.add_column(column)
         for op in kb.operators.values():
-            meta = dict(op.meta)
+            meta = op.meta
             status = "enabled" if op.enabled else "disabled (superseded)" if any(
-                dict(o.meta).get("supersedes") == op.name for o in kb.operators.values()) else "disabled"
-            table.add_row(op.name, op.provenance, status, meta.get("support", "-"), meta.get("success_rate", "-"),
-                          meta.get("executor", "scripted"))
+                o.meta.supersedes == op.name for o in kb.operators.values()) else "disabled"
+            table.add_row(op.name, str(op.provenance), status, _text(meta.support), _text(meta.success_rate),
+                          meta.executor or (f"action {meta.action!r}" if meta.action else "scripted"))
         console.print(table)
         slots = ", ".join(f"{s.kind}[{s.index}]={s.name}" for s in kb.slots.filled) or "-"
         console.print(f"placeholder slots filled: {slots}")
@@ -48,3 +48,7 @@ def run(args: argparse.Namespace) -> int:
         previous = (folder.name, kb)
         console.print()
     return 0
+
+
+def _text(value) -> str:
+    return "-" if value is None else f"{value:.2f}" if isinstance(value, float) else str(value)

@@ -19,6 +19,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from kb_agent import seeds
 from kb_agent.agent import Agent, LearningBudget, QuietReporter
 from kb_agent.errors import KBAgentError
 from kb_agent.experiments.curriculum import Curriculum
@@ -84,7 +85,6 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
                               planner=planner, seed=config.seed, reporter=reporter, max_steps=config.max_steps)
     if done:
         reporter.emit("message", f"resuming {run_dir}: {len(done)} stage(s) done, from {start_dir}")
-        agent.last_learner = _last_learner(agent)
     results = list(done)
     for index, stage in enumerate(curriculum.stages):
         if index < len(done):
@@ -104,25 +104,25 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
 def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], episodes: int,
               config: RunConfig, reporter: QuietReporter) -> StageResult:
     """Learning episodes (until one succeeds with nothing new to learn), then evaluation."""
-    agent.label = label
+    agent.enter_novelty(label)
     start = time.perf_counter()
     before = agent.kb.snapshot()
     first_record = len(agent.records)
     reporter.emit("message", f"\n== stage {index}: {label} (novelties: {', '.join(novelties) or 'none'})")
     for episode in range(episodes):
-        outcome = agent.run_episode(env, seed=config.seed * 100_000 + index * 1000 + episode, learn=True)
+        outcome = agent.run_episode(env, seed=seeds.learning_episode(config.seed, index, episode), learn=True)
         reporter.emit("event", f"learning episode {episode}: {'success' if outcome.success else 'failure'} "
                       f"in {outcome.steps} steps, learned {outcome.learned or 'nothing'}")
         if outcome.success and not outcome.learned:
             break
     records = agent.records[first_record:]
-    successes = sum(agent.run_episode(env, seed=10_000_000 + config.seed * 100_000 + index * 1000 + k,
+    successes = sum(agent.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k),
                                       learn=False).success for k in range(config.eval_episodes))
     rate = successes / config.eval_episodes if config.eval_episodes else 0.0
     reporter.emit("message", f"stage {label}: evaluation success {rate:.2f} over {config.eval_episodes} episodes")
     return StageResult(index, label, novelties, config.method, config.seed,
                        sum(r.steps for r in records), sum(r.episodes for r in records),
-                       all(r.reached for r in records), [r.operator for r in records if r.operator],
+                       all(r.reached for r in records), [name for r in records for name in r.operators],
                        rate, config.eval_episodes, time.perf_counter() - start,
                        [r.success_curve for r in records], len(agent.kb.enabled_operators()),
                        str(before.diff(agent.kb)))
@@ -134,7 +134,7 @@ def save_knowledge(agent: Agent, out: Path, domain: Path, previous, result: Stag
     if tmp.exists():
         shutil.rmtree(tmp)
     tmp.mkdir(parents=True)
-    agent.save_executors(tmp)
+    agent.save(tmp)
     write(agent.kb, tmp)
     shutil.copy(domain / "agent.yaml", tmp / "agent.yaml")
     (tmp / "diff.txt").write_text(result.diff + "\n")
@@ -174,9 +174,3 @@ def _check_config(run_dir: Path, curriculum: Curriculum, config: RunConfig, resu
     else:
         path.write_text(json.dumps(wanted, indent=2) + "\n")
 
-
-def _last_learner(agent: Agent):
-    from kb_agent.agent.executors import LearnedExecutor
-
-    learned = [e for e in agent.executors.values() if isinstance(e, LearnedExecutor)]
-    return learned[-1].learner if learned else None

@@ -21,11 +21,10 @@ from typing import Iterable
 
 from kb_agent.errors import KBAgentError
 from kb_agent.kb.elements import (
-    Entity, EntityType, Fluent, Operator, Predicate, RawSection, Task,
+    Entity, EntityType, Fluent, Operator, Predicate, Provenance, RawSection, Task,
 )
-from kb_agent.kb.formulas import (
-    Atom, Equals, FluentRef, ForallEffect, Imply, Not, Or, Quantified, When, walk,
-)
+from kb_agent.kb.effects import ForallEffect, When, walk
+from kb_agent.kb.formulas import Atom, Equals, FluentRef, Imply, Not, Or, Quantified
 from kb_agent.kb.slots import PlaceholderSlots, Slot
 from kb_agent.kb.state import State, Universe, holds
 
@@ -38,10 +37,10 @@ class KBError(KBAgentError):
 class Change:
     """One entry of the KB's history."""
 
-    action: str  # added | replaced | disabled | filled | restored
-    kind: str  # type | entity | predicate | fluent | operator | action | slot
+    action: str  # added | replaced | disabled | annotated | reserved | filled | restored
+    kind: str  # type | entity | predicate | fluent | operator | action | slot | slots
     name: str
-    provenance: str
+    provenance: Provenance
 
 
 class KnowledgeBase:
@@ -60,7 +59,7 @@ class KnowledgeBase:
         self.raw_sections: list[RawSection] = []
         self.slots = PlaceholderSlots()
         # primitive env actions the agent knows, name -> provenance (recorded at first contact)
-        self.actions: dict[str, str] = {}
+        self.actions: dict[str, Provenance] = {}
         self.history: list[Change] = []
 
     # --- growing the KB -------------------------------------------------------------
@@ -105,18 +104,38 @@ class KnowledgeBase:
                           for k, v in self.operators.items()}
         self._record("replaced", "operator", name, op.provenance)
 
-    def disable_operator(self, name: str, provenance: str) -> None:
+    def disable_operator(self, name: str, provenance: Provenance | str) -> None:
         """Keep operator ``name`` in the KB but hide it from the planner."""
         self.operators[name] = replace(self._operator(name), enabled=False)
         self._record("disabled", "operator", name, provenance)
 
-    def add_action(self, name: str, provenance: str) -> None:
+    def set_operator_meta(self, name: str, **meta) -> None:
+        """Set facts of an operator's :class:`~kb_agent.kb.elements.OperatorMeta` (None clears one)."""
+        op = self._operator(name)
+        self.operators[name] = op.with_meta(**meta)
+        self._record("annotated", "operator", name, op.provenance)
+
+    def set_provenance(self, kind: str, name: str, provenance: Provenance | str) -> None:
+        """Say where an element already in the KB came from (e.g. read back from a file)."""
+        table = {"type": self.types, "entity": self.entities, "predicate": self.predicates,
+                 "fluent": self.fluents, "operator": self.operators}.get(kind)
+        if table is None or name not in table:
+            raise KBError(f"no {kind} named {name!r}")
+        table[name] = replace(table[name], provenance=Provenance.parse(provenance))
+        self._record("annotated", kind, name, provenance)
+
+    def add_action(self, name: str, provenance: Provenance | str) -> None:
         """Record a primitive env action as known."""
         if name not in self.actions:
-            self.actions[name] = provenance
+            self.actions[name] = Provenance.parse(provenance)
             self._record("added", "action", name, provenance)
 
-    def fill_placeholder(self, kind: str, name: str, provenance: str) -> Slot:
+    def reserve_slots(self, **capacity: int) -> None:
+        """How many placeholder slots of each kind novelties may fill (``entity=12, action=24``)."""
+        self.slots.reserve(**capacity)
+        self._record("reserved", "slots", " ".join(f"{k}={n}" for k, n in capacity.items()), "initial")
+
+    def fill_placeholder(self, kind: str, name: str, provenance: Provenance | str) -> Slot:
         slot = self.slots.fill(kind, name, provenance)
         self._record("filled", "slot", f"{kind}[{slot.index}]={name}", provenance)
         return slot
@@ -124,8 +143,16 @@ class KnowledgeBase:
     def set_task(self, task: Task) -> None:
         self.task = task
 
-    def _record(self, action: str, kind: str, name: str, provenance: str) -> None:
-        self.history.append(Change(action, kind, name, provenance))
+    def fresh_operator_name(self, base: str, taken: Iterable[str] = ()) -> str:
+        """``<base>_<n>`` with the least n >= 1 naming no operator of the KB (nor one in ``taken``)."""
+        used = set(self.operators) | set(taken)
+        n = 1
+        while f"{base}_{n}" in used:
+            n += 1
+        return f"{base}_{n}"
+
+    def _record(self, action: str, kind: str, name: str, provenance: Provenance | str) -> None:
+        self.history.append(Change(action, kind, name, Provenance.parse(provenance)))
 
     # --- checks -----------------------------------------------------------------------
 
@@ -266,7 +293,7 @@ class KnowledgeBase:
         kept = self.history
         copy_of = snapshot.snapshot()
         self.__dict__.update(copy_of.__dict__)
-        self.history = kept + [Change("restored", "kb", snapshot.domain, "rollback")]
+        self.history = kept + [Change("restored", "kb", snapshot.domain, Provenance("rollback"))]
 
     def _content(self) -> tuple:
         return (self.domain, self.problem, self.types, self.entities, self.predicates, self.fluents,

@@ -1,43 +1,92 @@
 """The parts a KnowledgeBase is made of: types, entities, predicates, fluents, operators, tasks.
 
-Each part is a frozen dataclass that records its *provenance*: ``"initial"`` for what the
-domain file gave, or the novelty / learning step that added it (e.g.
-``"learned:axe_to_break"``). Provenance is compared by equality, so it survives a PDDL
-round trip (the writer stores it in ``;;@`` comments that planners ignore).
+Each part is a frozen dataclass that records its :class:`Provenance`: ``initial`` for what
+the domain file gave, or the origin and novelty of what came later (``learned:axe_to_break``
+for an operator written back after learning in the ``axe_to_break`` novelty). Provenance
+survives a PDDL round trip: the writer stores it in ``;;@`` comments that planners ignore.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
-from kb_agent.kb.formulas import TRUE, Effect, Formula
+from dataclasses import dataclass, field, fields, replace
+
+from kb_agent.kb.effects import Effect
+from kb_agent.kb.formulas import TRUE, Formula
 from kb_agent.kb.state import State, Universe, apply, holds
 
-INITIAL = "initial"
 Params = tuple[tuple[str, str], ...]  # ((?var, type), ...)
 
 
 @dataclass(frozen=True)
-class EntityType:
-    name: str
-    parent: str = "object"
-    provenance: str = INITIAL
+class Provenance:
+    """Where a piece of knowledge came from: its origin, the novelty it was met in (if any),
+    and how many env steps the agent had spent on that novelty when it was added (if known).
+
+    Origins the agent uses: ``initial`` (the domain file), ``novelty`` (named by a diagnosis),
+    ``learned`` (written back from an RL executor), ``observed`` (an action model learned
+    from transitions); users may give any word (``example``).
+
+    >>> str(Provenance("learned", "axe_to_break", 2011))
+    'learned:axe_to_break@2011'
+    >>> Provenance.parse("observed:fire") == Provenance("observed", "fire")
+    True
+    """
+
+    origin: str
+    novelty: str | None = None
+    step: int | None = None
+
+    def __post_init__(self) -> None:
+        for part in (self.origin, self.novelty or "x"):
+            if not part or any(c.isspace() or c in ":@" for c in part):
+                raise ValueError(f"provenance parts must be single words without ':' or '@', got {part!r}")
+
+    @classmethod
+    def parse(cls, text: str | Provenance) -> Provenance:
+        """``origin[:novelty][@step]`` (what ``str`` gives back), or a Provenance as it is."""
+        if isinstance(text, Provenance):
+            return text
+        rest, _, step = str(text).partition("@")
+        origin, _, novelty = rest.partition(":")
+        return cls(origin, novelty or None, int(step) if step else None)
+
+    def __str__(self) -> str:
+        novelty = f":{self.novelty}" if self.novelty else ""
+        return f"{self.origin}{novelty}" + (f"@{self.step}" if self.step is not None else "")
+
+
+INITIAL = Provenance("initial")
+
+
+class _Part:
+    """What the parts share: a provenance given as text is parsed on creation."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "provenance", Provenance.parse(self.provenance))
 
 
 @dataclass(frozen=True)
-class Entity:
+class EntityType(_Part):
+    name: str
+    parent: str = "object"
+    provenance: Provenance = INITIAL
+
+
+@dataclass(frozen=True)
+class Entity(_Part):
     """An object of the task; ``constant`` ones are declared by the domain itself."""
 
     name: str
     type: str = "object"
     constant: bool = False
-    provenance: str = INITIAL
+    provenance: Provenance = INITIAL
 
 
 @dataclass(frozen=True)
-class _Symbol:
+class _Symbol(_Part):
     name: str
     params: Params = ()
-    provenance: str = INITIAL
+    provenance: Provenance = INITIAL
 
     @property
     def arity(self) -> int:
@@ -55,21 +104,46 @@ class Fluent(_Symbol):
 
 
 @dataclass(frozen=True)
-class Operator:
+class OperatorMeta:
+    """What the KB knows of how an operator came to be and how well it does, beyond PDDL."""
+
+    supersedes: str | None = None  # the operator this learned one stands in for
+    action: str | None = None  # the one env action an observed operator is carried out by
+    support: int | None = None  # successful runs or transitions it was learned from
+    success_rate: float | None = None  # greedy success of its executor when written back
+    learn_steps: int | None = None  # env steps its executor learned for
+    executor: str | None = None  # the executor's checkpoint, relative to the domain folder
+
+    def items(self) -> list[tuple[str, int | float | str]]:
+        """The facts that are set, in field order."""
+        return [(f.name, getattr(self, f.name)) for f in fields(self) if getattr(self, f.name) is not None]
+
+    @classmethod
+    def parse(cls, key: str, text: str) -> dict[str, int | float | str]:
+        """One fact read back from text, as a keyword for ``replace``; ValueError when bad."""
+        kinds = {f.name: f.type for f in fields(cls)}
+        if key not in kinds:
+            raise ValueError(f"unknown operator meta {key!r}; expected one of {', '.join(kinds)}")
+        kind = kinds[key].split(" | ")[0]
+        return {key: int(text) if kind == "int" else float(text) if kind == "float" else text}
+
+
+@dataclass(frozen=True)
+class Operator(_Part):
     """A parameterized action schema: precondition and effects over its parameters.
 
     ``enabled=False`` keeps a superseded operator in the KB (nothing of the original domain
-    is silently lost) while the planner no longer sees it. ``meta`` holds free-form facts
-    about it (for learned operators: support count, success rate, executor checkpoint).
+    is silently lost) while the planner no longer sees it. ``meta`` says where a learned
+    operator came from and how well it does (:class:`OperatorMeta`).
     """
 
     name: str
     params: Params = ()
     precondition: Formula = TRUE
     effects: tuple[Effect, ...] = ()
-    provenance: str = INITIAL
+    provenance: Provenance = INITIAL
     enabled: bool = True
-    meta: tuple[tuple[str, str], ...] = ()
+    meta: OperatorMeta = OperatorMeta()
 
     @property
     def param_names(self) -> tuple[str, ...]:
@@ -87,9 +161,9 @@ class Operator:
         binding = self.binding(args)
         return apply(tuple(e.bind(binding) for e in self.effects), state, universe)
 
-    def with_meta(self, **values: str) -> Operator:
-        merged = {**dict(self.meta), **{k: str(v) for k, v in values.items()}}
-        return replace(self, meta=tuple(sorted(merged.items())))
+    def with_meta(self, **values) -> Operator:
+        """A copy with these :class:`OperatorMeta` facts set (None clears one)."""
+        return replace(self, meta=replace(self.meta, **values))
 
 
 @dataclass(frozen=True)
@@ -117,5 +191,5 @@ class RawSection:
 
     keyword: str
     text: str
-    provenance: str = INITIAL
+    provenance: Provenance = INITIAL
 

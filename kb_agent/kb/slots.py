@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from kb_agent.errors import KBAgentError
+from kb_agent.kb.elements import Provenance
 
 SLOT_KINDS = ("entity", "action", "goal")
 
@@ -24,7 +25,7 @@ class Slot:
     kind: str
     index: int
     name: str
-    provenance: str
+    provenance: Provenance
 
 
 @dataclass
@@ -51,7 +52,7 @@ class PlaceholderSlots:
     def index_of(self, kind: str, name: str) -> int | None:
         return next((s.index for s in self.of_kind(kind) if s.name == name), None)
 
-    def fill(self, kind: str, name: str, provenance: str) -> Slot:
+    def fill(self, kind: str, name: str, provenance: Provenance | str) -> Slot:
         """Give ``name`` the next free slot of ``kind`` (idempotent for a name already there)."""
         if kind not in SLOT_KINDS:
             raise KBAgentError(f"unknown placeholder kind {kind!r}; expected one of {SLOT_KINDS}")
@@ -62,9 +63,17 @@ class PlaceholderSlots:
             raise SlotsFull(f"all {self.capacity[kind]} {kind} placeholder slots are taken "
                             f"({', '.join(s.name for s in self.of_kind(kind))}); cannot place {name!r}. "
                             f"Reserve more in the domain folder's agent.yaml (placeholders: {kind}s: N)")
-        slot = Slot(kind, len(self.of_kind(kind)), name, provenance)
+        slot = Slot(kind, len(self.of_kind(kind)), name, Provenance.parse(provenance))
         self.filled.append(slot)
         return slot
+
+    def reserve(self, **capacity: int) -> None:
+        """Set how many slots of each kind there are (``entity=12, action=24``)."""
+        unknown = set(capacity) - set(SLOT_KINDS)
+        if unknown or any(int(n) != n or n < len(self.of_kind(k)) for k, n in capacity.items() if k in SLOT_KINDS):
+            raise KBAgentError(f"placeholder capacities must be kinds of {SLOT_KINDS} with at least the "
+                               f"slots already filled, got {capacity}")
+        self.capacity.update({k: int(n) for k, n in capacity.items()})
 
     def copy(self) -> PlaceholderSlots:
         return PlaceholderSlots(dict(self.capacity), list(self.filled))

@@ -12,9 +12,9 @@ import operator as _op
 from dataclasses import dataclass, field
 from typing import Callable, Iterable, Mapping
 
+from kb_agent.kb.effects import Add, Delete, Effect, ForallEffect, NumericEffect, When
 from kb_agent.kb.formulas import (
-    Add, And, Atom, Compare, Delete, Effect, Equals, FluentRef, ForallEffect, Formula,
-    Imply, Not, Num, NumericEffect, NumExpr, Number, Or, Quantified, When,
+    And, Atom, Compare, Equals, FluentRef, Formula, Imply, Not, Num, NumExpr, Number, Or, Quantified,
 )
 
 # type name -> the entities of that type (subtypes included); used by quantifiers
@@ -44,6 +44,18 @@ class State:
                      values: Mapping[FluentRef, Number] | None = None) -> State:
         atoms = (self.atoms - frozenset(delete)) | frozenset(add)
         return State(atoms, {**self.values, **(values or {})})
+
+    def to_data(self) -> dict[str, list]:
+        """The one JSON form of a state: ``{"atoms": [[pred, arg, ...]], "values": [[fluent, arg, ..., v]]}``."""
+        return {"atoms": sorted([a.predicate, *a.args] for a in self.atoms),
+                "values": sorted([r.fluent, *r.args, v] for r, v in self.values.items())}
+
+    @classmethod
+    def from_data(cls, data: dict | list) -> State:
+        """A state from :meth:`to_data`'s form (or the ``[atoms, values]`` pair older files hold)."""
+        atoms, values = (data["atoms"], data["values"]) if isinstance(data, dict) else data
+        return cls(frozenset(Atom(a[0], tuple(a[1:])) for a in atoms),
+                   {FluentRef(v[0], tuple(v[1:-1])): v[-1] for v in values})
 
     def __str__(self) -> str:
         facts = sorted(map(str, self.atoms))

@@ -27,7 +27,8 @@ _EXPORTS = {
     "DQN": "kb_agent.learning.dqn",
     "HER": "kb_agent.learning.her",
     "BitFlipEnv": "kb_agent.learning.bitflip",
-    "load_learner": "kb_agent.learning.checkpoint",
+    "load_learner": "kb_agent.learning.learners",
+    "Learner": "kb_agent.learning.protocol",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -52,15 +52,3 @@ def read(path: str | os.PathLike, learner_class: str | None = None) -> dict:
     if learner_class is not None and payload["class"] != learner_class:
         raise CheckpointError(path, f"holds a {payload['class']} learner, not a {learner_class}")
     return payload
-
-
-def load_learner(path: str | os.PathLike, device: str | None = None):
-    """The learner saved at `path`, of whichever class saved it (DQN or HER)."""
-    from kb_agent.learning.dqn import DQN
-    from kb_agent.learning.her import HER
-
-    classes = {cls.__name__: cls for cls in (DQN, HER)}
-    name = read(path)["class"]
-    if name not in classes:
-        raise CheckpointError(path, f"holds a {name} learner; known learners: {', '.join(classes)}")
-    return classes[name].load(path, device=device)

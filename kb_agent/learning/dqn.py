@@ -22,7 +22,7 @@ import copy
 import os
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from typing import TypeVar
 
 import gymnasium as gym
@@ -37,52 +37,10 @@ from kb_agent.learning.errors import CheckpointError, LearnerConfigError, Transf
 from kb_agent.learning.exploration import check_mask, check_weights, greedy_action, linear_epsilon, random_action
 from kb_agent.learning.networks import check_fits, q_network, resolve_device
 from kb_agent.learning.progress import LearnResult, Progress, SuccessWindow
+from kb_agent.learning.replay import Batch, ReplayBuffer
 
 Callback = Callable[[Progress], "bool | None"]
 L = TypeVar("L", bound="DQN")
-
-
-@dataclass
-class Batch:
-    """Transitions sampled for one gradient step, as numpy arrays with the batch first."""
-
-    inputs: np.ndarray       # (B, input_dim) float32
-    actions: np.ndarray      # (B,) int64
-    rewards: np.ndarray      # (B,) float32
-    next_inputs: np.ndarray  # (B, input_dim) float32
-    terminated: np.ndarray   # (B,) float32: 1.0 where s' ends the episode (no bootstrap)
-    next_masks: np.ndarray   # (B, n_actions) bool: the actions allowed in s'
-
-
-class ReplayBuffer:
-    """A fixed-size ring of transitions in preallocated numpy arrays, sampled uniformly."""
-
-    def __init__(self, capacity: int, input_dim: int, n_actions: int, rng: np.random.Generator):
-        self.capacity, self.rng = capacity, rng
-        self.inputs = np.zeros((capacity, input_dim), np.float32)
-        self.next_inputs = np.zeros((capacity, input_dim), np.float32)
-        self.actions = np.zeros(capacity, np.int64)
-        self.rewards = np.zeros(capacity, np.float32)
-        self.terminated = np.zeros(capacity, np.float32)
-        self.next_masks = np.ones((capacity, n_actions), bool)
-        self.pos = self.size = 0
-
-    def __len__(self) -> int:
-        return self.size
-
-    def add(self, x: np.ndarray, action: int, reward: float, next_x: np.ndarray, terminated: bool,
-            next_mask: np.ndarray | None) -> None:
-        i = self.pos
-        self.inputs[i], self.next_inputs[i] = x, next_x
-        self.actions[i], self.rewards[i], self.terminated[i] = action, reward, terminated
-        self.next_masks[i] = True if next_mask is None else next_mask
-        self.pos = (i + 1) % self.capacity
-        self.size = min(self.size + 1, self.capacity)
-
-    def sample(self, batch_size: int) -> Batch:
-        idx = self.rng.integers(0, self.size, batch_size)
-        return Batch(self.inputs[idx], self.actions[idx], self.rewards[idx], self.next_inputs[idx],
-                     self.terminated[idx], self.next_masks[idx])
 
 
 class DQN:

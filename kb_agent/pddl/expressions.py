@@ -10,10 +10,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from kb_agent.kb import (
-    Add, And, Arith, Atom, Compare, Delete, Entity, EntityType, Equals, FluentRef, ForallEffect,
-    Imply, KnowledgeBase, Not, Num, NumericEffect, Or, Quantified, When,
+    Add, And, Arith, Atom, Compare, Delete, Effect, Entity, EntityType, Equals, FluentRef, ForallEffect,
+    Formula, Imply, KnowledgeBase, Not, Num, NumericEffect, Or, Quantified, When,
 )
-from kb_agent.kb.formulas import Effect, Formula, NumExpr
+from kb_agent.kb.formulas import NumExpr
 from kb_agent.pddl.sexpr import SExpr, SList, Source, Token
 
 COMPARISONS = ("<", "<=", "=", ">=", ">")

@@ -7,10 +7,12 @@ facts PDDL cannot say (provenance, slots, operator meta) as ``;;@`` lines.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
-from kb_agent.kb import KnowledgeBase, Operator
-from kb_agent.kb.formulas import TRUE, format_effects, format_number
+from kb_agent.kb import KnowledgeBase, Operator, State
+from kb_agent.kb.effects import format_effects
+from kb_agent.kb.formulas import TRUE, format_number
 from kb_agent.pddl.annotations import format_annotations
 
 INDENT = "  "
@@ -70,9 +72,10 @@ def format_domain(kb: KnowledgeBase) -> str:
     return "\n".join(out) + "\n"
 
 
-def format_problem(kb: KnowledgeBase) -> str:
-    """The task (objects, initial state, goal, metric) as PDDL problem text."""
-    task = kb.task
+def format_problem(kb: KnowledgeBase, init: State | None = None) -> str:
+    """The task (objects, initial state, goal, metric) as PDDL problem text; from ``init``
+    instead of the task's initial state when given."""
+    task = kb.task if init is None else replace(kb.task, init=init)
     out = [*format_annotations(kb, objects=True), f"(define (problem {kb.problem})",
            f"{INDENT}(:domain {kb.domain})"]
     objects = [(e.name, e.type) for e in kb.entities.values() if not e.constant]

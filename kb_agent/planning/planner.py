@@ -7,59 +7,21 @@ through a plan cache keyed by the PDDL text, so asking twice starts no second JV
 
 from __future__ import annotations
 
-import enum
 import hashlib
 import json
 import shutil
 import subprocess
-import tempfile
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from kb_agent.kb import KnowledgeBase
+from kb_agent.kb import KnowledgeBase, State
 from kb_agent.pddl import format_domain, format_problem
+from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 
 JAVA_ENGINES = ("enhsp", "enhsp-opt", "enhsp-any")
 JAVA_FIX = ("install Java 17+, e.g. 'apt-get install -y openjdk-17-jre-headless' (Debian/Ubuntu) "
             "or 'brew install openjdk@17' (macOS)")
-
-
-class PlanStatus(str, enum.Enum):
-    SOLVED = "solved"
-    UNSOLVABLE = "unsolvable"
-    TIMEOUT = "timeout"
-    UNAVAILABLE = "unavailable"  # engine or Java missing
-    UNSUPPORTED = "unsupported"  # the engine cannot handle this kind of problem
-    ERROR = "error"
-
-
-@dataclass(frozen=True)
-class PlanStep:
-    """One grounded operator of a plan, in the KB's own names."""
-
-    operator: str
-    args: tuple[str, ...] = ()
-
-    def __str__(self) -> str:
-        return "(" + " ".join((self.operator, *self.args)) + ")"
-
-
-@dataclass(frozen=True)
-class PlanResult:
-    status: PlanStatus
-    plan: tuple[PlanStep, ...] = ()
-    engine: str = ""
-    seconds: float = 0.0
-    message: str = ""
-    cached: bool = False
-
-    @property
-    def solved(self) -> bool:
-        return self.status is PlanStatus.SOLVED
-
-    def as_pairs(self) -> list[tuple[str, tuple[str, ...]]]:
-        return [(s.operator, s.args) for s in self.plan]
 
 
 @dataclass
@@ -123,8 +85,9 @@ class Planner:
         self.engine_runs = 0
         self._java_checked: str | None | bool = False
 
-    def solve(self, kb: KnowledgeBase) -> PlanResult:
-        return self.solve_text(format_domain(kb), format_problem(kb), kb)
+    def solve(self, kb: KnowledgeBase, init: State | None = None) -> PlanResult:
+        """A plan for the KB's task, from ``init`` when given (the KB is not changed)."""
+        return self.solve_text(format_domain(kb), format_problem(kb, init), kb)
 
     def solve_text(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
         """Plan for PDDL text whose names are ``kb``'s (used to map the plan back)."""
@@ -158,11 +121,3 @@ def _kb_names(kb: KnowledgeBase, name: str, args: tuple[str, ...]) -> tuple[str,
     ops = {n.lower(): n for n in kb.operators}
     entities = {n.lower(): n for n in kb.entities}
     return ops.get(name.lower(), name), tuple(entities.get(a.lower(), a) for a in args)
-
-
-def write_temp(domain: str, problem: str) -> tuple[tempfile.TemporaryDirectory, Path, Path]:
-    tmp = tempfile.TemporaryDirectory(prefix="kb-agent-")
-    d, p = Path(tmp.name) / "domain.pddl", Path(tmp.name) / "problem.pddl"
-    d.write_text(domain)
-    p.write_text(problem)
-    return tmp, d, p

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import io
+import tempfile
 import warnings
+from pathlib import Path
 
-from kb_agent.planning.planner import PlanStatus, write_temp
+from kb_agent.planning.result import PlanStatus
 
 _UNSOLVABLE = ("UNSOLVABLE_PROVEN", "UNSOLVABLE_INCOMPLETELY")
 
@@ -56,3 +58,11 @@ def _outcome(result, engine: str, timeout: float) -> tuple[PlanStatus, list, str
         return PlanStatus.TIMEOUT, [], f"no plan within the {timeout:g} s timeout"
     logs = " ".join(str(log.message) for log in (result.log_messages or []))[-500:]
     return PlanStatus.ERROR, [], f"{engine} ended with {status}: {logs}".strip()
+
+
+def write_temp(domain: str, problem: str) -> tuple[tempfile.TemporaryDirectory, Path, Path]:
+    tmp = tempfile.TemporaryDirectory(prefix="kb-agent-")
+    d, p = Path(tmp.name) / "domain.pddl", Path(tmp.name) / "problem.pddl"
+    d.write_text(domain)
+    p.write_text(problem)
+    return tmp, d, p

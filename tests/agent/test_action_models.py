@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import itertools
 
-from kb_agent.agent.action_models import TransitionLog, effect_of, learn_rules, operator_name
-from kb_agent.kb import Atom, FluentRef, State, holds
+from kb_agent.agent.action_models import TransitionLog, effect_of, learn_rules, operator_base
+from kb_agent.kb import Atom, FluentRef, OperatorMeta, Provenance, State, holds
 
 WATER, BOWL = FluentRef("inventory", ("water",)), FluentRef("inventory", ("bowl",))
 FACING_TAP = Atom("facing", ("water_tap",))
@@ -41,7 +41,7 @@ def test_effects_are_grouped_by_what_changed():
 def test_rules_predict_the_tap_exactly_on_every_state():
     rules = learn_rules(tap_log(), min_support=1)
     assert {r.action for r in rules} == {"collect_water"}
-    ops = [r.operator(operator_name(r.action, i + 1), "observed:test") for i, r in enumerate(rules)]
+    ops = [r.operator(f"{operator_base(r.action)}_{i + 1}", Provenance("observed", "test")) for i, r in enumerate(rules)]
     for water, bowl, facing in itertools.product(range(6), (0, 1), (True, False)):
         state = tap_world(water, bowl, facing)
         changes = tap_step(state) != state
@@ -59,8 +59,8 @@ def test_a_rule_needs_the_count_it_spends_and_is_named_after_its_action():
         after = State(frozenset({Atom("facing", ("crafting_table",))}), {WATER: water - 5}) if water >= 5 else before
         log.add("extinguish", before, after)
     [rule] = learn_rules(log)
-    op = rule.operator(operator_name("extinguish", 1), "observed:fire")
-    assert op.name == "observed_extinguish_1" and dict(op.meta) == {"action": "extinguish", "support": "3"}
+    op = rule.operator(f"{operator_base('extinguish')}_1", Provenance("observed", "fire"))
+    assert op.name == "observed_extinguish_1" and op.meta == OperatorMeta(action="extinguish", support=3)
     assert "(>= (inventory water) 5)" in str(op.precondition)
     assert "(not (on_fire crafting_table))" in " ".join(map(str, op.effects))
 

@@ -30,7 +30,7 @@ def _run(tmp_path, novelties, **budget):
 def _fells_and_crafts(kb, provenance: str, novelty: str, gain: str):
     """The operator learned in a novelty that yields ``gain``, scored against its truth."""
     truth = load_novelty(novelty).ground_truth.learned_operator
-    [op] = [op for op in kb.operators.values() if op.provenance == provenance and op.enabled
+    [op] = [op for op in kb.operators.values() if str(op.provenance).split("@")[0] == provenance and op.enabled
             and f"(increase (inventory {gain}) 1)" in map(str, op.effects)]
     return score(op, truth)
 
@@ -44,7 +44,7 @@ def test_axe_dynamite_fire_with_rapid_her_tl(tmp_path, planner):
     kb = read_dir(tmp_path / "knowledge" / "03_fire")
     assert _fells_and_crafts(kb, "observed:axe_to_break", "axe_to_break", "tree_log")[1] == 1.0
     assert _fells_and_crafts(kb, "observed:dynamite", "dynamite", "pogo_stick")[1] == 1.0
-    assert any(op.provenance == "observed:fire" and dict(op.meta)["action"] == "extinguish"
+    assert any(op.provenance.origin == "observed" and op.meta.action == "extinguish"
                for op in kb.operators.values())
     fresh = Agent.from_domain(tmp_path / "knowledge" / "03_fire", planner=planner)
     env = make_env(POGOSTICK, ["axe_to_break", "dynamite", "fire"])
@@ -59,5 +59,5 @@ def test_axe_dynamite_the_papers_way(tmp_path):
     kb = read_dir(tmp_path / "knowledge" / "02_dynamite")
     for novelty in ("axe_to_break", "dynamite"):
         truth = load_novelty(novelty).ground_truth.learned_operator
-        learned = [op for op in kb.operators.values() if op.provenance == f"learned:{novelty}"]
+        learned = [op for op in kb.operators.values() if (op.provenance.origin, op.provenance.novelty) == ("learned", novelty)]
         assert learned and score(learned[0], truth)[1] == 1.0

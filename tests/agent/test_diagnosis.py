@@ -12,6 +12,7 @@ from kb_agent.agent import Agent
 from kb_agent.agent.diagnosis import diagnose
 from kb_agent.agent.executors import ScriptedExecutor, Session
 from kb_agent.agent.monitor import FailureKind
+from kb_agent.kb import Provenance
 from kb_agent.world import load_novelty, make_env
 from tests.conftest import POGOSTICK
 
@@ -49,7 +50,7 @@ def test_diagnosis_finds_failed_operator_and_unknowns(name, planner):
     # every unknown thing got a slot, with the novelty as provenance
     for entity in report.unknowns.entities:
         assert agent.kb.slots.index_of("entity", entity) is not None
-        assert agent.kb.entities[entity].provenance == f"novelty:{name}"
+        assert agent.kb.entities[entity].provenance == Provenance("novelty", name)
     for action in report.unknowns.actions:
         assert agent.kb.slots.index_of("action", action) is not None
     assert report.goal and "failed operator" in str(report)
@@ -60,7 +61,7 @@ def test_fire_is_diagnosed_when_the_blast_sets_the_table_on_fire(planner):
     `fire`: crafting fails at the burning table and the new state is found."""
     agent = Agent.from_domain(POGOSTICK, planner=planner)
     dynamite = load_novelty("dynamite").ground_truth
-    agent.executors["craft_pogo_stick"] = ScriptedExecutor(agent.kb, "craft_pogo_stick", tuple(dynamite.solution))
+    agent.store.executors["craft_pogo_stick"] = ScriptedExecutor(agent.kb, "craft_pogo_stick", tuple(dynamite.solution))
     failure, info = first_failure(agent, STACKS["fire"])
     truth = load_novelty("fire").ground_truth
     assert failure.operator == truth.expected_failure

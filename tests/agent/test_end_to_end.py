@@ -34,11 +34,11 @@ def _meet_axe(tmp_path_factory, planner, action_models: bool):
     agent = Agent.from_domain(POGOSTICK, method="rapid_her_tl", planner=planner,
                               budget=LearningBudget(total_steps=40_000, action_models=action_models), seed=0)
     agent.run_episode(make_env(POGOSTICK), seed=0)  # the world before the novelty
-    agent.label = "axe_to_break"
+    agent.enter_novelty("axe_to_break")
     env = make_env(POGOSTICK, ["axe_to_break"])
     result = agent.run_episode(env, seed=1)
     out = tmp_path_factory.mktemp("knowledge")
-    agent.save_executors(out)
+    agent.save(out)
     write(agent.kb, out)
     (out / "agent.yaml").write_text((POGOSTICK / "agent.yaml").read_text())
     return agent, result, env, out
@@ -51,7 +51,7 @@ def test_agent_recovers_and_writes_the_operator_back(learned):
     record = agent.records[-1]
     assert record.reached and record.steps <= 40_000 and record.evaluation >= 0.9
     op = agent.kb.operators["learned_break_tree_log_1"]
-    assert op.provenance == "learned:axe_to_break" and dict(op.meta)["supersedes"] == "break"
+    assert (op.provenance.origin, op.provenance.novelty) == ("learned", "axe_to_break") and op.meta.supersedes == "break"
     assert not agent.kb.operators["break"].enabled  # kept, but no longer chosen
 
 
@@ -81,8 +81,8 @@ def test_action_models_let_the_planner_close_the_gap(modelled):
     assert first.failed_operator == "break" and 0 < first.steps < 40_000
     assert all(r.closed_by == "models" and r.reached for r in agent.records)
     assert all(r.steps == 0 and r.failed_operator.startswith("observed_") for r in refined)
-    ops = {name: agent.kb.operators[name] for r in agent.records for name in r.operator.split(", ")}
-    assert all(op.provenance == "observed:axe_to_break" and dict(op.meta)["action"] == "break"
+    ops = {name: agent.kb.operators[name] for r in agent.records for name in r.operators}
+    assert all((op.provenance.origin, op.provenance.novelty) == ("observed", "axe_to_break") and op.meta.action == "break"
                for op in ops.values())
     assert not agent.kb.operators["break"].enabled  # kept, but no longer chosen
     # one model fells a tree (the operator the novelty broke), one picks up the axe

@@ -28,11 +28,12 @@ def test_planner_unavailable_is_a_logged_event(monkeypatch):
 
 
 def test_a_corrupt_checkpoint_is_refused_clearly(tmp_path):
+    from kb_agent.kb import Operator, OperatorMeta
     from kb_agent.pddl import read_dir, write
 
     kb = read_dir(POGOSTICK)
-    kb.add_operator(kb.operators["break"].__class__("learned_x", provenance="learned:t",
-                                                    meta=(("executor", "executors/learned_x.pt"), ("supersedes", "break"))))
+    kb.add_operator(Operator("learned_x", provenance="learned:t",
+                             meta=OperatorMeta(executor="executors/learned_x.pt", supersedes="break")))
     write(kb, tmp_path)
     shutil.copy(POGOSTICK / "agent.yaml", tmp_path)
     (tmp_path / "executors").mkdir()

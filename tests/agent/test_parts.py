@@ -10,7 +10,7 @@ from kb_agent.agent.encoding import Layout, compute_reward, squash
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import FailureKind, check
 from kb_agent.agent.writeback import Evidence, learn_operator
-from kb_agent.kb import Add, Atom, Entity, FluentRef, NumericEffect, Num
+from kb_agent.kb import Add, Atom, Entity, FluentRef, NumericEffect, Num, OperatorMeta
 from kb_agent.errors import KBAgentError
 from kb_agent.world import make_env
 from tests.conftest import POGOSTICK
@@ -115,7 +115,7 @@ def test_write_back_follows_sam(pogostick_kb):
     assert NumericEffect("increase", FluentRef("inventory", ("axe",)), Num(1)) not in op.effects
     assert Add(Atom("holding", ("axe",))) in op.effects
     assert NumericEffect("increase", FluentRef("inventory", ("tree_log",)), Num(1)) in op.effects
-    assert dict(op.meta) == {"supersedes": "break", "support": "2"}
+    assert op.meta == OperatorMeta(supersedes="break", support=2)
     kb.add_operator(op)  # the KB accepts it: every symbol is known
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from kb_agent.kb import (
     INITIAL, Add, And, Atom, Compare, Delete, Entity, FluentRef, ForallEffect, KBError, Not, Num,
-    NumericEffect, Operator, SlotsFull, State, When, holds,
+    NumericEffect, Operator, Provenance, SlotsFull, State, When, holds,
 )
 from kb_agent.kb.state import apply
 
@@ -28,8 +28,8 @@ def test_add_entity_and_operator_record_provenance(pogostick_kb):
     op = Operator("collect_axe", (), And((Atom("facing", ("axe",)),)),
                   (NumericEffect("increase", FluentRef("inventory", ("axe",)), Num(1)),), provenance="learned:1")
     kb.add_operator(op)
-    assert kb.entities["axe"].provenance == "novelty:axe_to_break"
-    assert kb.operators["collect_axe"].provenance == "learned:1"
+    assert kb.entities["axe"].provenance == Provenance("novelty", "axe_to_break")
+    assert kb.operators["collect_axe"].provenance == Provenance("learned", "1")
     assert kb.operators["break"].provenance == INITIAL
     assert [c.name for c in kb.history[-2:]] == ["axe", "collect_axe"]
 

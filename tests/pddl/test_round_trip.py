@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import pytest
 
-from kb_agent.kb import Entity
+from kb_agent.kb import Entity, OperatorMeta
 from kb_agent.pddl import Source, format_domain, format_problem, read, read_dir, round_trip
 from tests.conftest import DOMAINS, FIXTURES
 
@@ -65,7 +65,7 @@ def test_provenance_slots_meta_and_disabled_operators_survive(pogostick_kb):
     assert ";;| (:action break" in text and ";;@ provenance operator learned_plank_1" in text
     again = round_trip(kb)
     assert again == kb, str(kb.diff(again))
-    assert dict(again.operators["learned_plank_1"].meta) == {"success_rate": "0.99", "support": "12"}
+    assert again.operators["learned_plank_1"].meta == OperatorMeta(support=12, success_rate=0.99)
 
 
 def test_unmodelled_sections_are_carried_through_verbatim():

@@ -1,0 +1,46 @@
+"""Action models learned from every transition the agent sees (beyond the paper).
+
+The paper closes a novelty's gap with RL alone. Here every env step the agent takes, while
+executing plans and while exploring for an executor, is also evidence of what its action
+does, in the KB's terms. From that evidence each env action gets *rules*:
+
+- transitions are grouped by their **effect**: the atoms added and deleted and the numeric
+  changes (e.g. ``collect_water``: ``(inventory water)`` +1);
+- for each effect a **sequential-covering** learner (as in CN2 / FOIL) finds conjunctions of
+  conditions, atoms true or false and thresholds ``(>= f v)`` / ``(<= f v)``, that hold in
+  the states the action had that effect from and in none of those it had another (or no)
+  effect from. Conditions are chosen greedily by FOIL's gain, atoms before counts; a rule
+  stops growing as soon as it excludes every counter-example, so it is the most general
+  one the evidence allows, and execution monitoring adds the counter-examples that refine
+  it. A count an effect decreases is always required to be at least the decrease;
+- an action whose outcome is not a function of the KB state (``forward`` lands on whatever
+  the map holds) shows conflicting outcomes from one state and gets no rule;
+- a novelty can change what an action does, so each transition carries its *era* (the
+  novelty the agent was in), and the era is one more feature a rule may test. A rule that
+  holds only in a past era (``break`` fells a tree bare-handed, before the axe novelty) is
+  dropped; a test that the current era passes is left out of the operator;
+- a state is described in the words the KB had when it was seen. A fact about a predicate
+  or entity the KB learned of later *in the same era* (``on_fire``, seen burning before the
+  fire's diagnosis named it) is *unknown* there, not false, and no condition holds on an
+  unknown value; in an earlier era, the novelty had not happened, so such facts are false.
+
+Each rule becomes a ground operator ``observed_<action>_<n>`` carried out by that one action,
+so the planner can chain what exploration found (e.g. pick up the bowl, collect water five
+times, put out the fire, craft) where RL would need a far longer horizon. Positives that an
+enabled operator of the KB already predicts are left out: only new knowledge makes rules.
+
+The package has one module per part: :mod:`.log` (the transitions, per action, with their
+eras and vocabularies), :mod:`.rules` (the covering learner) and :mod:`.closing` (rules put
+into a KB, and the planner asked whether they close a gap).
+
+>>> log = TransitionLog()
+>>> log.add("collect_water", before, after)   # doctest: +SKIP
+>>> rules = learn_rules(log)                    # doctest: +SKIP
+"""
+
+from kb_agent.agent.action_models.closing import ModelCheck, ModelGaps
+from kb_agent.agent.action_models.log import Effect, Seen, TransitionLog, effect_of
+from kb_agent.agent.action_models.rules import Condition, Rule, learn_rules, operator_base
+
+__all__ = ["Condition", "Effect", "ModelCheck", "ModelGaps", "Rule", "Seen", "TransitionLog", "effect_of",
+           "learn_rules", "operator_base"]

@@ -1,0 +1,115 @@
+"""Closing a gap with action models: rules into a KB, and the planner asked if they suffice.
+
+At a failure, and while an executor learns (on the schedule of :class:`ModelCheck`), the
+agent learns rules for the env's actions from every transition it saw and asks the planner
+for a plan with them, without the failed operator, from the failure's states. If one
+exists, the gap is closed: the rules the plans use join the KB as ground operators
+``observed_<action>_<n>``, each carried out by its one env action.
+"""
+
+from __future__ import annotations
+
+from kb_agent.agent.action_models.log import TransitionLog
+from kb_agent.agent.action_models.rules import Rule, learn_rules, operator_base
+from kb_agent.agent.executors import groundings
+from kb_agent.agent.store import ExecutorStore
+from kb_agent.kb import KnowledgeBase, Operator, Provenance, State
+from kb_agent.planning import Planner
+
+
+def observed(op: Operator) -> bool:
+    """Whether an operator is an action model the agent learned from transitions."""
+    return op.provenance.origin == "observed"
+
+
+class ModelGaps:
+    """The planner closes gaps with rules learned from the transition log."""
+
+    def __init__(self, kb: KnowledgeBase, store: ExecutorStore, log: TransitionLog, planner: Planner):
+        self.kb, self.store, self.log, self.planner = kb, store, log, planner
+
+    def close(self, failed: str, states: list[State], provenance: Provenance) -> list[str]:
+        """Learn action models from all evidence; if the planner, with them and without the
+        failed operator, reaches the goal from every state in ``states``, put the rules its
+        plans use into the KB (and refine the observed operators already there) and return
+        the names of the observed operators the plans use; otherwise change nothing, return []."""
+        rules = learn_rules(self.log, lambda *t: self.explained(*t, failed=failed))
+        trial = self.kb.snapshot()
+        apply_rules(trial, rules, failed, None, provenance)
+        used: set[str] = set()
+        for state in states:
+            plan = self.planner.solve(trial, init=state)
+            if not plan.solved:
+                return []
+            used |= {step.operator for step in plan.plan if observed(trial.operators[step.operator])}
+        apply_rules(self.kb, rules, failed, used, provenance)
+        for name in sorted(used):
+            self.store.bind_observed(name)
+        return sorted(used)
+
+    def explained(self, action: str, before: State, after: State, failed: str = "") -> bool:
+        """Whether an enabled operator of the KB (not an observed one) carried out by this one
+        action predicts the transition; free parameters range over the entities in the
+        state's facts (e.g. ``approach ?from ?to``: ``?from`` is what the agent faces)."""
+        context = sorted({x for atom in before.atoms for x in atom.args})
+        for name, executor in self.store.executors.items():
+            op = self.kb.operators.get(name)
+            if op is None or not op.enabled or observed(op) or name == failed or len(executor.template) != 1:
+                continue
+            for args in groundings(op, executor.template[0], action, context):
+                if self.kb.applicable(name, args, before) and self.kb.apply(name, args, before) == after:
+                    return True
+        return False
+
+
+def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str] | None,
+                provenance: Provenance) -> None:
+    """Refine the observed operators of ``kb`` with ``rules`` (one whose rule is gone is
+    disabled), add the other rules as new operators (only those named in ``keep``, unless
+    it is None) and disable the failed operator (unless it is an observed one: those are
+    refined instead). Names are given in the same order every time, so a trial KB and
+    the KB agree on them."""
+    fresh = list(rules)
+    for name, op in list(kb.operators.items()):
+        if not (op.enabled and observed(op)):
+            continue
+        same = [r for r in fresh if r.action == op.meta.action and r.operator(name, op.provenance).effects == op.effects]
+        if not same:
+            kb.disable_operator(name, provenance)
+            continue
+        fresh.remove(same[0])
+        new = same[0].operator(name, op.provenance)
+        if new != op:
+            kb.replace_operator(name, new)
+    taken: set[str] = set()
+    for rule in fresh:
+        name = kb.fresh_operator_name(operator_base(rule.action), taken)
+        taken.add(name)
+        if keep is None or name in keep:
+            kb.add_operator(rule.operator(name, provenance))
+    op = kb.operators.get(failed)
+    if op is not None and op.enabled and not observed(op):
+        kb.disable_operator(failed, provenance)
+
+
+class ModelCheck:
+    """When a learner's progress calls for planning with action models: when the evidence
+    shows a new kind of outcome (after ``first`` steps, then twice as long after each check
+    that finds no plan, up to ``every``), or every ``every`` steps. ``closed`` names the
+    observed operators once a check closed the gap."""
+
+    def __init__(self, gaps: ModelGaps, failed: str, states: list[State], provenance: Provenance,
+                 first: int, every: int):
+        self.gaps, self.failed, self.states, self.provenance = gaps, failed, states, provenance
+        self.every, self.gap = every, first
+        self.steps, self.classes = 0, gaps.log.classes()
+        self.closed: list[str] = []
+
+    def __call__(self, steps: int) -> bool:
+        """True when this check closed the gap (learning should stop)."""
+        classes, since = self.gaps.log.classes(), steps - self.steps
+        if not ((classes > self.classes and since >= self.gap) or since >= self.every):
+            return False
+        self.steps, self.classes, self.gap = steps, classes, min(2 * self.gap, self.every)
+        self.closed = self.gaps.close(self.failed, self.states, self.provenance)
+        return bool(self.closed)

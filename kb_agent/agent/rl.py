@@ -1,0 +1,124 @@
+"""RL executors for a gap (the paper's recovery): the MDP, the learner, knowledge-guided
+exploration, and the greedy evaluation whose successful runs are the write-back's evidence.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import replace
+from typing import Callable
+
+import numpy as np
+
+from kb_agent import seeds
+from kb_agent.agent.action_models import TransitionLog
+from kb_agent.agent.detector import Detector
+from kb_agent.agent.encoding import Layout
+from kb_agent.agent.executors import DeadEnds
+from kb_agent.agent.mdp import ExecutorMDP
+from kb_agent.agent.methods import LearningBudget, Method, make_learner
+from kb_agent.agent.monitor import Failure
+from kb_agent.agent.reporter import QuietReporter
+from kb_agent.agent.store import ExecutorStore
+from kb_agent.agent.writeback import Evidence
+from kb_agent.kb import INITIAL, Atom, KnowledgeBase, walk
+from kb_agent.learning import Learner, LearnResult
+
+
+class ExecutorTrainer:
+    """Trains executors with the method's learner on MDPs formed at failures."""
+
+    def __init__(self, kb: KnowledgeBase, detector: Detector, method: Method, budget: LearningBudget,
+                 log: TransitionLog | None, reporter: QuietReporter, seed: int):
+        self.kb, self.detector, self.method, self.budget = kb, detector, method, budget
+        self.log, self.reporter, self.seed = log, reporter, seed
+
+    def train(self, label: str, attempt: int, layout: Layout, tasks, env, previous: Learner | None,
+              transfer: bool, weights: np.ndarray | None, stop: Callable[[int], bool] | None = None,
+              ) -> tuple[Learner, LearnResult, ExecutorMDP]:
+        """A learner trained on an MDP of ``tasks`` ((start, goal) pairs) until the threshold,
+        the budget, or ``stop(steps)`` says a check closed the gap."""
+        seed = self.seed + attempt
+        mdp = ExecutorMDP(copy.deepcopy(env), layout, self.detector, tasks, max_steps=self.budget.episode_steps,
+                          seed=seed, return_share=self.budget.return_share, log=self.log)
+        learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
+                               seed=seed, previous=previous if transfer else None)
+        progress = self.reporter.learning(label, self.budget.total_steps)
+        callback = progress if stop is None else (lambda p: progress(p) is not False and not stop(p.steps))
+        try:
+            result = learner.learn(mdp, callback=callback, exploration_weights=weights)
+        finally:
+            self.reporter.close_learning()
+        return learner, result, mdp
+
+    def evaluate(self, label: str, learner: Learner, mdp: ExecutorMDP, record) -> tuple[Evidence, float]:
+        """Greedy evaluation of a learner that reached the threshold while exploring; while it
+        falls short greedily and budget is left, it trains on with exploration at its floor."""
+        episodes = self.budget.evidence_episodes
+        evidence, rate = collect_evidence(learner, mdp, episodes, seed=self.seed)
+        while rate < self.budget.success_threshold and record.steps < self.budget.total_steps:
+            floor = learner.config.exploration_final_eps
+            learner.config = replace(learner.config, total_steps=self.budget.total_steps - record.steps,
+                                     exploration_initial_eps=floor)
+            more = learner.learn(mdp, callback=self.reporter.learning(label, learner.config.total_steps),
+                                 exploration_weights=learner.exploration_weights)
+            self.reporter.close_learning()
+            record.steps += more.steps
+            record.episodes += more.episodes
+            record.wall_time += more.wall_time
+            record.success_curve += [(record.steps - more.steps + s, v) for s, v in more.success_curve]
+            evidence, rate = collect_evidence(learner, mdp, episodes, seed=self.seed)
+        return evidence, rate
+
+
+def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tuple[Evidence, float]:
+    """Run the greedy policy; successful runs (start, end) are the evidence for write-back."""
+    evidence = Evidence()
+    successes = 0
+    share, mdp.return_share = mdp.return_share, 0.0  # evaluate from the true failure states only
+    for k in range(episodes):
+        obs, info = mdp.reset(seed=seeds.evidence_episode(seed, k))
+        start = info["state"]
+        done, dead_ends = False, DeadEnds()
+        while not done:
+            state = info["state"]
+            action = learner.act(obs, action_mask=dead_ends.mask(state, info["action_mask"]), greedy=True)
+            obs, _, terminated, truncated, info = mdp.step(action)
+            if not info["world"]["action_effect"]:
+                dead_ends.add(state, action)
+            done = terminated or truncated
+        if info["is_success"]:
+            successes += 1
+            evidence.add(start, info["state"])
+    mdp.return_share = share
+    return evidence, successes / episodes
+
+
+def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
+                        focus: set[str] = frozenset(), used: set[str] = frozenset()) -> np.ndarray:
+    """Knowledge-guided exploration: random actions favour what the diagnosis marked as new
+    (actions in filled slots, actions that name a new entity) and what the failed operator
+    itself involves (``focus``: its own actions, and actions on the entities it tests), and
+    disfavour known actions that no operator of the KB uses (``used`` lists those that are)."""
+    new_entities = {e for e, ent in kb.entities.items() if ent.provenance != INITIAL}
+    weights = np.ones(layout.n_actions, dtype=np.float64)
+    for i, action in enumerate(layout.actions):
+        if action is None:
+            continue
+        words = set(action.split())
+        if kb.actions.get(action, INITIAL) != INITIAL or words & new_entities or action in focus:
+            weights[i] = boost
+        elif used and action not in used:
+            weights[i] = 1.0 / boost
+    return weights
+
+
+def focus(kb: KnowledgeBase, store: ExecutorStore, failure: Failure) -> set[str]:
+    """The failed operator's own actions and those acting on the entities whose facts
+    (predicates, not counts) it tests, e.g. ``approach crafting_table``."""
+    executor = store.get(failure.operator)
+    own = set(executor.actions(failure.args)) if executor is not None else set()
+    op = kb.operators[failure.operator]
+    entities = {a for node in walk(op.precondition.bind(op.binding(failure.args)))
+                if isinstance(node, Atom) for a in node.args if a in kb.entities}
+    return own | {a for a in kb.actions if set(a.split()[1:]) & entities}

@@ -1,0 +1,84 @@
+"""The executor store: how each operator of the KB is carried out, and what learned ones
+learned from.
+
+Scripted executors come from agent.yaml's operator -> action mapping; observed operators
+(action models) are carried out by their one env action; learned operators by a trained
+policy, kept with its evidence (the successful runs its operator model is learned from) and
+its tasks (the start states and goals it trains on), so a later failure can refine it. On
+disk, a written domain folder holds the checkpoints beside its PDDL.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from kb_agent.agent.executors import Executor, LearnedExecutor, ScriptedExecutor, scripted_executors, template_match
+from kb_agent.agent.writeback import Evidence, root_operator
+from kb_agent.kb import KnowledgeBase
+from kb_agent.learning import Learner
+
+
+class ExecutorStore:
+    """Executors by operator name, with the learned ones' evidence and tasks."""
+
+    def __init__(self, kb: KnowledgeBase, mapping: dict[str, list[str]], episode_steps: int):
+        self.kb, self.episode_steps = kb, episode_steps
+        self.executors: dict[str, Executor] = dict(scripted_executors(kb, mapping))
+        self.evidence: dict[str, Evidence] = {}  # successful runs of each learned executor
+        self.tasks: dict[str, list] = {}  # (start, goal) pairs each learned executor trains on
+        self.last_learner: Learner | None = None  # what the next executor starts from, with transfer
+
+    def get(self, name: str) -> Executor | None:
+        return self.executors.get(name)
+
+    def learned(self, name: str) -> LearnedExecutor | None:
+        """The learned executor of an operator, or None when it has another kind."""
+        executor = self.executors.get(name)
+        return executor if isinstance(executor, LearnedExecutor) else None
+
+    def bind_observed(self, name: str) -> None:
+        """An observed operator is carried out by the one env action it models."""
+        self.executors[name] = ScriptedExecutor(self.kb, name, (self.kb.operators[name].meta.action,))
+
+    def add_learned(self, name: str, learner: Learner, evidence: Evidence, tasks: list) -> None:
+        self.executors[name] = LearnedExecutor(self.kb, name, learner, root_operator(self.kb, name),
+                                               self.episode_steps)
+        self.evidence[name], self.tasks[name] = evidence, tasks
+        self.last_learner = learner
+
+    def retrain(self, name: str, learner: Learner, evidence: Evidence, tasks: list) -> None:
+        """A learned executor trained on: its new policy, tasks and successful runs."""
+        self.learned(name).learner = learner
+        self.tasks[name] = tasks
+        for start, end in evidence.runs:
+            self.evidence[name].add(start, end)
+        self.last_learner = learner
+
+    def used_actions(self) -> set[str]:
+        """Env actions the KB's operators are carried out with (templates filled every way)."""
+        return {a for executor in self.executors.values() for template in executor.template
+                for a in self.kb.actions if template_match(template, a) is not None}
+
+    # --- on disk -----------------------------------------------------------------------
+
+    def save(self, directory: Path) -> None:
+        """Checkpoints and evidence of the learned executors; their operators' meta says where."""
+        (directory / "executors").mkdir(parents=True, exist_ok=True)
+        for name, executor in self.executors.items():
+            if isinstance(executor, LearnedExecutor):
+                executor.learner.save(directory / "executors" / f"{name}.pt")
+                self.evidence[name].save(directory / "executors" / f"{name}.evidence.json")
+                self.kb.set_operator_meta(name, executor=f"executors/{name}.pt")
+
+    def load(self, directory: Path) -> None:
+        """Executors for the observed and learned operators of a KB read from ``directory``."""
+        from kb_agent.learning import load_learner
+
+        for name, op in self.kb.operators.items():
+            if op.meta.action is not None and op.enabled:
+                self.bind_observed(name)
+            if op.meta.executor is None or not op.enabled:
+                continue
+            learner = load_learner(directory / op.meta.executor)
+            evidence = Evidence.load(directory / "executors" / f"{name}.evidence.json")
+            self.add_learned(name, learner, evidence, [])
