@@ -16,7 +16,7 @@ from kb_agent.errors import KBAgentError
 COMMANDS: dict[str, tuple[str, str]] = {
     "plan": ("kb_agent.commands.plan", "plan a domain's problem and print the plan"),
     "check": ("kb_agent.commands.check", "parse, round-trip and plan a domain; say what is wrong"),
-    "play": ("kb_agent.world.play", "step through a world by typing action names"),
+    "play": ("kb_agent.commands.play", "step through a world by typing action names"),
     "bench": ("kb_agent.commands.bench", "measure speed and sample efficiency"),
     "run": ("kb_agent.commands.run", "run the agent on a domain through a curriculum of novelties"),
     "demo": ("kb_agent.commands.demo", "a short novelty curriculum on the pogostick domain"),

@@ -19,5 +19,12 @@ from kb_agent.agent.methods import METHODS, LearningBudget, get_method
 from kb_agent.agent.recovery import LearningRecord
 from kb_agent.agent.reporter import QuietReporter, Reporter
 
+
+
+def agent_class(method: str) -> type[Agent]:
+    """The agent a method runs in: :class:`Agent` (planning), or :class:`HERAgent` for ``her``."""
+    return Agent if get_method(method).planning else HERAgent
+
+
 __all__ = ["Agent", "EpisodeResult", "HERAgent", "LearningBudget", "LearningRecord", "METHODS", "QuietReporter",
-           "Reporter", "get_method"]
+           "Reporter", "agent_class", "get_method"]

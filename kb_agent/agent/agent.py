@@ -26,6 +26,7 @@ from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.rl import ExecutorTrainer
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.store import ExecutorStore
+from kb_agent import resources
 from kb_agent.errors import KBAgentError
 from kb_agent.kb import Entity, KnowledgeBase, Provenance, SlotsFull, State
 from kb_agent.pddl import read_dir
@@ -47,10 +48,15 @@ class EpisodeResult:
 class Agent:
     """A knowledge-based agent over one KnowledgeBase (see the module docstring)."""
 
+    plans = True  # the methods it runs plan with the KB (all but the pure-HER baseline)
+
     def __init__(self, kb: KnowledgeBase, spec: AgentSpec, method: str = "rapid_her_tl",
                  budget: LearningBudget | None = None, planner: Planner | None = None, seed: int = 0,
                  reporter: QuietReporter | None = None, max_steps: int = 400, models: TransitionLog | None = None):
         self.kb, self.spec, self.method = kb, spec, get_method(method)
+        if self.method.planning != self.plans:
+            raise KBAgentError(f"method {method!r} is for {'an Agent' if self.method.planning else 'a HERAgent'}; "
+                               "kb_agent.agent.agent_class(method) gives the class of a method")
         self.budget = budget or LearningBudget()
         self.planner = planner or Planner(timeout=10.0)
         self.seed, self.max_steps = seed, max_steps
@@ -70,13 +76,9 @@ class Agent:
 
     @classmethod
     def from_domain(cls, domain_dir: str | Path, **kwargs) -> Agent:
-        """An agent over a domain folder: its PDDL, its agent.yaml, and any saved executors.
-        The method decides the kind: ``her`` learns one policy for the whole task."""
-        if cls is Agent and not get_method(kwargs.get("method", "rapid_her_tl")).planning:
-            from kb_agent.agent.her_agent import HERAgent
-
-            cls = HERAgent
-        domain_dir = Path(domain_dir)
+        """An agent over a domain folder (or a shipped domain's name): its PDDL, its
+        agent.yaml, and any saved executors."""
+        domain_dir = resources.domain_dir(domain_dir)
         agent = cls(read_dir(domain_dir), load_agent_spec(domain_dir),
                     models=TransitionLog.load(domain_dir / "transitions.json.gz"), **kwargs)
         agent.store.load(domain_dir)

@@ -19,8 +19,10 @@ from kb_agent.learning import Learner
 class HERAgent(Agent):
     """Learns the whole task with HER and acts with that policy (the ``her`` method)."""
 
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
+    plans = False
+
+    def __init__(self, *args, method: str = "her", **kwargs):
+        super().__init__(*args, method=method, **kwargs)
         self.task_executor: Learner | None = None
         self._task_label: str | None = None  # the novelty it last learned for
 

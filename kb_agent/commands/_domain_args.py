@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from kb_agent.agent.methods import LearningBudget
 from kb_agent.errors import SourceError
+from kb_agent.resources import domain_dir
 
 
 def add_domain_arguments(parser: argparse.ArgumentParser) -> None:
@@ -15,6 +17,8 @@ def add_domain_arguments(parser: argparse.ArgumentParser) -> None:
 
 def domain_files(args: argparse.Namespace) -> tuple[Path, Path]:
     domain = Path(args.domain)
+    if not domain.exists() and not args.problem:
+        domain = domain_dir(domain)  # a shipped domain's name
     if domain.is_dir():
         if args.problem:
             raise SourceError("give either a domain folder or a domain and a problem file", file=args.domain)
@@ -28,8 +32,11 @@ def domain_files(args: argparse.Namespace) -> tuple[Path, Path]:
 
 def add_budget_arguments(parser: argparse.ArgumentParser) -> None:
     """What a learning attempt may spend, and whether action models may close gaps."""
-    parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt (default 60000)")
-    parser.add_argument("--episode-steps", type=int, default=40, help="steps per learning episode (default 40)")
+    defaults = LearningBudget()
+    parser.add_argument("--budget", type=int, default=defaults.total_steps,
+                        help=f"env steps per learning attempt (default {defaults.total_steps})")
+    parser.add_argument("--episode-steps", type=int, default=defaults.episode_steps,
+                        help=f"steps per learning episode (default {defaults.episode_steps})")
     parser.add_argument("--no-action-models", dest="action_models", action="store_false",
                         help="close gaps with RL executors only, as the paper does (default: the planner "
                              "also tries action models learned from every transition)")

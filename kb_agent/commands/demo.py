@@ -10,14 +10,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-POGOSTICK = Path(__file__).resolve().parents[2] / "domains" / "pogostick"
-
+from kb_agent.agent.methods import METHODS
+from kb_agent.commands._domain_args import add_budget_arguments, budget_of
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--novelty", action="append", metavar="NAME",
                         help="novelties to inject, in order (default: axe_to_break dynamite)")
-    parser.add_argument("--method", default="rapid_her_tl")
-    parser.add_argument("--budget", type=int, default=60_000, help="env steps per learning attempt")
+    parser.add_argument("--method", default="rapid_her_tl", choices=sorted(METHODS))
+    add_budget_arguments(parser)
     parser.add_argument("--eval-episodes", type=int, default=20)
     parser.add_argument("--run-dir", default="runs/demo")
     parser.add_argument("--fresh", action="store_true", help="start over instead of resuming runs/demo")
@@ -34,8 +34,8 @@ def run(args: argparse.Namespace) -> int:
     run_dir = Path(args.run_dir)
     if args.fresh and run_dir.exists():
         shutil.rmtree(run_dir)
-    curriculum = from_novelties(POGOSTICK, args.novelty or ["axe_to_break", "dynamite"], episodes=3)
-    config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget={"total_steps": args.budget})
+    curriculum = from_novelties("pogostick", args.novelty or ["axe_to_break", "dynamite"], episodes=3)
+    config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget=budget_of(args))
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=True), resume=True)
     print()
     print_summary(results)

@@ -19,8 +19,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from kb_agent.datafiles import load
 from kb_agent.errors import SourceError
-
-ROOT = Path(__file__).resolve().parents[2]
+from kb_agent.resources import domain_dir
 
 
 class Stage(BaseModel):
@@ -43,8 +42,7 @@ class Curriculum(BaseModel):
         return [s.novelty for s in self.stages[: index + 1] if s.novelty]
 
     def domain_dir(self) -> Path:
-        path = Path(self.domain)
-        return path if path.is_absolute() or path.exists() else ROOT / path
+        return domain_dir(self.domain)
 
 
 def from_novelties(domain: str | Path, novelties: list[str], episodes: int = 3,
@@ -58,6 +56,10 @@ def from_novelties(domain: str | Path, novelties: list[str], episodes: int = 3,
 def load_curriculum(path: str | Path) -> Curriculum:
     """A validated curriculum file; a bad one gets one message naming file and field."""
     curriculum = load(Curriculum, path)
-    if not (curriculum.domain_dir() / "domain.pddl").is_file():
+    try:
+        found = (curriculum.domain_dir() / "domain.pddl").is_file()
+    except SourceError as err:
+        raise SourceError(err.message, file=str(path), field="domain") from None
+    if not found:
         raise SourceError(f"no domain.pddl in {curriculum.domain!r}", file=str(path), field="domain")
     return curriculum

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from kb_agent import seeds
-from kb_agent.agent import Agent, LearningBudget, QuietReporter
+from kb_agent.agent import Agent, LearningBudget, QuietReporter, agent_class
 from kb_agent.errors import KBAgentError
 from kb_agent.experiments.curriculum import Curriculum
 from kb_agent.pddl import write
@@ -81,7 +81,7 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     domain = curriculum.domain_dir()
     planner = Planner(timeout=config.planner_timeout, cache=PlanCache(plan_cache or run_dir / "plan_cache"))
     start_dir = stage_dir(run_dir, len(done) - 1, done[-1].stage) if done else domain
-    agent = Agent.from_domain(start_dir, method=config.method, budget=config.learning_budget(),
+    agent = agent_class(config.method).from_domain(start_dir, method=config.method, budget=config.learning_budget(),
                               planner=planner, seed=config.seed, reporter=reporter, max_steps=config.max_steps)
     if done:
         reporter.emit("message", f"resuming {run_dir}: {len(done)} stage(s) done, from {start_dir}")

@@ -51,30 +51,31 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Sequence
 
+from kb_agent.resources import domain_dir
 from kb_agent.world.env import GridWorldEnv, InvalidActionError
 from kb_agent.world.novelty import Novelty, apply_novelty, load_novelty
 from kb_agent.world.render import save_episode
 from kb_agent.world.spec import WorldSpec, load_world
 
-DOMAINS_DIR = Path(__file__).resolve().parents[2] / "domains"
 
 __all__ = ["GridWorldEnv", "InvalidActionError", "Novelty", "WorldSpec", "apply_novelty",
            "build_world", "load_novelty", "load_world", "make_env", "save_episode"]
 
 
-def build_world(domain_dir: str | Path, novelties: Sequence[str | Path | Novelty] = ()) -> WorldSpec:
-    """A domain's world with the novelties applied in order (each on top of those before)."""
-    world = load_world(domain_dir)
+def build_world(domain: str | Path, novelties: Sequence[str | Path | Novelty] = ()) -> WorldSpec:
+    """A domain's world (a folder, or a shipped domain's name) with the novelties applied in
+    order (each on top of those before)."""
+    world = load_world(domain_dir(domain))
     for novelty in novelties:
         world = apply_novelty(world, novelty if isinstance(novelty, Novelty) else load_novelty(novelty))
     return world
 
 
-def make_env(domain_dir: str | Path = DOMAINS_DIR / "pogostick",
+def make_env(domain: str | Path = "pogostick",
              novelties: Sequence[str | Path | Novelty] = (), render_mode: str | None = None,
              max_steps: int | None = None, seed: int | None = None) -> GridWorldEnv:
-    """The gymnasium env of a domain folder with novelties (names resolve in `novelties/`)."""
-    return GridWorldEnv(build_world(domain_dir, novelties), render_mode=render_mode,
+    """The gymnasium env of a domain (a folder or a shipped name) with novelties (names or files)."""
+    return GridWorldEnv(build_world(domain, novelties), render_mode=render_mode,
                         max_steps=max_steps, seed=seed)
 
 

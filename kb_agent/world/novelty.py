@@ -12,20 +12,16 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from kb_agent.errors import SourceError
-from kb_agent.datafiles import read_yaml, validate
+from kb_agent.datafiles import FrozenModel, read_yaml, validate
+from kb_agent.resources import novelty_file
 from kb_agent.world.spec import EntitySpec, RuleSpec, WorldSpec, parse_world
 
-NOVELTY_DIR = Path(__file__).resolve().parents[2] / "novelties"
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class RuleChange(_Frozen):
+class RuleChange(FrozenModel):
     """A change to an existing rule: the keys given replace the rule's keys (null deletes one)."""
 
     action: str | None = None
@@ -33,7 +29,7 @@ class RuleChange(_Frozen):
     do: dict[str, Any] = Field(default_factory=dict)
 
 
-class RulePatch(_Frozen):
+class RulePatch(FrozenModel):
     """How a novelty edits the rule list."""
 
     add: list[RuleSpec] = Field(default_factory=list)
@@ -41,7 +37,7 @@ class RulePatch(_Frozen):
     remove: list[str] = Field(default_factory=list)
 
 
-class OperatorTruth(_Frozen):
+class OperatorTruth(FrozenModel):
     """The operator a learner should write back for this novelty, as PDDL literals, for
     scoring write-back (precision and recall); never shown to the agent."""
 
@@ -50,7 +46,7 @@ class OperatorTruth(_Frozen):
     side_effects: list[str] = Field(default_factory=list, description="true effects it may also have")
 
 
-class GroundTruth(_Frozen):
+class GroundTruth(FrozenModel):
     """What the novelty makes new, for scoring a diagnosis; never shown to the agent."""
 
     new_entities: list[str] = Field(default_factory=list)
@@ -69,7 +65,7 @@ class GroundTruth(_Frozen):
     notes: str = ""
 
 
-class Novelty(_Frozen):
+class Novelty(FrozenModel):
     """One validated novelty file."""
 
     name: str = Field(min_length=1)
@@ -86,17 +82,9 @@ class Novelty(_Frozen):
     source: str = Field("", description="file it was read from (set on load)")
 
 
-def novelty_path(name_or_path: str | Path) -> Path:
-    """Where a novelty lives: a path as given, or a bare name resolved in `novelties/`."""
-    text = str(name_or_path)
-    if text.endswith((".yaml", ".yml")) or "/" in text:
-        return Path(text)
-    return NOVELTY_DIR / f"{text}.yaml"
-
-
 def load_novelty(name_or_path: str | Path) -> Novelty:
     """The validated novelty of a name (`novelties/<name>.yaml`) or a path."""
-    path = novelty_path(name_or_path)
+    path = novelty_file(name_or_path)
     return validate(Novelty, {**read_yaml(path), "source": str(path)}, str(path))
 
 

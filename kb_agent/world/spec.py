@@ -11,10 +11,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
-from kb_agent.datafiles import read_yaml, validate
-
+from kb_agent.datafiles import FrozenModel, read_yaml, validate
 from kb_agent.errors import SourceError
 
 # Actions the engine itself provides; world files must not redefine them.
@@ -22,11 +21,7 @@ NAVIGATION_ACTIONS = ("forward", "left", "right")
 MACRO_PREFIXES = ("approach ", "select ")
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class EntitySpec(_Frozen):
+class EntitySpec(FrozenModel):
     """One entity type that can stand on the map (it blocks movement unless it is free space)."""
 
     count: int = Field(0, ge=0, description="how many a new map holds")
@@ -36,7 +31,7 @@ class EntitySpec(_Frozen):
     color: tuple[int, int, int] = Field((128, 128, 128), description="RGB in the rgb_array render")
 
 
-class Condition(_Frozen):
+class Condition(FrozenModel):
     """When a rule applies. Every field left out holds trivially."""
 
     facing: str | None = Field(None, description="entity type in front of the agent")
@@ -47,7 +42,7 @@ class Condition(_Frozen):
     faced_lacks: list[str] = Field(default_factory=list, description="states the faced entity must not have")
 
 
-class Effect(_Frozen):
+class Effect(FrozenModel):
     """What a rule does when it fires. Negative inventory changes also act as requirements."""
 
     inventory: dict[str, int] = Field(default_factory=dict, description="item -> change in count")
@@ -60,7 +55,7 @@ class Effect(_Frozen):
         default_factory=dict, description="entity type -> states every one of them loses")
 
 
-class RuleSpec(_Frozen):
+class RuleSpec(FrozenModel):
     """A named rule of one action: the first rule of an action whose condition holds fires."""
 
     name: str = Field(min_length=1)
@@ -69,7 +64,7 @@ class RuleSpec(_Frozen):
     do: Effect
 
 
-class MapSpec(_Frozen):
+class MapSpec(FrozenModel):
     """Map size and the two structural entity types: free space and the border."""
 
     width: int = Field(12, ge=3)
@@ -78,20 +73,20 @@ class MapSpec(_Frozen):
     border: str = "wall"
 
 
-class StartSpec(_Frozen):
+class StartSpec(FrozenModel):
     """How a new episode starts when reset options do not say otherwise."""
 
     facing: str | None = Field(None, description="entity type in front of the agent; null: anything")
     inventory: dict[str, int] = Field(default_factory=dict, description="item -> count")
 
 
-class GoalSpec(_Frozen):
+class GoalSpec(FrozenModel):
     """The task goal: minimum inventory counts (terminated=True once all hold)."""
 
     inventory: dict[str, int] = Field(min_length=1)
 
 
-class WorldSpec(_Frozen):
+class WorldSpec(FrozenModel):
     """A whole world: what the simulator does, after any novelties were applied."""
 
     name: str = Field(min_length=1)

@@ -1,17 +1,13 @@
-"""The world stands alone: it imports nothing of the agent side, and its ids and maps are
-the same in every process."""
+"""The world's ids and maps are the same in every process (what it may import:
+tests/test_layers.py)."""
 
 from __future__ import annotations
 
-import ast
 import json
 import subprocess
 import sys
 
 from world_helpers import ROOT
-
-ALLOWED = ("kb_agent.errors", "kb_agent.datafiles", "kb_agent.world")
-FORBIDDEN = ("torch", "unified_planning", "up_enhsp")
 
 PROBE = """
 import json, sys
@@ -23,16 +19,6 @@ for a in range(env.action_space.n):
 print(json.dumps([info["entity_names"], info["item_names"], info["action_names"], info["world"],
                   obs["lidar"].tolist(), env.state.grid]))
 """
-
-
-def test_world_imports_only_itself_and_errors():
-    for path in sorted((ROOT / "kb_agent/world").glob("*.py")):
-        for node in ast.walk(ast.parse(path.read_text())):
-            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
-                [node.module or ""] if isinstance(node, ast.ImportFrom) else []
-            for name in names:
-                assert not name.startswith("kb_agent") or name.startswith(ALLOWED), f"{path.name}: {name}"
-                assert not name.startswith(FORBIDDEN), f"{path.name}: {name}"
 
 
 def test_ids_and_maps_identical_across_processes():

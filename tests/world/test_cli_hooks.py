@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import argparse
 import io
 
 from world_helpers import ROOT, make
 from kb_agent import cli
-from kb_agent.world import bench, play
+from kb_agent.world import play
 
 
 def test_play_runs_a_scripted_sequence(capsys):
@@ -39,8 +38,6 @@ def test_play_interactive_loop():
 
 
 def test_bench_prints_figures(capsys):
-    parser = argparse.ArgumentParser()
-    bench.add_arguments(parser)
-    assert bench.run(parser.parse_args(["--steps", "2000", "--envs", "2", "--resets", "20"])) == 0
+    assert cli.main(["bench", "env", "--steps", "2000", "--envs", "2", "--resets", "20"]) == 0
     out = capsys.readouterr().out
     assert "steps/s" in out and "SyncVectorEnv x2" in out and "reset:" in out

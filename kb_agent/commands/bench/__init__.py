@@ -7,10 +7,10 @@ import importlib
 
 # target -> module with `add_arguments(parser)` and `run(args) -> int`, imported only when chosen
 TARGETS: dict[str, tuple[str, str]] = {
-    "env": ("kb_agent.world.bench", "world steps per second, single and vectorized, and reset time"),
-    "planner": ("kb_agent.planning.bench", "planning time, cold and cached"),
-    "her": ("kb_agent.learning.bench", "DQN vs HER on bit-flipping with n bits"),
-    "agent": ("kb_agent.experiments.bench", "steps to threshold per novelty, per method"),
+    "env": ("kb_agent.commands.bench.env", "world steps per second, single and vectorized, and reset time"),
+    "planner": ("kb_agent.commands.bench.planner", "planning time, cold and cached"),
+    "her": ("kb_agent.commands.bench.her", "DQN vs HER on bit-flipping with n bits"),
+    "agent": ("kb_agent.commands.bench.agent", "steps to threshold per novelty, per method"),
 }
 
 

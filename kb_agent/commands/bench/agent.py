@@ -12,11 +12,8 @@ from pathlib import Path
 from kb_agent.agent.methods import METHODS
 from kb_agent.commands._domain_args import add_budget_arguments, budget_of
 
-POGOSTICK = Path(__file__).resolve().parents[2] / "domains" / "pogostick"
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--domain", default=str(POGOSTICK))
+    parser.add_argument("--domain", default="pogostick", help="domain folder or shipped name (default: pogostick)")
     parser.add_argument("--novelty", action="append", metavar="NAME",
                         help="novelties in order (default: axe_to_break dynamite fire)")
     parser.add_argument("--method", action="append", choices=sorted(METHODS),

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 import re
-from pathlib import Path
 
-from kb_agent.learning import bench
+from kb_agent.commands.bench import her as bench
 
 
 def test_bench_prints_a_row_per_learner_and_n(capsys):
@@ -17,9 +16,3 @@ def test_bench_prints_a_row_per_learner_and_n(capsys):
     out = capsys.readouterr().out
     assert re.search(r"3 .*DQN", out) and re.search(r"3 .*HER", out)
 
-
-def test_learning_does_not_import_the_world_the_agent_or_the_planner():
-    package = Path(bench.__file__).parent
-    forbidden = re.compile(r"^\s*(from|import)\s+kb_agent\.(world|agent|planning|pddl)\b", re.MULTILINE)
-    offenders = [p.name for p in package.glob("*.py") if forbidden.search(p.read_text())]
-    assert offenders == []

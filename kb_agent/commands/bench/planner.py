@@ -7,20 +7,20 @@ import statistics
 import time
 from pathlib import Path
 
-from kb_agent.pddl import read_dir
-from kb_agent.planning.planner import PlanCache, Planner
-
-POGOSTICK = Path(__file__).resolve().parents[2] / "domains" / "pogostick"
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("domain", nargs="?", default=str(POGOSTICK), help="domain folder (default: pogostick)")
+    parser.add_argument("domain", nargs="?", default="pogostick",
+                        help="domain folder or shipped name (default: pogostick)")
     parser.add_argument("--repeats", type=int, default=5, help="cold solves to time (default: 5)")
     parser.add_argument("--engine", default="enhsp")
 
 
 def run(args: argparse.Namespace) -> int:
-    kb = read_dir(args.domain)
+    from kb_agent.pddl import read_dir
+    from kb_agent.planning import PlanCache, Planner
+    from kb_agent.resources import domain_dir
+
+    kb = read_dir(domain_dir(args.domain))
     cold = []
     for _ in range(args.repeats):
         planner = Planner(args.engine, timeout=30, cache=PlanCache())

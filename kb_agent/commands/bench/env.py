@@ -1,0 +1,32 @@
+"""`kb-agent bench env`: world speed, measured and printed (never asserted)."""
+
+from __future__ import annotations
+
+import argparse
+from functools import partial
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("domain_dir", nargs="?", default="pogostick",
+                        metavar="DOMAIN_DIR", help="domain folder or shipped name (default: pogostick)")
+    parser.add_argument("--novelty", action="append", default=[], metavar="NAME",
+                        help="novelty applied first (repeatable)")
+    parser.add_argument("--steps", type=int, default=100_000, help="steps per measurement")
+    parser.add_argument("--envs", type=int, default=8, help="envs in the SyncVectorEnv")
+    parser.add_argument("--resets", type=int, default=500, help="resets timed")
+    parser.add_argument("--seed", type=int, default=0)
+
+
+def run(args: argparse.Namespace) -> int:
+    from kb_agent.world import make_env
+    from kb_agent.world.bench import reset_time_ms, single_env_rate, vector_env_rate
+
+    build = partial(make_env, args.domain_dir, novelties=args.novelty)
+    single = single_env_rate(build(), args.steps, args.seed)
+    vector = vector_env_rate(build, args.envs, args.steps, args.seed)
+    reset_ms = reset_time_ms(build(), args.resets, args.seed)
+    print(f"world: {args.domain_dir} novelties: {args.novelty or 'none'}")
+    print(f"single env:          {single:>10,.0f} steps/s  (random actions, full LiDAR observation + info)")
+    print(f"SyncVectorEnv x{args.envs:<3}   {vector:>10,.0f} env steps/s")
+    print(f"reset:               {reset_ms:>10.3f} ms (mean of {args.resets})")
+    return 0

@@ -1,0 +1,37 @@
+"""`kb-agent play DOMAIN_DIR`: step through a world by typing action names (see :mod:`kb_agent.world.play`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("domain_dir", metavar="DOMAIN_DIR", help="domain folder with a world.yaml")
+    parser.add_argument("--novelty", action="append", default=[], metavar="NAME",
+                        help="novelty name or file, applied in order (repeatable)")
+    parser.add_argument("--seed", type=int, default=0, help="map seed (default 0)")
+    parser.add_argument("--max-steps", type=int, default=None, help="step limit (default: the world's)")
+    parser.add_argument("--actions", default=None, help="play these ';'-separated actions and exit")
+    parser.add_argument("--record", default=None, metavar="PATH",
+                        help="save the episode as an animated .gif or a .png strip")
+
+
+def run(args: argparse.Namespace) -> int:
+    from kb_agent.world import make_env
+    from kb_agent.world.play import Recorder, interact, play_one, show
+    from kb_agent.world.render import save_episode
+
+    env = make_env(args.domain_dir, novelties=args.novelty, render_mode="ansi",
+                   max_steps=args.max_steps, seed=args.seed)
+    _, info = env.reset(seed=args.seed)
+    frames = Recorder(env) if args.record else None
+    show(env, info, sys.stdout, frames)
+    if args.actions is None:
+        code = interact(env, sys.stdin, sys.stdout, frames)
+    else:
+        names = [a.strip() for a in args.actions.split(";") if a.strip()]
+        code = 0 if all(play_one(env, name, sys.stdout, frames) for name in names) else 2
+    if frames is not None:
+        print(f"episode saved to {save_episode(frames.images, args.record)}")
+    return code
