@@ -8,7 +8,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOMAINS = sorted(p for p in (ROOT / "domains").iterdir() if (p / "domain.pddl").is_file())
-FIXTURES = sorted(p for p in (ROOT / "tests" / "fixtures" / "pddl").iterdir() if (p / "domain.pddl").is_file())
+FIXTURES_DIR = ROOT / "tests" / "fixtures"
+FIXTURES = sorted(p for p in (FIXTURES_DIR / "pddl").iterdir() if (p / "domain.pddl").is_file())
 POGOSTICK = ROOT / "domains" / "pogostick"
 
 

@@ -9,10 +9,11 @@ from kb_agent.pddl.writer import format_domain, format_operator, format_problem,
 
 
 def read_dir(directory) -> "KnowledgeBase":  # noqa: F821
-    """The KnowledgeBase of a domain folder holding ``domain.pddl`` and ``problem.pddl``."""
-    from pathlib import Path
+    """The KnowledgeBase of a domain folder holding ``domain.pddl`` and ``problem.pddl`` (or
+    of a shipped domain, by name: ``read_dir("pogostick")``)."""
+    from kb_agent.resources import domain_dir
 
-    directory = Path(directory)
+    directory = domain_dir(directory)
     return read(directory / "domain.pddl", directory / "problem.pddl")
 
 
