@@ -23,8 +23,9 @@ from kb_agent.errors import KBAgentError
 from kb_agent.kb.elements import (
     Entity, EntityType, Fluent, Operator, Predicate, Provenance, RawSection, Task,
 )
-from kb_agent.kb.effects import ForallEffect, When, walk
-from kb_agent.kb.formulas import Atom, Equals, FluentRef, Imply, Not, Or, Quantified
+from kb_agent.kb.effects import ForallEffect, walk
+from kb_agent.kb.formulas import Atom, Equals, FluentRef, Quantified
+from kb_agent.kb.requirements import needed_requirements
 from kb_agent.kb.slots import PlaceholderSlots, Slot
 from kb_agent.kb.state import State, Universe, holds
 
@@ -210,32 +211,7 @@ class KnowledgeBase:
     @property
     def requirements(self) -> tuple[str, ...]:
         """The declared PDDL requirements plus those the content needs."""
-        return tuple(sorted(set(self.declared_requirements) | self._needed_requirements()))
-
-    def _needed_requirements(self) -> set[str]:
-        needed: set[str] = set()
-        if self.types or any(e.type != "object" for e in self.entities.values()):
-            needed.add(":typing")
-        declared = set(self.declared_requirements)
-        if self.fluents and not {":fluents", ":numeric-fluents"} & declared:
-            needed.add(":numeric-fluents")
-        nodes = [n for op in self.operators.values()
-                 for n in (*walk(op.precondition), *(m for e in op.effects for m in walk(e)))]
-        nodes += list(walk(self.task.goal))
-        kinds = {type(n) for n in nodes}
-        if Not in kinds:
-            needed.add(":negative-preconditions")
-        if Or in kinds or Imply in kinds:
-            needed.add(":disjunctive-preconditions")
-        if Equals in kinds:
-            needed.add(":equality")
-        if Quantified in kinds and not {":existential-preconditions", ":universal-preconditions"} & declared:
-            needed.add(":quantified-preconditions")
-        if When in kinds or ForallEffect in kinds:
-            needed.add(":conditional-effects")
-        if ":adl" in declared:  # :adl covers all of the above but fluents
-            needed &= {":numeric-fluents"}
-        return needed
+        return tuple(sorted(set(self.declared_requirements) | needed_requirements(self)))
 
     def universe(self) -> Universe:
         """Every type (and ``object``) mapped to its entities, subtypes included."""
