@@ -10,6 +10,7 @@ import argparse
 import importlib
 import sys
 
+from kb_agent.commands._args import Parser
 from kb_agent.errors import KBAgentError
 
 # name -> (module with `add_arguments(parser)` and `run(args) -> int`, one-line help)
@@ -26,27 +27,49 @@ COMMANDS: dict[str, tuple[str, str]] = {
 
 
 def build_parser(argv: list[str]) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="kb-agent", description=__doc__.splitlines()[0])
+    parser = Parser(prog="kb-agent", description=__doc__.splitlines()[0])
+    parser.add_argument("--debug", action="store_true", help="show the traceback of any error")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module, help_text) in COMMANDS.items():
         sub_parser = sub.add_parser(name, help=help_text, description=help_text)
         sub_parser.set_defaults(_module=module)
-        if argv[:1] == [name]:  # only the chosen command's module is imported
+        if [a for a in argv if a != "--debug"][:1] == [name]:  # only the chosen command's module is imported
             importlib.import_module(module).add_arguments(sub_parser)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one command. Exit status: 0 done, 1 the goal was not reached (a run whose last
+    stage failed, an unsolvable problem), 2 bad input (a file, an option), 3-6 the planner's
+    other outcomes (see kb_agent.planning.result), 70 an internal error, 130 interrupted.
+    Every error is one line on stderr; ``--debug`` shows the traceback."""
     argv = sys.argv[1:] if argv is None else argv
+    debug = "--debug" in argv
     args = build_parser(argv).parse_args(argv)
     try:
         return int(importlib.import_module(args._module).run(args) or 0)
-    except KBAgentError as err:
-        print(f"kb-agent: {err}", file=sys.stderr)
-        return 2
     except KeyboardInterrupt:
         print("kb-agent: interrupted", file=sys.stderr)
         return 130
+    except Exception as err:  # the boundary: every failure becomes one line
+        if debug:
+            raise
+        code, message = describe(err)
+        print(f"kb-agent: {message}", file=sys.stderr)
+        return code
+
+
+def describe(err: Exception) -> tuple[int, str]:
+    """The exit status and the one line an error is reported with."""
+    if isinstance(err, KBAgentError):
+        return 2, " ".join(str(err).split("\n")).strip()
+    if isinstance(err, OSError):  # a full disk, a folder where a file should be, no permission
+        where = f"{err.filename}: " if err.filename else ""
+        return 2, f"{where}{err.strerror or err}"
+    if isinstance(err, UnicodeError):
+        return 2, f"not UTF-8 text: {err}"
+    first = str(err).strip().splitlines()[0] if str(err).strip() else ""
+    return 70, f"internal error: {type(err).__name__}: {first} (run again with --debug for the traceback)"
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ the field and what was expected.
 
 from __future__ import annotations
 
+import reprlib
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -13,6 +14,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from kb_agent.errors import SourceError
+from kb_agent.files import read_text
 
 Model = TypeVar("Model", bound=BaseModel)
 
@@ -23,29 +25,46 @@ class FrozenModel(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+MAX_NODES = 100_000  # YAML nodes a data file may expand to (aliases counted each time used)
+_SHORT = reprlib.Repr()
+_SHORT.maxstring, _SHORT.maxother, _SHORT.maxlist, _SHORT.maxdict = 60, 60, 6, 6
+
+
 def format_validation_error(err: ValidationError) -> tuple[str, str]:
     """The first pydantic error as (field path, message saying what was expected)."""
     first = err.errors()[0]
     field = ".".join(str(part) for part in first["loc"])
     message = first["msg"]
     if first["type"] != "missing":
-        message += f" (got {first.get('input')!r})"
+        message += f" (got {_SHORT.repr(first.get('input'))})"
     return field, message
 
 
 def read_yaml(path: Path) -> dict[str, Any]:
     """A YAML file's top-level mapping, or a SourceError saying why there is none."""
+    text = read_text(path)
     try:
-        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise SourceError("file not found", file=str(path)) from None
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        if node is not None and _expanded_size(node, {}) > MAX_NODES:
+            raise SourceError(f"expands to more than {MAX_NODES:,} YAML nodes (aliases of aliases?)", file=str(path))
+        data = yaml.safe_load(text)
     except yaml.YAMLError as err:
         line = getattr(getattr(err, "problem_mark", None), "line", None)
-        raise SourceError(f"not valid YAML: {err}", file=str(path),
+        raise SourceError(f"not valid YAML: {' '.join(str(err).split())}", file=str(path),
                           line=None if line is None else line + 1) from None
     if not isinstance(data, dict):
         raise SourceError("expected a mapping at the top level", file=str(path))
     return data
+
+
+def _expanded_size(node: yaml.Node, sizes: dict[int, int]) -> int:
+    """How many nodes a composed YAML node stands for once every alias is expanded."""
+    if id(node) not in sizes:
+        sizes[id(node)] = 1  # a node met again inside itself (a recursive alias) counts once
+        children = node.value if isinstance(node, (yaml.SequenceNode, yaml.MappingNode)) else ()
+        parts = [x for pair in children for x in pair] if isinstance(node, yaml.MappingNode) else children
+        sizes[id(node)] = 1 + sum(min(_expanded_size(child, sizes), MAX_NODES + 1) for child in parts)
+    return sizes[id(node)]
 
 
 def validate(model: type[Model], data: dict[str, Any], file: str) -> Model:

@@ -44,6 +44,9 @@ def novelty_file(name_or_path: str | Path) -> Path:
     text = str(name_or_path)
     path = Path(text)
     if not (text.endswith((".yaml", ".yml")) or "/" in text):
+        if not (NOVELTIES / f"{text}.yaml").is_file():
+            raise SourceError(f"no such novelty; shipped novelties: {', '.join(shipped_novelties())} "
+                              "(or give the path of a .yaml file)", file=text)
         return NOVELTIES / f"{text}.yaml"
     shipped = NOVELTIES / path.name
     if not path.exists() and path.parent.name == "novelties" and shipped.is_file():

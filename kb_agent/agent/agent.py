@@ -18,7 +18,7 @@ from typing import Any
 from kb_agent.agent.action_models import ModelGaps, TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
-from kb_agent.agent.executors import Outcome, Session, Transition
+from kb_agent.agent.executors import Outcome, Session, Transition, template_match
 from kb_agent.agent.methods import LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.recovery import LearningRecord, Recovery
@@ -82,6 +82,7 @@ class Agent:
         agent = cls(read_dir(domain_dir), load_agent_spec(domain_dir),
                     models=TransitionLog.load(domain_dir / "transitions.json.gz"), **kwargs)
         agent.store.load(domain_dir)
+        agent.store.check_complete()
         return agent
 
     @property
@@ -138,10 +139,18 @@ class Agent:
         return result
 
     def meet(self, info: dict[str, Any]) -> None:
-        """At first contact, the env's actions are the known primitive actions."""
-        if not self.kb.actions:
-            for action in info["action_names"]:
-                self.kb.add_action(action, "initial")
+        """At first contact, the env's actions are the known primitive actions, and every
+        executor agent.yaml gives must name some of them (``craft_stik`` is a typo, not a
+        novelty to learn)."""
+        if self.kb.actions:
+            return
+        for action in info["action_names"]:
+            self.kb.add_action(action, "initial")
+        for name, templates in self.spec.executors.items():
+            for template in templates:
+                if not any(template_match(template, a) is not None for a in info["action_names"]):
+                    raise KBAgentError(f"agent.yaml [executors.{name}]: {template!r} names no action of the "
+                                       f"world; its actions are {', '.join(info['action_names'])}")
 
     def plan(self, state: State) -> PlanResult:
         """A plan from ``state`` to the task goal (cached: an unchanged KB costs no JVM)."""

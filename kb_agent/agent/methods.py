@@ -63,6 +63,18 @@ class LearningBudget:
     evidence_episodes: int = 30  # greedy episodes that test a learned executor and give its evidence
     overrides: dict[str, Any] = field(default_factory=dict)  # any other DQNConfig / HERConfig field
 
+    def __post_init__(self) -> None:
+        positive = ("total_steps", "success_window", "episode_steps", "model_check_first", "model_check_every",
+                    "evidence_episodes")
+        for name in positive:
+            if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
+                raise KBAgentError(f"budget {name} must be an integer >= 1, got {getattr(self, name)!r}")
+        for name in ("success_threshold", "return_share"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise KBAgentError(f"budget {name} must be in [0, 1], got {getattr(self, name)!r}")
+        if not self.exploration_boost > 0:
+            raise KBAgentError(f"budget exploration_boost must be > 0, got {self.exploration_boost!r}")
+
 
 # The executors' learner settings, the same for every method (each may be overridden through
 # LearningBudget.overrides); the rest are DQNConfig's / HERConfig's defaults.

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from kb_agent.agent.executors import Executor, LearnedExecutor, ScriptedExecutor, scripted_executors, template_match
 from kb_agent.agent.writeback import Evidence, root_operator
+from kb_agent.errors import KBAgentError
 from kb_agent.kb import KnowledgeBase
 from kb_agent.learning import Learner
 
@@ -22,6 +23,10 @@ class ExecutorStore:
     """Executors by operator name, with the learned ones' evidence and tasks."""
 
     def __init__(self, kb: KnowledgeBase, mapping: dict[str, list[str]], episode_steps: int):
+        unknown = sorted(set(mapping) - set(kb.operators))
+        if unknown:
+            raise KBAgentError(f"agent.yaml [executors]: {', '.join(unknown)} is not an operator of the domain; "
+                               f"its operators are {', '.join(kb.operators)}")
         self.kb, self.episode_steps = kb, episode_steps
         self.executors: dict[str, Executor] = dict(scripted_executors(kb, mapping))
         self.evidence: dict[str, Evidence] = {}  # successful runs of each learned executor
@@ -53,6 +58,13 @@ class ExecutorStore:
         for start, end in evidence.runs:
             self.evidence[name].add(start, end)
         self.last_learner = learner
+
+    def check_complete(self) -> None:
+        """Every operator the planner may choose has an executor (else a plan could not run)."""
+        missing = [op.name for op in self.kb.enabled_operators() if op.name not in self.executors]
+        if missing:
+            raise KBAgentError(f"agent.yaml [executors]: no executor for operator(s) {', '.join(missing)}; "
+                               "map each to the env actions that carry it out")
 
     def used_actions(self) -> set[str]:
         """Env actions the KB's operators are carried out with (templates filled every way)."""

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 
-from kb_agent.commands._domain_args import add_domain_arguments, add_planner_arguments, domain_files
-from kb_agent.commands.plan import EXIT
+from kb_agent.commands._args import add_domain_arguments, add_planner_arguments, domain_files
+from kb_agent.commands.plan import print_warnings
 from kb_agent.pddl import read, round_trip
 from kb_agent.planning import Planner
+from kb_agent.planning.result import EXIT_STATUS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,9 +27,10 @@ def run(args: argparse.Namespace) -> int:
         return 1
     print("round trip ok: read(write(kb)) == kb")
     result = Planner(args.engine, args.timeout).solve(kb)
+    print_warnings(result)
     if not result.solved:
         print(f"planning {result.status.value}: {result.message}")
-        return EXIT[result.status]
+        return EXIT_STATUS[result.status]
     if kb.raw_sections:
         print(f"planned  {len(result.plan)} steps in {result.seconds:.2f} s "
               f"(not validated: the KB does not simulate {', '.join(s.keyword for s in kb.raw_sections)})")

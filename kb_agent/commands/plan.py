@@ -3,18 +3,23 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
-from kb_agent.commands._domain_args import add_domain_arguments, add_planner_arguments, domain_files
+from kb_agent.commands._args import add_domain_arguments, add_planner_arguments, domain_files
 from kb_agent.pddl import read
-from kb_agent.planning import PlanStatus, Planner
-
-EXIT = {PlanStatus.SOLVED: 0, PlanStatus.UNSOLVABLE: 1, PlanStatus.TIMEOUT: 1,
-        PlanStatus.UNAVAILABLE: 3, PlanStatus.UNSUPPORTED: 2, PlanStatus.ERROR: 1}
+from kb_agent.planning import Planner
+from kb_agent.planning.result import EXIT_STATUS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_domain_arguments(parser)
     add_planner_arguments(parser)
+
+
+def print_warnings(result) -> None:
+    """Each of the result's warnings on one line of stderr, so stdout stays the plan."""
+    for warning in result.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
 
 
 def print_result(result) -> None:
@@ -30,5 +35,6 @@ def print_result(result) -> None:
 def run(args: argparse.Namespace) -> int:
     kb = read(*domain_files(args))
     result = Planner(args.engine, args.timeout).solve(kb)
+    print_warnings(result)
     print_result(result)
-    return EXIT[result.status]
+    return EXIT_STATUS[result.status]

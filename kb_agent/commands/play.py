@@ -5,13 +5,15 @@ from __future__ import annotations
 import argparse
 import sys
 
+from kb_agent.commands._args import at_least
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("domain_dir", metavar="DOMAIN_DIR", help="domain folder with a world.yaml")
     parser.add_argument("--novelty", action="append", default=[], metavar="NAME",
                         help="novelty name or file, applied in order (repeatable)")
-    parser.add_argument("--seed", type=int, default=0, help="map seed (default 0)")
-    parser.add_argument("--max-steps", type=int, default=None, help="step limit (default: the world's)")
+    parser.add_argument("--seed", type=at_least(0), default=0, help="map seed (default 0)")
+    parser.add_argument("--max-steps", type=at_least(1), default=None, help="step limit (default: the world's)")
     parser.add_argument("--actions", default=None, help="play these ';'-separated actions and exit")
     parser.add_argument("--record", default=None, metavar="PATH",
                         help="save the episode as an animated .gif or a .png strip")

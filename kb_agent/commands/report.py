@@ -16,9 +16,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from kb_agent.experiments.report import write_report
 
-    runs = [Path(r) for r in args.runs]
+    runs, out = [Path(r) for r in args.runs], Path(args.out)
+    if out.is_dir():
+        raise SourceError("is a folder, expected an HTML file to write", file=str(out))
     for run_dir in runs:
         if not (run_dir / "metrics.jsonl").is_file():
             raise SourceError("not a run directory (no metrics.jsonl)", file=str(run_dir))
-    print(f"report: {write_report(runs, Path(args.out))}")
+    print(f"report: {write_report(runs, out)}")
     return 0

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import METHODS
-from kb_agent.commands._domain_args import add_budget_arguments, budget_of
+from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -15,10 +15,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a novelty to inject; repeat to stack them in order")
     parser.add_argument("--curriculum", help="a curriculum YAML file instead of DOMAIN and --novelty")
     parser.add_argument("--method", default="rapid_her_tl", choices=sorted(METHODS))
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=at_least(0), default=0)
     add_budget_arguments(parser)
-    parser.add_argument("--episodes", type=int, default=3, help="task episodes per stage the agent may learn in")
-    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--episodes", type=at_least(1), default=3, help="task episodes per stage the agent may learn in")
+    parser.add_argument("--eval-episodes", type=at_least(1), default=100)
     parser.add_argument("--run-dir", help="where the run is kept (default runs/<domain>-<method>-s<seed>)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
     parser.add_argument("--quiet", action="store_true", help="print stage summaries only")

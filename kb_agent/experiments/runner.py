@@ -1,10 +1,12 @@
 """Run an agent through a curriculum, with everything on disk as it goes.
 
-A run directory holds ``config.json``; ``metrics.jsonl`` (one line per stage, appended and
-flushed when the stage ends); ``knowledge/NN_<stage>/`` with the KB as PDDL after that stage,
-its ``agent.yaml``, the learned executors' checkpoints, the readable diff from the stage
-before and the diagnoses; and ``report.html`` with its plots. A killed run resumes: finished
-stages are read back from ``knowledge/`` and skipped.
+A run directory holds ``config.json``; ``metrics.jsonl`` (one line per stage, written
+atomically when the stage ends); ``knowledge/NN_<stage>/`` with the KB as PDDL after that
+stage, its ``agent.yaml``, the learned executors' checkpoints, the readable diff from the
+stage before and the diagnoses; and ``report.html`` with its plots. Everything a run needs
+(domain, agent.yaml, world, every stage's novelties, the settings) is checked before any of
+it is written. A killed run resumes: the stages finished in order, matched by index and
+name with both a metrics line and a knowledge folder, are read back and skipped.
 
 Per stage the agent may learn during a few task episodes (the stage's ``episodes``), then it
 is evaluated, learning off, on ``eval_episodes`` fresh seeds.
@@ -20,8 +22,9 @@ from pathlib import Path
 from typing import Any
 
 from kb_agent import seeds
-from kb_agent.agent import Agent, LearningBudget, QuietReporter, agent_class
-from kb_agent.errors import KBAgentError
+from kb_agent.agent import Agent, LearningBudget, QuietReporter, agent_class, get_method
+from kb_agent.errors import KBAgentError, SourceError
+from kb_agent.files import append_record, read_json, read_records, write_text
 from kb_agent.experiments.curriculum import Curriculum
 from kb_agent.pddl import write
 
@@ -37,8 +40,21 @@ class RunConfig:
     planner_timeout: float = 10.0
     max_steps: int = 400  # env steps per task episode
 
+    def __post_init__(self) -> None:
+        get_method(self.method)
+        for name, least in (("eval_episodes", 1), ("max_steps", 1), ("seed", 0)):
+            value = getattr(self, name)
+            if not isinstance(value, int) or value < least:
+                raise KBAgentError(f"run setting {name} must be an integer >= {least}, got {value!r}")
+        if not self.planner_timeout > 0:
+            raise KBAgentError(f"run setting planner_timeout must be > 0 seconds, got {self.planner_timeout!r}")
+        self.learning_budget()  # its own checks
+
     def learning_budget(self) -> LearningBudget:
-        return LearningBudget(**self.budget)
+        try:
+            return LearningBudget(**self.budget)
+        except TypeError as err:
+            raise KBAgentError(f"run setting budget: {err}") from None
 
 
 @dataclass
@@ -76,8 +92,9 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
 
     run_dir = Path(run_dir)
     reporter = reporter or QuietReporter()
+    check_run(curriculum, config)
     _check_config(run_dir, curriculum, config, resume)
-    done = load_results(run_dir)
+    done = _finished(run_dir, curriculum, reporter)
     domain = curriculum.domain_dir()
     planner = Planner(timeout=config.planner_timeout, cache=PlanCache(plan_cache or run_dir / "plan_cache"))
     start_dir = stage_dir(run_dir, len(done) - 1, done[-1].stage) if done else domain
@@ -95,10 +112,21 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
         out = stage_dir(run_dir, index, stage.label)
         save_knowledge(agent, out, domain, previous=results[-1] if results else None, result=result)
         results.append(result)
-        with open(run_dir / "metrics.jsonl", "a", encoding="utf-8") as f:
-            f.write(json.dumps(asdict(result)) + "\n")
-            f.flush()
+        append_record(run_dir / "metrics.jsonl", asdict(result))
     return results
+
+
+def check_run(curriculum: Curriculum, config: RunConfig) -> None:
+    """Everything a run needs, checked before any work or write: the domain's PDDL and
+    agent.yaml, every stage's world with its novelties, and every executor of agent.yaml
+    naming actions the world has (an agent at first contact with the world before any novelty)."""
+    from kb_agent.world import make_env
+
+    domain = curriculum.domain_dir()
+    envs = [make_env(domain, curriculum.novelties_at(i), max_steps=config.max_steps)
+            for i in range(len(curriculum.stages))]
+    probe = agent_class(config.method).from_domain(domain, method=config.method, budget=config.learning_budget())
+    probe.meet(envs[0].reset(seed=config.seed)[1])
 
 
 def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], episodes: int,
@@ -146,31 +174,54 @@ def save_knowledge(agent: Agent, out: Path, domain: Path, previous, result: Stag
 
 
 def load_results(run_dir: Path) -> list[StageResult]:
-    """The stages a run finished (those with both a metrics line and a knowledge folder)."""
+    """Every stage result in a run's metrics file (a torn last line, from a kill, is dropped)."""
     path = run_dir / "metrics.jsonl"
     if not path.is_file():
         return []
     results = []
-    for line in path.read_text(encoding="utf-8").splitlines():
-        if line.strip():
-            data = json.loads(line)
+    for number, data in enumerate(read_records(path), start=1):
+        try:
             data["curves"] = [[tuple(p) for p in c] for c in data["curves"]]
-            result = StageResult(**data)
-            if stage_dir(run_dir, result.index, result.stage).is_dir():
-                results.append(result)
+            results.append(StageResult(**data))
+        except (KeyError, TypeError) as err:
+            raise SourceError(f"not a stage record: {err}", file=str(path), line=number) from None
     return results
 
 
+def _finished(run_dir: Path, curriculum: Curriculum, reporter: QuietReporter) -> list[StageResult]:
+    """The stages finished in the curriculum's order: a metrics record with the stage's index
+    and name and its knowledge folder. What follows the first stage not finished runs again,
+    so its records are dropped from the metrics file."""
+    records = load_results(run_dir)
+    done = []
+    for index, stage in enumerate(curriculum.stages):
+        match = [r for r in records if r.index == index and r.stage == stage.label]
+        if not match or not stage_dir(run_dir, index, stage.label).is_dir():
+            if match:
+                reporter.emit("warning", f"stage {index} ({stage.label}) has a metrics record but no folder "
+                              f"{stage_dir(run_dir, index, stage.label)}: it runs again, with those after it")
+            break
+        done.append(match[-1])
+    if len(done) != len(records):
+        write_text(run_dir / "metrics.jsonl", "".join(json.dumps(asdict(r)) + "\n" for r in done))
+    return done
+
+
 def _check_config(run_dir: Path, curriculum: Curriculum, config: RunConfig, resume: bool) -> None:
-    run_dir.mkdir(parents=True, exist_ok=True)
+    if run_dir.exists() and not run_dir.is_dir():
+        raise KBAgentError(f"{run_dir}: is a file, expected a run directory (or a path that does not exist yet)")
     path = run_dir / "config.json"
     wanted = {"curriculum": curriculum.model_dump(), "config": asdict(config)}
     if path.is_file():
-        saved = json.loads(path.read_text())
+        saved = read_json(path)
         if not resume:
             raise KBAgentError(f"{run_dir} already holds a run; pass --resume to continue it or pick another --run-dir")
         if saved != json.loads(json.dumps(wanted)):
             raise KBAgentError(f"{run_dir} holds a run with another configuration; pick another --run-dir")
     else:
-        path.write_text(json.dumps(wanted, indent=2) + "\n")
+        try:
+            run_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise KBAgentError(f"{run_dir}: cannot make the run directory: {err.strerror or err}") from None
+        write_text(path, json.dumps(wanted, indent=2) + "\n")
 

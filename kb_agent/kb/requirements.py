@@ -10,14 +10,15 @@ from kb_agent.kb.formulas import Equals, Imply, Not, Or, Quantified
 if TYPE_CHECKING:
     from kb_agent.kb.base import KnowledgeBase
 
-# every flag of PDDL 1.2 through 3.1 and PDDL+ (what UP's and ENHSP's readers accept)
+# every flag of PDDL 1.2 through 3.1 and PDDL+, and every flag UP's reader accepts
+# (it adds :timed-initial-effects and :contingent); the reader refuses any other
 KNOWN_REQUIREMENTS = frozenset({
     ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions", ":equality",
     ":existential-preconditions", ":universal-preconditions", ":quantified-preconditions",
     ":conditional-effects", ":fluents", ":numeric-fluents", ":object-fluents", ":adl",
     ":durative-actions", ":duration-inequalities", ":continuous-effects", ":derived-predicates",
-    ":timed-initial-literals", ":preferences", ":constraints", ":action-costs", ":time",
-    ":hierarchy", ":method-preconditions",
+    ":timed-initial-literals", ":timed-initial-effects", ":preferences", ":constraints",
+    ":action-costs", ":time", ":hierarchy", ":method-preconditions", ":contingent",
 })
 
 

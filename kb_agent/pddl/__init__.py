@@ -3,7 +3,7 @@
 Pure Python; the UP bridge lives in :mod:`kb_agent.planning`.
 """
 
-from kb_agent.pddl.reader import parse_domain, parse_problem, read
+from kb_agent.pddl.reader import metric_functions, parse_domain, parse_problem, read
 from kb_agent.pddl.sexpr import Source
 from kb_agent.pddl.writer import format_domain, format_operator, format_problem, write
 
@@ -22,5 +22,5 @@ def round_trip(kb):
     return read(Source(format_domain(kb), "<written domain>"), Source(format_problem(kb), "<written problem>"))
 
 
-__all__ = ["Source", "format_domain", "format_operator", "format_problem", "parse_domain", "parse_problem", "read",
-           "read_dir", "round_trip", "write"]
+__all__ = ["Source", "format_domain", "format_operator", "format_problem", "metric_functions", "parse_domain",
+           "parse_problem", "read", "read_dir", "round_trip", "write"]

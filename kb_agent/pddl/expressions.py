@@ -122,11 +122,28 @@ def token(src: Source, node: SExpr, what: str) -> Token:
     return node
 
 
+def _unglued(items: list) -> list:
+    """The items with each glued type marker ``-t`` split into ``-`` and ``t``.
+
+    IPC 2023 domains write ``?x -object``; UP's reader and ENHSP read that as ``?x - object``
+    (a name cannot start with '-'). Only typed lists are unglued: in numeric expressions
+    ``-5`` stays a number.
+    """
+    out = []
+    for item in items:
+        if isinstance(item, Token) and len(item.text) > 1 and item.text[0] == "-":
+            out += [Token("-", item.line, item.column), Token(item.text[1:], item.line, item.column + 1)]
+        else:
+            out.append(item)
+    return out
+
+
 def typed_list(scope: Scope, items: list, what: str, variables: bool = False) -> list[tuple[Token, str]]:
-    """``a b - t c`` as [(a, t), (b, t), (c, object)]. Types are resolved, except in the
-    :types section itself (``what == "type"``), where parents may be declared later."""
+    """``a b - t c`` (or ``a b -t c``) as [(a, t), (b, t), (c, object)]. Types are resolved,
+    except in the :types section itself (``what == "type"``), where parents may be declared later."""
     result: list[tuple[Token, str]] = []
     pending: list[Token] = []
+    items = _unglued(items)
     i = 0
     while i < len(items):
         item = token(scope.src, items[i], f"a {what} name")
@@ -262,6 +279,16 @@ def parse_num_expr(scope: Scope, node: SExpr) -> NumExpr:
             raise scope.src.error(f"expected ({head} EXPRESSION EXPRESSION)", node)
         return Arith(head, args)
     return FluentRef(*_applied(scope, node, "fluent"))
+
+
+def applied_functions(node: SExpr) -> list[Token]:
+    """The function symbols a numeric expression applies, whether declared or not:
+    [total-cost, f] for ``(+ (total-cost) (f a))``."""
+    if not isinstance(node, SList) or not node.items or not isinstance(node.items[0], Token):
+        return []
+    if node.head() in ARITHMETIC:
+        return [name for arg in node.items[1:] for name in applied_functions(arg)]
+    return [node.items[0]]
 
 
 def parse_effect(scope: Scope, node: SExpr) -> tuple[Effect, ...]:

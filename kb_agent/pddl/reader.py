@@ -8,27 +8,27 @@ processes, events, constraints) are carried through verbatim as RawSection.
 
 from __future__ import annotations
 
+import difflib
 from pathlib import Path
 
-from kb_agent.errors import SourceError
+from kb_agent.files import read_text
 from kb_agent.kb import (
     Fluent, KnowledgeBase, Metric, Operator, Predicate, RawSection, State, Task,
 )
+from kb_agent.kb.requirements import KNOWN_REQUIREMENTS
 from kb_agent.pddl.annotations import apply_annotations
 from kb_agent.pddl.expressions import (
-    Scope, parse_effect, parse_formula, parse_num_expr, parse_params, parse_term, token, typed_list,
+    Scope, applied_functions, parse_effect, parse_formula, parse_num_expr, parse_params, parse_term, token,
+    typed_list,
 )
-from kb_agent.pddl.sexpr import SList, Source, Token, parse, uncomment_disabled
+from kb_agent.pddl.sexpr import SList, Source, Token, parse, to_text, uncomment_disabled
 
 RAW_SECTIONS = (":derived", ":durative-action", ":process", ":event", ":constraints")
 MODELED_SECTIONS = (":requirements", ":types", ":constants", ":predicates", ":functions", ":action")
 
 
 def read_file(path: str | Path) -> Source:
-    path = Path(path)
-    if not path.is_file():
-        raise SourceError("file not found" if not path.exists() else "not a file", file=str(path))
-    return Source(path.read_text(encoding="utf-8"), str(path))
+    return Source(read_text(path), str(path))
 
 
 def read(domain: str | Path | Source, problem: str | Path | Source | None = None) -> KnowledgeBase:
@@ -85,7 +85,7 @@ def parse_domain(src: Source) -> KnowledgeBase:
 def _domain_section(src: Source, kb: KnowledgeBase, scope: Scope, section: SList) -> None:
     head = section.head()
     if head == ":requirements":
-        kb.declared_requirements = tuple(token(src, t, "a requirement").lower for t in section.items[1:])
+        kb.declared_requirements = _requirements(src, section)
     elif head == ":types":
         scope.define_types(typed_list(scope, section.items[1:], "type"))
     elif head == ":constants":
@@ -100,6 +100,20 @@ def _domain_section(src: Source, kb: KnowledgeBase, scope: Scope, section: SList
     else:
         raise src.error(f"unknown domain section {section.items[0].text if section.items else '()'!r}; "
                         f"expected one of {', '.join(MODELED_SECTIONS + RAW_SECTIONS)}", section)
+
+
+def _requirements(src: Source, section: SList) -> tuple[str, ...]:
+    """The flags of a (:requirements ...) section, lowercased. An unknown flag is refused
+    here, where it is written, not later inside UP on a temporary file's line."""
+    flags = []
+    for item in section.items[1:]:
+        flag = token(src, item, "a requirement flag such as :typing")
+        if flag.lower not in KNOWN_REQUIREMENTS:
+            close = difflib.get_close_matches(flag.lower, sorted(KNOWN_REQUIREMENTS), n=1)
+            raise src.error(f"unknown requirement flag {flag.text!r}"
+                            + (f"; did you mean {close[0]!r}?" if close else ""), flag)
+        flags.append(flag.lower)
+    return tuple(flags)
 
 
 def _symbols(src: Source, kb: KnowledgeBase, scope: Scope, section: SList, head: str) -> None:
@@ -163,7 +177,7 @@ def parse_problem(src: Source, kb: KnowledgeBase) -> KnowledgeBase:
         if head == ":domain":
             _check_domain_name(src, kb, section)
         elif head == ":requirements":
-            kb.declared_requirements += tuple(t.lower for t in section.items[1:] if isinstance(t, Token))
+            kb.declared_requirements += _requirements(src, section)
         elif head == ":objects":
             for obj, type_ in typed_list(scope, section.items[1:], "object"):
                 scope.define_entity(obj, type_, constant=False)
@@ -211,15 +225,22 @@ def _init(src: Source, scope: Scope, items: list, atoms: set, values: dict) -> N
 
 
 def _metric(src: Source, scope: Scope, section: SList) -> Metric:
+    """The plan metric. One over a function the domain does not declare (``(total-time)``,
+    or an IPC problem's ``(total-cost)``) is kept as written and unchecked, since ENHSP plans
+    such problems; the planner leaves it out of what UP is given, which refuses it."""
     if len(section.items) != 3 or not isinstance(section.items[1], Token) \
             or section.items[1].lower not in ("minimize", "maximize"):
         raise src.error("expected (:metric minimize|maximize EXPRESSION)", section)
     expr = section.items[2]
-    if isinstance(expr, SList) and expr.head() == "total-time":
-        text = "(total-time)"
-    else:
-        text = str(parse_num_expr(scope, expr))
+    undeclared = [name for name in applied_functions(expr) if scope.symbol(name) is None]
+    text = to_text(expr) if undeclared else str(parse_num_expr(scope, expr))
     return Metric(section.items[1].lower, text)
 
 
-__all__ = ["read", "read_file", "parse_domain", "parse_problem", "parse_term"]
+def metric_functions(metric: Metric) -> set[str]:
+    """The function names a metric applies, as written: {'total-cost'} for ``(+ (total-cost) 1)``."""
+    node = parse(Source(f"(:metric {metric.expression})", "<metric>")).items[1]
+    return {name.text for name in applied_functions(node)}
+
+
+__all__ = ["metric_functions", "read", "read_file", "parse_domain", "parse_problem", "parse_term"]

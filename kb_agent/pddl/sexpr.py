@@ -100,6 +100,13 @@ def parse(source: Source) -> SList:
     return lists[0]
 
 
+def to_text(node: SExpr) -> str:
+    """An s-expression as one line of PDDL: tokens as written, one space apart."""
+    if isinstance(node, Token):
+        return node.text
+    return "(" + " ".join(to_text(item) for item in node.items) + ")"
+
+
 def annotations(text: str) -> list[tuple[int, list[str]]]:
     """The ``;;@`` annotation lines: (line number, words after the marker)."""
     result = []

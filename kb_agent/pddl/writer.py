@@ -72,9 +72,10 @@ def format_domain(kb: KnowledgeBase) -> str:
     return "\n".join(out) + "\n"
 
 
-def format_problem(kb: KnowledgeBase, init: State | None = None) -> str:
+def format_problem(kb: KnowledgeBase, init: State | None = None, metric: bool = True) -> str:
     """The task (objects, initial state, goal, metric) as PDDL problem text; from ``init``
-    instead of the task's initial state when given."""
+    instead of the task's initial state when given, and without the metric when ``metric``
+    is false (the planner leaves out one UP cannot read)."""
     task = kb.task if init is None else replace(kb.task, init=init)
     out = [*format_annotations(kb, objects=True), f"(define (problem {kb.problem})",
            f"{INDENT}(:domain {kb.domain})"]
@@ -87,7 +88,7 @@ def format_problem(kb: KnowledgeBase, init: State | None = None) -> str:
     out += [f"{INDENT * 2}{fact}" for fact in facts + values]
     out[-1] += ")"
     out.append(f"{INDENT}(:goal {task.goal})")
-    if task.metric is not None:
+    if metric and task.metric is not None:
         out.append(f"{INDENT}(:metric {task.metric.direction} {task.metric.expression})")
     out.append(")")
     return "\n".join(out) + "\n"

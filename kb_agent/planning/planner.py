@@ -1,6 +1,7 @@
 """Plan with a real planner: the KB as PDDL through unified-planning, ENHSP by default.
 
-This package is the only place that imports unified_planning. Every call has a timeout,
+This package is the only place that imports unified_planning. Every call has a wall-clock
+timeout (UP's reading and grounding, the JVM and the search all count: see ``up_bridge``),
 returns a typed :class:`PlanResult` instead of raising for planner outcomes, and goes
 through a plan cache keyed by the PDDL text, so asking twice starts no second JVM.
 """
@@ -12,14 +13,15 @@ import json
 import shutil
 import subprocess
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 from kb_agent.kb import KnowledgeBase, State
-from kb_agent.pddl import format_domain, format_problem
+from kb_agent.pddl import format_domain, format_problem, metric_functions
 from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 
 JAVA_ENGINES = ("enhsp", "enhsp-opt", "enhsp-any")
+TIMED_SECTIONS = (":durative-action", ":process", ":event")  # where (total-time) means something
 JAVA_FIX = ("install Java 17+, e.g. 'apt-get install -y openjdk-17-jre-headless' (Debian/Ubuntu) "
             "or 'brew install openjdk@17' (macOS)")
 
@@ -86,8 +88,11 @@ class Planner:
         self._java_checked: str | None | bool = False
 
     def solve(self, kb: KnowledgeBase, init: State | None = None) -> PlanResult:
-        """A plan for the KB's task, from ``init`` when given (the KB is not changed)."""
-        return self.solve_text(format_domain(kb), format_problem(kb, init), kb)
+        """A plan for the KB's task, from ``init`` when given (the KB is not changed). A metric
+        UP cannot take is left out of the problem text, and the result warns that it was."""
+        warning = metric_warning(kb)
+        result = self.solve_text(format_domain(kb), format_problem(kb, init, metric=warning is None), kb)
+        return result if warning is None else replace(result, warnings=(warning,))
 
     def solve_text(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
         """Plan for PDDL text whose names are ``kb``'s (used to map the plan back)."""
@@ -101,6 +106,7 @@ class Planner:
         return result
 
     def _run(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
+        """Ask the engine (after the one Java check), within ``self.timeout`` s of wall clock."""
         if self.engine in JAVA_ENGINES:
             if self._java_checked is False:
                 self._java_checked = java_problem()
@@ -114,6 +120,29 @@ class Planner:
         seconds = time.perf_counter() - start
         plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
         return PlanResult(status, plan, self.engine, seconds, message)
+
+
+def metric_warning(kb: KnowledgeBase) -> str | None:
+    """Why the task's metric is dropped from the problem UP is given, or None to keep it.
+
+    Real IPC problems carry metrics UP will not take: ``(total-time)`` without durative
+    actions, processes or events (UP reads it as makespan, which ENHSP does not support),
+    and a metric over a function the domain never declares (UP's reader refuses it).
+    ENHSP plans such problems without them; so do we, saying so.
+    """
+    metric = kb.task.metric
+    if metric is None:
+        return None
+    names = metric_functions(metric)
+    declared = {f.lower() for f in kb.fluents}
+    undeclared = sorted(n for n in names if n.lower() not in declared and n.lower() != "total-time")
+    dropped = f"metric '{metric.direction} {metric.expression}' dropped, planning without it"
+    if undeclared:
+        return f"{dropped}: the domain declares no function {', '.join(undeclared)}"
+    timed = any(s.keyword in TIMED_SECTIONS for s in kb.raw_sections)
+    if any(n.lower() == "total-time" for n in names) and not timed:
+        return f"{dropped}: total-time needs durative actions, processes or events, and the domain has none"
+    return None
 
 
 def _kb_names(kb: KnowledgeBase, name: str, args: tuple[str, ...]) -> tuple[str, tuple[str, ...]]:

@@ -15,6 +15,19 @@ class PlanStatus(str, enum.Enum):
     ERROR = "error"
 
 
+# The exit status of `kb-agent plan` and `kb-agent check` for each planner outcome, one each, so
+# a script can tell a proven "no plan" from running out of time. 2 is not here: it stays the
+# whole CLI's "bad input" (a file that does not parse, a bad option).
+EXIT_STATUS: dict[PlanStatus, int] = {
+    PlanStatus.SOLVED: 0,
+    PlanStatus.UNSOLVABLE: 1,
+    PlanStatus.TIMEOUT: 3,
+    PlanStatus.UNAVAILABLE: 4,
+    PlanStatus.UNSUPPORTED: 5,
+    PlanStatus.ERROR: 6,
+}
+
+
 @dataclass(frozen=True)
 class PlanStep:
     """One grounded operator of a plan, in the KB's own names."""
@@ -34,6 +47,7 @@ class PlanResult:
     seconds: float = 0.0
     message: str = ""
     cached: bool = False
+    warnings: tuple[str, ...] = ()  # one line each: what was changed to plan at all, and why
 
     @property
     def solved(self) -> bool:

@@ -1,18 +1,201 @@
-"""The one place that calls unified-planning: PDDL text in, an engine's answer out."""
+"""The one place that calls unified-planning: PDDL text in, an engine's answer out, on time.
+
+UP runs in one persistent worker process (started on first use, importing UP once), so the
+timeout is a wall-clock limit on everything a call does: UP reading and grounding the PDDL,
+the JVM starting, ENHSP searching. When the limit passes, the worker is killed together with
+its engine processes (UP starts ENHSP's java in a session of its own, so they are found by
+parentage, not by process group) and the next call starts a new one.
+"""
 
 from __future__ import annotations
 
+import atexit
 import io
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
 import tempfile
+import threading
+import time
 import warnings
+from multiprocessing.connection import Connection, Pipe
 from pathlib import Path
 
 from kb_agent.planning.result import PlanStatus
 
 _UNSOLVABLE = ("UNSOLVABLE_PROVEN", "UNSOLVABLE_INCOMPLETELY")
+# lines by which a crashed JVM or engine announces itself (ENHSP logs some exceptions and exits 0)
+_CRASH = re.compile(r"Exception in thread|java\.lang\.|\bError:|^[\w.$]+(Exception|Error)\b")
+_READY = "ready"
+
+
+def solve(domain: str, problem: str, engine: str, timeout: float) -> tuple[PlanStatus, list, str]:
+    """(status, [(action name, (arg, ...)), ...], message) for PDDL text, within ``timeout`` s."""
+    return _WORKER.solve((domain, problem, engine, timeout), timeout)
+
+
+class _Worker:
+    """The process that runs UP, one request at a time, for every Planner of this process.
+
+    A plain ``python -c`` child, not a multiprocessing one: the "spawn" start method runs the
+    caller's main script again in the child, which breaks any script without a main guard.
+    """
+
+    def __init__(self) -> None:
+        self._process: subprocess.Popen | None = None
+        self._conn: Connection | None = None
+        self._scratch = ""  # the worker's temporary directory: a killed worker cleans nothing up
+        self._ready = False
+        self._lock = threading.Lock()
+        self._at_exit = False
+
+    def solve(self, request: tuple, timeout: float) -> tuple[PlanStatus, list, str]:
+        """The worker's answer to ``request``, or TIMEOUT once ``timeout`` s of wall clock pass."""
+        start = time.perf_counter()
+        status, steps, message = self._locked_answer(request, start + timeout)
+        if status is PlanStatus.TIMEOUT:
+            message = _timeout_message(timeout, time.perf_counter() - start, message)
+        return status, steps, message
+
+    def _locked_answer(self, request: tuple, deadline: float) -> tuple[PlanStatus, list, str]:
+        """:meth:`_answer` for one caller at a time (the pipe carries one request at a time)."""
+        if not self._lock.acquire(timeout=max(0.0, deadline - time.perf_counter())):
+            return PlanStatus.TIMEOUT, [], "another planner call"
+        try:
+            return self._answer(request, deadline)
+        except BaseException:  # an interrupt must not leave the engine running
+            self.stop()
+            raise
+        finally:
+            self._lock.release()
+
+    def _answer(self, request: tuple, deadline: float) -> tuple[PlanStatus, list, str]:
+        """Start the worker if need be, send the request, wait for the answer until ``deadline``."""
+        if self._process is None:
+            self._start()
+        try:
+            if not self._ready:
+                if not self._conn.poll(max(0.0, deadline - time.perf_counter())):
+                    return PlanStatus.TIMEOUT, [], "the planner process to start"  # kept: it will be idle
+                self._conn.recv()  # _READY
+                self._ready = True
+            self._conn.send(request)
+            if not self._conn.poll(max(0.0, deadline - time.perf_counter())):
+                self.stop()
+                return PlanStatus.TIMEOUT, [], ""
+            return self._conn.recv()
+        except (EOFError, OSError):  # the worker died (a crash of UP itself, or killed from outside)
+            return PlanStatus.ERROR, [], f"the planner process died (exit code {self.stop()})"
+
+    def _start(self) -> None:
+        """Start the worker in a session of its own, on one end of a socket pair."""
+        ours, theirs = Pipe()
+        scratch = tempfile.mkdtemp(prefix="kb-agent-planner-")
+        code = ("import json, sys; sys.path[:] = json.loads(sys.argv[1]); "  # find kb_agent as we do
+                "from kb_agent.planning.up_bridge import _serve; _serve(int(sys.argv[2]), sys.argv[3])")
+        try:
+            self._process = subprocess.Popen(
+                [sys.executable, "-c", code, json.dumps(sys.path), str(theirs.fileno()), scratch],
+                pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, start_new_session=True)
+        finally:
+            theirs.close()
+        self._conn, self._scratch = ours, scratch
+        if not self._at_exit:  # a Python that exits takes the worker and its engine with it
+            atexit.register(self.stop)
+            self._at_exit = True
+
+    def stop(self) -> int | None:
+        """Kill the worker and its engine processes now; the worker's exit status (None: none ran)."""
+        if self._process is None:
+            return None
+        _kill_tree(self._process.pid)
+        code = self._process.wait()  # a worker that had died already keeps its own status
+        self._conn.close()
+        shutil.rmtree(self._scratch, ignore_errors=True)
+        self._process, self._conn, self._ready = None, None, False
+        return code
+
+
+def _timeout_message(timeout: float, elapsed: float, note: str) -> str:
+    """The one wording of a timeout: the limit, the time it took to stop, and why if known."""
+    because = f"; waiting for {note}" if note else ""
+    return f"no plan within the {timeout:g} s timeout (stopped after {elapsed:.2f} s{because})"
+
+
+def _kill_tree(pid: int) -> None:
+    """SIGKILL a process and all its descendants; it is stopped first, so it starts no new one."""
+    try:
+        os.kill(pid, signal.SIGSTOP)
+    except ProcessLookupError:
+        return
+    for victim in (pid, *_descendants(pid)):
+        try:
+            os.kill(victim, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+
+def _descendants(pid: int) -> list[int]:
+    """Every process below ``pid``, from the process table of this moment."""
+    children: dict[int, list[int]] = {}
+    for child, parent in _parentage():
+        children.setdefault(parent, []).append(child)
+    found, todo = [], [pid]
+    while todo:
+        kids = children.get(todo.pop(), [])
+        found += kids
+        todo += kids
+    return found
+
+
+def _parentage() -> list[tuple[int, int]]:
+    """(pid, parent pid) of every process: from /proc on Linux, from ``ps`` elsewhere."""
+    if not os.path.isdir("/proc"):
+        out = subprocess.run(["ps", "-A", "-o", "pid=", "-o", "ppid="], capture_output=True, text=True).stdout
+        return [(int(a), int(b)) for a, b in (line.split() for line in out.splitlines())]
+    pairs = []
+    for entry in os.listdir("/proc"):
+        try:
+            stat = Path("/proc", entry, "stat").read_text() if entry.isdigit() else ""
+        except OSError:  # the process ended meanwhile
+            continue
+        if stat:
+            pairs.append((int(entry), int(stat.rsplit(")", 1)[1].split()[1])))
+    return pairs
+
+
+def _serve(fd: int, scratch: str) -> None:
+    """The worker's loop: UP imported once, then one answer per request on the socket ``fd``.
+
+    Its temporary files (ours and UP's) go to ``scratch``, which the caller removes when it
+    stops the worker.
+    """
+    tempfile.tempdir = scratch
+    conn = Connection(fd)
+    _quiet_environment()
+    conn.send(_READY)
+    while True:
+        try:
+            conn.send(_answer(conn.recv()))
+        except (EOFError, OSError):  # the caller is gone
+            return
+
+
+def _answer(request: tuple) -> tuple[PlanStatus, list, str]:
+    """:func:`solve_here` for one request; UP's own failure is an answer too (the worker lives on)."""
+    try:
+        return solve_here(*request)
+    except Exception as err:
+        return PlanStatus.ERROR, [], _one_line(f"unified-planning failed: {type(err).__name__}: {err}")
 
 
 def _quiet_environment():
+    """UP's environment with the PDDL reader loaded and the per-call credits switched off."""
+    import unified_planning.io  # noqa: F401 - loaded once here, not in the first request
     from unified_planning.shortcuts import get_environment
 
     env = get_environment()
@@ -21,48 +204,77 @@ def _quiet_environment():
     return env
 
 
-def solve(domain: str, problem: str, engine: str, timeout: float) -> tuple[PlanStatus, list, str]:
-    """(status, [(action name, (arg, ...)), ...], message) for PDDL text."""
+def solve_here(domain: str, problem: str, engine: str, timeout: float) -> tuple[PlanStatus, list, str]:
+    """What :func:`solve` returns, computed in this process (the worker's side of it)."""
     import unified_planning.exceptions as up_errors
     from unified_planning.io import PDDLReader
     from unified_planning.shortcuts import OneshotPlanner
 
     env = _quiet_environment()
+    planners = [n for n in env.factory.engines if env.factory.engine(n).is_oneshot_planner()]
+    if engine not in planners:
+        return PlanStatus.UNAVAILABLE, [], (f"no planning engine {engine!r} in unified-planning; "
+                                            f"the engines it has: {', '.join(planners)}")
     tmp, domain_path, problem_path = write_temp(domain, problem)
     with tmp, warnings.catch_warnings():
         warnings.simplefilter("ignore")  # UP warns about reused names; the outcome says it all
         try:
             up_problem = PDDLReader(env).parse_problem(str(domain_path), str(problem_path))
         except Exception as err:  # UP's reader raises many kinds; all mean "UP cannot read this"
-            return PlanStatus.UNSUPPORTED, [], f"unified-planning cannot read the PDDL: {err}"
+            return PlanStatus.UNSUPPORTED, [], _one_line(f"unified-planning cannot read the PDDL: {err}")
         try:
             with OneshotPlanner(name=engine, problem_kind=up_problem.kind) as planner:
+                # the caller enforces the limit; the engine's own timeout only covers a vanished caller.
+                # With a stream UP reads the output as it comes and waits for the engine to end.
                 result = planner.solve(up_problem, timeout=timeout, output_stream=io.StringIO())
-        except up_errors.UPNoRequestedEngineAvailableException as err:
-            return PlanStatus.UNAVAILABLE, [], f"planner engine {engine!r} is not available: {err}"
         except (up_errors.UPUnsupportedProblemTypeError, up_errors.UPProblemDefinitionError) as err:
-            return PlanStatus.UNSUPPORTED, [], f"engine {engine!r} cannot handle this problem: {err}"
+            return PlanStatus.UNSUPPORTED, [], _one_line(f"engine {engine!r} cannot handle this problem: {err}")
         except FileNotFoundError as err:  # java itself missing at call time
             return PlanStatus.UNAVAILABLE, [], f"planner could not start: {err}"
-    return _outcome(result, engine, timeout)
+    return _outcome(result, engine)
 
 
-def _outcome(result, engine: str, timeout: float) -> tuple[PlanStatus, list, str]:
+def _outcome(result, engine: str) -> tuple[PlanStatus, list, str]:
+    """UP's result as a status, believing a crash in the engine's output over UP's verdict."""
     status = result.status.name
     if result.plan is not None and status.startswith("SOLVED"):
         steps = [(a.action.name, tuple(str(p) for p in a.actual_parameters)) for a in result.plan.actions]
         return PlanStatus.SOLVED, steps, ""
+    failure = engine_failure(result.log_messages or [], failed=status not in (*_UNSOLVABLE, "TIMEOUT"))
+    if failure:
+        return PlanStatus.ERROR, [], f"{engine} failed: {failure}"
     if status in _UNSOLVABLE:
         return PlanStatus.UNSOLVABLE, [], "the planner found no plan: the goal cannot be reached"
     if status == "TIMEOUT":
-        return PlanStatus.TIMEOUT, [], f"no plan within the {timeout:g} s timeout"
-    logs = " ".join(str(log.message) for log in (result.log_messages or []))[-500:]
-    return PlanStatus.ERROR, [], f"{engine} ended with {status}: {logs}".strip()
+        return PlanStatus.TIMEOUT, [], ""
+    return PlanStatus.ERROR, [], f"{engine} ended with {status}"
+
+
+def engine_failure(logs: list, failed: bool) -> str | None:
+    """The engine's first line saying what went wrong, or None when its output shows no crash.
+
+    ``logs`` are UP's log messages of the run (stdout at INFO, stderr at ERROR level); stderr is
+    read first. When UP already knows the run ``failed`` (a non-zero exit), the first non-empty
+    line is the reason even if it has no crash marker (ENHSP's syntax errors have none).
+    """
+    ordered = sorted(logs, key=lambda log: log.level.name != "ERROR")  # stable: stderr, then stdout
+    lines = [line.strip() for log in ordered for line in str(log.message).splitlines() if line.strip()]
+    crash = next((line for line in lines if _CRASH.search(line)), None)
+    return _one_line(crash or (lines[0] if failed and lines else "")) or None
+
+
+def _one_line(text: str) -> str:
+    """``text`` with every run of whitespace, newlines included, as one space."""
+    return " ".join(text.split())
 
 
 def write_temp(domain: str, problem: str) -> tuple[tempfile.TemporaryDirectory, Path, Path]:
+    """The PDDL text as files in a fresh temporary directory (UP's reader reads files)."""
     tmp = tempfile.TemporaryDirectory(prefix="kb-agent-")
     d, p = Path(tmp.name) / "domain.pddl", Path(tmp.name) / "problem.pddl"
     d.write_text(domain)
     p.write_text(problem)
     return tmp, d, p
+
+
+_WORKER = _Worker()

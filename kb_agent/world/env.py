@@ -60,8 +60,8 @@ class GridWorldEnv(gym.Env):
             seed = self._default_seed
         super().reset(seed=seed)
         request = parse_options(self.world, options)
-        grid, agent, heading = generate_map(self.world, self.geometry, self.np_random,
-                                            list(request.counts), request.facing)
+        grid, agent, heading = generate_map(self.world, self.geometry, self.np_random, list(request.counts),
+                                            request.facing, strict="world" not in (options or {}))
         counts = [0] * len(self.world.entity_names)
         for kind in grid:
             counts[kind] += 1

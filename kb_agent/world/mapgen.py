@@ -1,7 +1,8 @@
 """Seeded map generation: border, entities at random free cells, the agent, `near` entities.
 
 A map is redrawn (from the same random stream, so still deterministic) until every
-counted entity can be reached, so the domain's plans work on every seed; entities placed
+counted entity can be reached, so the domain's plans work on every seed (a world where no
+draw of ``MAX_ATTEMPTS`` manages it is refused, never kept with an unreachable entity); entities placed
 `near` others (fences around trees) may block on purpose and are placed last, with the
 agent starting outside their rings.
 """
@@ -10,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from kb_agent.errors import KBAgentError
 from kb_agent.world.compiled import CompiledWorld
 from kb_agent.world.grid import Geometry
 
@@ -17,14 +19,21 @@ MAX_ATTEMPTS = 50
 
 
 def generate_map(world: CompiledWorld, geometry: Geometry, rng: np.random.Generator,
-                 counts: list[int], facing: int | None) -> tuple[list[int], int, int]:
+                 counts: list[int], facing: int | None, strict: bool = True) -> tuple[list[int], int, int]:
     """A new map honouring `counts` (per entity type id) and the entity `facing` the agent
-    as far as the map allows: (grid, agent cell, heading)."""
+    as far as the map allows: (grid, agent cell, heading). ``strict``: the counts are the
+    world file's own, so a map that cannot leave every entity reachable is refused; counts
+    asked for in reset options are honoured as far as the map allows (the last draw)."""
     for _ in range(MAX_ATTEMPTS):
         grid, agent, heading, placed = _draw(world, geometry, rng, counts, facing)
         if _all_reachable(geometry, grid, agent, placed, world.free) and \
                 _outside_rings(world, geometry, grid, agent, heading, facing):
             break
+    else:
+        if strict:
+                raise KBAgentError(f"world {world.spec.name!r}: none of {MAX_ATTEMPTS} maps drawn leaves every entity "
+                               "reachable by the agent; the map is too crowded: make it larger or hold fewer "
+                               "entities")
     _place_near(world, geometry, grid, agent, heading, facing)
     return grid, agent, heading
 

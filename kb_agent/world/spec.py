@@ -16,6 +16,7 @@ from pydantic import Field
 from kb_agent.datafiles import FrozenModel, read_yaml, validate
 from kb_agent.errors import SourceError
 
+MAX_SIDE = 200  # cells per map side: a 200 x 200 map already takes ~5 ms a reset
 # Actions the engine itself provides; world files must not redefine them.
 NAVIGATION_ACTIONS = ("forward", "left", "right")
 MACRO_PREFIXES = ("approach ", "select ")
@@ -67,8 +68,8 @@ class RuleSpec(FrozenModel):
 class MapSpec(FrozenModel):
     """Map size and the two structural entity types: free space and the border."""
 
-    width: int = Field(12, ge=3)
-    height: int = Field(12, ge=3)
+    width: int = Field(12, ge=3, le=MAX_SIDE)
+    height: int = Field(12, ge=3, le=MAX_SIDE)
     free: str = "air"
     border: str = "wall"
 

@@ -106,5 +106,5 @@ def test_novelty_file_shape_is_checked(tmp_path):
     path.write_text(yaml.safe_dump({"name": "x", "world": "pogostick"}))
     with pytest.raises(SourceError, match=r"\[ground_truth\]: Field required"):
         load_novelty(path)
-    with pytest.raises(SourceError, match="file not found"):
+    with pytest.raises(SourceError, match="no such novelty; shipped novelties: axe_to_break"):
         load_novelty("no_such_novelty")

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import importlib
 
+from kb_agent.commands._args import Parser
+
 # target -> module with `add_arguments(parser)` and `run(args) -> int`, imported only when chosen
 TARGETS: dict[str, tuple[str, str]] = {
     "env": ("kb_agent.commands.bench.env", "world steps per second, single and vectorized, and reset time"),
@@ -22,6 +24,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     module_name, help_text = TARGETS[args.target]
     module = importlib.import_module(module_name)
-    parser = argparse.ArgumentParser(prog=f"kb-agent bench {args.target}", description=help_text)
+    parser = Parser(prog=f"kb-agent bench {args.target}", description=help_text)
     module.add_arguments(parser)
     return int(module.run(parser.parse_args(args.options)) or 0)

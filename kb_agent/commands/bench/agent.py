@@ -10,7 +10,7 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import METHODS
-from kb_agent.commands._domain_args import add_budget_arguments, budget_of
+from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--domain", default="pogostick", help="domain folder or shipped name (default: pogostick)")
@@ -18,9 +18,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="novelties in order (default: axe_to_break dynamite fire)")
     parser.add_argument("--method", action="append", choices=sorted(METHODS),
                         help="methods to compare (default: all five)")
-    parser.add_argument("--seeds", type=int, default=1)
+    parser.add_argument("--seeds", type=at_least(1), default=1)
     add_budget_arguments(parser)
-    parser.add_argument("--eval-episodes", type=int, default=100)
+    parser.add_argument("--eval-episodes", type=at_least(1), default=100)
     parser.add_argument("--out", default="runs/bench")
 
 

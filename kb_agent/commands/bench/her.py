@@ -6,37 +6,32 @@ import argparse
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
+from kb_agent.commands._args import at_least, fraction
 from kb_agent.learning.bench import LEARNERS, STEPS_PER_BIT, BenchRow, run_one
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--bits", type=int, nargs="+", default=[5, 10, 15, 20], metavar="N",
+    parser.add_argument("--bits", type=at_least(1), nargs="+", default=[5, 10, 15, 20], metavar="N",
                         help="numbers of bits to run (default: 5 10 15 20)")
-    parser.add_argument("--steps", type=int, default=None,
+    parser.add_argument("--steps", type=at_least(1), default=None,
                         help=f"step budget per run (default: {STEPS_PER_BIT} x n)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of every run (default: 0)")
-    parser.add_argument("--eval-episodes", type=int, default=100,
+    parser.add_argument("--seed", type=at_least(0), default=0, help="seed of every run (default: 0)")
+    parser.add_argument("--eval-episodes", type=at_least(1), default=100,
                         help="greedy evaluation episodes per run (default: 100)")
     parser.add_argument("--learners", nargs="+", choices=LEARNERS, default=list(LEARNERS),
                         help="which learners to run (default: both)")
-    parser.add_argument("--jobs", type=int, default=2, help="runs in parallel processes (default: 2)")
-    parser.add_argument("--final-eps", type=float, default=0.02,
+    parser.add_argument("--jobs", type=at_least(1), default=2, help="runs in parallel processes (default: 2)")
+    parser.add_argument("--final-eps", type=fraction, default=0.02,
                         help="exploration epsilon after its decay (default: 0.02). Large n need more: "
                              "measured, at n=50 with --final-eps 0.2 --batch-size 256 --steps 250000 HER ends at "
                              "0.95 greedy success (DQN: 0.00; HER at the defaults: 0.02); with so much exploration the "
                              "0.99 training threshold is rarely reached, so runs use their whole budget")
-    parser.add_argument("--batch-size", type=int, default=128, help="transitions per gradient step (default: 128)")
+    parser.add_argument("--batch-size", type=at_least(1), default=128, help="transitions per gradient step (default: 128)")
 
 
 def run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from kb_agent.errors import KBAgentError
-
-    if min(args.bits) < 1 or (args.steps is not None and args.steps < 1) or min(args.jobs, args.batch_size) < 1:
-        raise KBAgentError("bench her: --bits, --steps, --jobs and --batch-size must be >= 1")
-    if not 0.0 <= args.final_eps <= 1.0:
-        raise KBAgentError(f"bench her: --final-eps must be in [0, 1], got {args.final_eps}")
     settings = (args.seed, args.eval_episodes, args.final_eps, args.batch_size)
     console = Console()
     # Longest runs first, so parallel workers finish together.

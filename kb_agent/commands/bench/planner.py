@@ -7,11 +7,13 @@ import statistics
 import time
 from pathlib import Path
 
+from kb_agent.commands._args import at_least
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("domain", nargs="?", default="pogostick",
                         help="domain folder or shipped name (default: pogostick)")
-    parser.add_argument("--repeats", type=int, default=5, help="cold solves to time (default: 5)")
+    parser.add_argument("--repeats", type=at_least(1), default=5, help="cold solves to time (default: 5)")
     parser.add_argument("--engine", default="enhsp")
 
 

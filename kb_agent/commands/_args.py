@@ -1,4 +1,9 @@
-"""Shared CLI arguments: a domain folder, or explicit domain and problem files."""
+"""Shared CLI arguments and the option types that check them before any work starts.
+
+Every numeric option is parsed by a type that says its range (``at_least(1)``,
+``positive_float``, ``fraction``), so ``--budget -5`` is refused by argparse with one line,
+before a run directory or any other file is written.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +13,49 @@ from pathlib import Path
 from kb_agent.agent.methods import LearningBudget
 from kb_agent.errors import SourceError
 from kb_agent.resources import domain_dir
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line (and exit status 2): what was wrong, and where to look."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} -h)\n")
+
+
+def at_least(least: int):
+    """An integer option of at least ``least``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"must be >= {least}, got {value}")
+        return value
+    parse.__name__ = f"integer >= {least}"
+    return parse
+
+
+def positive_float(text: str) -> float:
+    """A number of seconds (or other amount) above zero."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
+    return value
+
+
+def fraction(text: str) -> float:
+    """A share or probability in [0, 1]."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
+    return value
 
 
 def add_domain_arguments(parser: argparse.ArgumentParser) -> None:
@@ -33,9 +81,9 @@ def domain_files(args: argparse.Namespace) -> tuple[Path, Path]:
 def add_budget_arguments(parser: argparse.ArgumentParser) -> None:
     """What a learning attempt may spend, and whether action models may close gaps."""
     defaults = LearningBudget()
-    parser.add_argument("--budget", type=int, default=defaults.total_steps,
+    parser.add_argument("--budget", type=at_least(1), default=defaults.total_steps,
                         help=f"env steps per learning attempt (default {defaults.total_steps})")
-    parser.add_argument("--episode-steps", type=int, default=defaults.episode_steps,
+    parser.add_argument("--episode-steps", type=at_least(1), default=defaults.episode_steps,
                         help=f"steps per learning episode (default {defaults.episode_steps})")
     parser.add_argument("--no-action-models", dest="action_models", action="store_false",
                         help="close gaps with RL executors only, as the paper does (default: the planner "
@@ -49,4 +97,5 @@ def budget_of(args: argparse.Namespace) -> dict:
 
 def add_planner_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--engine", default="enhsp", help="UP planning engine (default: enhsp)")
-    parser.add_argument("--timeout", type=float, default=10.0, help="planner timeout in seconds (default: 10)")
+    parser.add_argument("--timeout", type=positive_float, default=10.0,
+                        help="planner time limit in seconds, wall clock (default: 10)")

@@ -1,0 +1,243 @@
+"""Faithful planner statuses: a wall-clock timeout that leaves no engine running, an engine
+crash reported as an error (not as "unsolvable"), an unknown engine named, and one exit
+status per outcome on the command line."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+import pytest
+
+from kb_agent.cli import main
+from kb_agent.pddl import read, read_dir
+from kb_agent.planning import Planner, PlanStatus, up_bridge
+from kb_agent.planning.result import EXIT_STATUS
+from tests.conftest import FIXTURES, POGOSTICK, ROOT
+
+needs_proc = pytest.mark.skipif(not Path("/proc").is_dir(), reason="reads the process table from /proc")
+
+# ENHSP's parser throws on a negated forall (UP reads it fine), logs the exception and exits 0:
+# UP alone calls that UNSOLVABLE_PROVEN
+NEGATED_FORALL = ("""(define (domain negated-forall)
+  (:requirements :typing :universal-preconditions :negative-preconditions)
+  (:types thing mark)
+  (:predicates (done ?x - thing) (marked ?m - mark))
+  (:action finish :parameters (?x - thing)
+    :precondition (not (forall (?m - mark) (marked ?m)))
+    :effect (done ?x)))""", """(define (problem negated-forall-1) (:domain negated-forall)
+  (:objects a - thing m - mark) (:init) (:goal (done a)))""")
+# ENHSP's grammar has `start` as a keyword: a syntax error, exit status 1, spread over lines
+START_ACTION = ("""(define (domain switch) (:requirements :strips) (:predicates (on))
+  (:action start :parameters () :precondition (not (on)) :effect (on)))""",
+                """(define (problem switch-1) (:domain switch) (:init) (:goal (on)))""")
+# nothing achieves the key: ENHSP proves it at grounding
+LOCKED = ("""(define (domain locked) (:requirements :strips) (:predicates (open) (key))
+  (:action unlock :parameters () :precondition (key) :effect (open)))""",
+          """(define (problem locked-1) (:domain locked) (:init) (:goal (open)))""")
+
+
+def ticks(counters: int) -> tuple[str, str]:
+    """Counters that only go up by 2 to 1000, and a goal of 7: unreachable, but the relaxed
+    heuristic does not see it, so ENHSP searches (10 counters: for far longer than a test
+    lasts). Many counters make UP's own reading and writing take seconds."""
+    domain = """(define (domain ticks) (:requirements :typing :numeric-fluents) (:types counter)
+  (:functions (value ?c - counter) (limit))
+  (:action tick :parameters (?c - counter)
+    :precondition (<= (+ (value ?c) 2) (limit)) :effect (increase (value ?c) 2)))"""
+    names = " ".join(f"c{i}" for i in range(counters))
+    values = " ".join(f"(= (value c{i}) 0)" for i in range(counters))
+    return domain, f"""(define (problem ticks-{counters}) (:domain ticks) (:objects {names} - counter)
+  (:init (= (limit) 1000) {values}) (:goal (= (value c0) 7)))"""
+
+
+def write_pddl(folder: Path, texts: tuple[str, str]) -> list[str]:
+    """The domain and problem text as files in ``folder``; their paths, as CLI arguments."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "domain.pddl").write_text(texts[0])
+    (folder / "problem.pddl").write_text(texts[1])
+    return [str(folder / "domain.pddl"), str(folder / "problem.pddl")]
+
+
+def _stat(pid: int) -> list[str]:
+    """/proc/<pid>/stat after the command name: [state, parent pid, ...]; [] once it is gone."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return []
+
+
+def engine_alive(pid: int) -> bool:
+    """Whether ``pid`` is still a running (not zombie) ENHSP java process."""
+    try:
+        cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
+    except OSError:
+        return False
+    return b"enhsp" in cmdline and _stat(pid)[:1] not in ([], ["Z"])
+
+
+def engines_below(root: int) -> set[int]:
+    """The running ENHSP processes that descend from process ``root`` (other runs' are not ours)."""
+    engines = {int(e.name) for e in Path("/proc").iterdir() if e.name.isdigit() and engine_alive(int(e.name))}
+    return {pid for pid in engines if root in _ancestors(pid)}
+
+
+def _ancestors(pid: int) -> list[int]:
+    """The parent, grandparent, ... of ``pid`` up to init."""
+    chain = []
+    while pid > 1:
+        pid = int((_stat(pid) or ["", "0"])[1])
+        chain.append(pid)
+    return chain
+
+
+def all_gone(pids: set[int], within: float = 1.0) -> bool:
+    """Whether every process of ``pids`` has ended, allowing ``within`` s for SIGKILL to land."""
+    end = time.monotonic() + within
+    while any(engine_alive(p) for p in pids) and time.monotonic() < end:
+        time.sleep(0.02)
+    return not any(engine_alive(p) for p in pids)
+
+
+class EngineWatch:
+    """Collects the ENHSP processes below ``root`` while the block runs (polled every 20 ms)."""
+
+    def __init__(self, root: int):
+        self.root, self.seen, self._done = root, set(), threading.Event()
+        self._thread = threading.Thread(target=self._poll, daemon=True)
+
+    def _poll(self) -> None:
+        while not self._done.wait(0.02):
+            self.seen |= engines_below(self.root)
+
+    def __enter__(self) -> EngineWatch:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._done.set()
+        self._thread.join()
+
+
+@pytest.fixture
+def warm_worker():
+    """The planner worker started (UP imported) before a test's clock runs: an engine name UP
+    does not have is answered without a JVM."""
+    assert up_bridge.solve("", "", "warm-up", 60)[0] is PlanStatus.UNAVAILABLE
+
+
+TIMEOUT_MESSAGE = re.compile(r"no plan within the 2 s timeout \(stopped after 2\.\d\d s\)")
+
+
+def test_the_timeout_bounds_ups_own_reading_and_grounding(tmp_path, warm_worker):
+    # 3000 counters: UP needs seconds just to read and rewrite them, time its own timeout ignored
+    kb = read(*write_pddl(tmp_path, ticks(3000)))
+    start = time.perf_counter()
+    result = Planner(timeout=2).solve(kb)
+    elapsed = time.perf_counter() - start
+    assert result.status is PlanStatus.TIMEOUT
+    assert 2 <= elapsed < 2 + 3, elapsed
+    assert TIMEOUT_MESSAGE.fullmatch(result.message), result.message
+
+
+@needs_proc
+def test_a_timeout_kills_the_engine_and_the_next_call_plans(tmp_path, warm_worker):
+    kb = read(*write_pddl(tmp_path, ticks(10)))
+    with EngineWatch(root=os.getpid()) as watch:
+        result = Planner(timeout=2).solve(kb)
+    assert result.status is PlanStatus.TIMEOUT and TIMEOUT_MESSAGE.fullmatch(result.message), result.message
+    assert watch.seen, "ENHSP never ran: the test proved nothing"
+    assert all_gone(watch.seen), f"ENHSP left running: {watch.seen}"
+    counters = read_dir(FIXTURES[[p.name for p in FIXTURES].index("counters")])
+    assert Planner(timeout=30).solve(counters).solved  # a fresh worker, started on demand
+
+
+@needs_proc
+def test_a_python_that_exits_mid_solve_leaves_no_engine(tmp_path):
+    paths = write_pddl(tmp_path, ticks(10))
+    script = ("import threading, sys; from kb_agent.pddl import read; from kb_agent.planning import Planner; "
+              f"kb = read({paths[0]!r}, {paths[1]!r}); "
+              "threading.Thread(target=Planner(timeout=60).solve, args=(kb,), daemon=True).start(); "
+              "sys.stdin.readline()")  # ends, planning, when the test says so
+    # only the worker's atexit hook stops this java: the worker itself waits for UP's 60 s
+    child = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdin=subprocess.PIPE, text=True)
+    try:
+        engines, end = set(), time.monotonic() + 20
+        while not engines and time.monotonic() < end and child.poll() is None:
+            time.sleep(0.05)
+            engines = engines_below(child.pid)
+        assert engines, "ENHSP never started in the child"
+        child.communicate("\n", timeout=20)
+    finally:
+        child.kill()
+    assert child.returncode == 0
+    assert all_gone(engines), f"ENHSP left running after its Python exited: {engines}"
+
+
+def test_a_java_exception_in_the_engine_is_an_error_with_its_first_line(tmp_path):
+    kb = read(*write_pddl(tmp_path, NEGATED_FORALL))
+    result = Planner(timeout=30).solve(kb)
+    assert result.status is PlanStatus.ERROR
+    assert result.message == "enhsp failed: java.lang.RuntimeException: NNF with negated forall not supported yet"
+
+
+def test_an_engine_syntax_error_prints_as_one_line(tmp_path, capsys):
+    assert main(["plan", *write_pddl(tmp_path, START_ACTION)]) == 6
+    out = capsys.readouterr().out
+    assert re.fullmatch(r"error: enhsp failed: line \d+:\d+ mismatched input 'start' expecting NAME\n", out), out
+
+
+def _log(level: str, text: str) -> SimpleNamespace:
+    """A stand-in for UP's LogMessage (stdout comes at INFO, stderr at ERROR level)."""
+    return SimpleNamespace(level=SimpleNamespace(name=level), message=text)
+
+
+def test_engine_failure_takes_the_exception_line_not_the_log_header():
+    stdout = _log("INFO", "Domain parsed\nProblem parsed\nUnsolvable Problem\n")
+    stderr = _log("ERROR", "Dec 15, 2026 8:19:20 PM planners.ENHSP main\nSEVERE: null\n"
+                           'Exception in thread "main" java.lang.NullPointerException: Cannot read field "x"\n'
+                           "\tat com.hstairs.ppmajal.problem.PDDLProblem.ground(PDDLProblem.java:1)\n")
+    assert up_bridge.engine_failure([stdout, stderr], failed=False) == \
+        'Exception in thread "main" java.lang.NullPointerException: Cannot read field "x"'
+    assert up_bridge.engine_failure([stdout], failed=False) is None  # a plain "unsolvable" stays one
+
+
+def test_an_unknown_engine_is_named_with_the_engines_there_are(pogostick_kb):
+    result = Planner(engine="nope").solve(pogostick_kb)
+    assert result.status is PlanStatus.UNAVAILABLE
+    head, listed = result.message.split("; the engines it has: ")
+    assert head == "no planning engine 'nope' in unified-planning"
+    assert {"enhsp", "enhsp-opt", "enhsp-any"} <= set(listed.split(", "))
+    assert "up_grounder" not in listed.split(", ")  # UP has it, but it does not plan
+
+
+def test_the_exit_status_table():
+    assert {s.value: code for s, code in EXIT_STATUS.items()} == {
+        "solved": 0, "unsolvable": 1, "timeout": 3, "unavailable": 4, "unsupported": 5, "error": 6}
+
+
+@pytest.mark.parametrize("command", ["plan", "check"])
+@pytest.mark.parametrize("status", [s for s in PlanStatus if s is not PlanStatus.SOLVED])
+def test_each_outcome_exits_with_its_status(command, status, monkeypatch, capsys):
+    monkeypatch.setattr(up_bridge, "solve", lambda *a, **k: (status, [], "why"))
+    assert main([command, str(POGOSTICK)]) == EXIT_STATUS[status]
+    assert capsys.readouterr().out.splitlines()[-1].endswith(f"{status.value}: why")
+
+
+@pytest.mark.parametrize("case, argv, timeout, code, line", [
+    ("solved", [str(POGOSTICK)], "30", 0, r"plan length \d+, planning time .*"),
+    ("unsolvable", LOCKED, "30", 1, r"unsolvable: the planner found no plan: the goal cannot be reached"),
+    ("timeout", ticks(10), "1.5", 3, r"timeout: no plan within the 1\.5 s timeout \(stopped after 1\.\d\d s\)"),
+    ("unavailable", ["--engine", "nope", str(POGOSTICK)], "30", 4, r"unavailable: no planning engine 'nope' .*"),
+    ("error", NEGATED_FORALL, "30", 6, r"error: enhsp failed: java\.lang\.RuntimeException: .*"),
+])
+def test_real_outcomes_exit_with_their_status(case, argv, timeout, code, line, tmp_path, capsys, warm_worker):
+    args = write_pddl(tmp_path, argv) if isinstance(argv, tuple) else argv
+    assert main(["plan", *args, "--timeout", timeout]) == code
+    assert re.fullmatch(line, capsys.readouterr().out.splitlines()[-1])
