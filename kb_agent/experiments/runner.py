@@ -37,7 +37,8 @@ class RunConfig:
     seed: int = 0
     eval_episodes: int = 100
     budget: dict[str, Any] = field(default_factory=dict)  # LearningBudget fields
-    planner_timeout: float = 10.0
+    planner_timeout: float = 10.0  # wall-clock seconds of a first engine call ...
+    planner_patience: float = 300.0  # ... doubled on a timeout up to this: load never changes a plan
     max_steps: int = 400  # env steps per task episode
 
     def __post_init__(self) -> None:
@@ -46,8 +47,9 @@ class RunConfig:
             value = getattr(self, name)
             if not isinstance(value, int) or value < least:
                 raise KBAgentError(f"run setting {name} must be an integer >= {least}, got {value!r}")
-        if not self.planner_timeout > 0:
-            raise KBAgentError(f"run setting planner_timeout must be > 0 seconds, got {self.planner_timeout!r}")
+        if not 0 < self.planner_timeout <= self.planner_patience:
+            raise KBAgentError(f"run settings: 0 < planner_timeout <= planner_patience seconds, got "
+                               f"{self.planner_timeout!r} and {self.planner_patience!r}")
         self.learning_budget()  # its own checks
 
     def learning_budget(self) -> LearningBudget:
@@ -74,6 +76,14 @@ class StageResult:
     curves: list[list[tuple[int, float]]]  # success curve of each learning attempt
     operators: int  # operators in the KB after the stage (enabled)
     diff: str
+    planner_calls: int = 0  # plans asked for in the stage (cached answers included)
+    # what the machine decides, like wall_time: engine runs (a timed-out call is run again with
+    # more time), those that timed out, and the seconds spent in them
+    planner_engine_runs: int = 0
+    planner_timeouts: int = 0
+    planner_seconds: float = 0.0
+
+    MACHINE_DEPENDENT = ("wall_time", "planner_engine_runs", "planner_timeouts", "planner_seconds")
 
 
 def stage_dir(run_dir: Path, index: int, label: str) -> Path:
@@ -96,7 +106,8 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     _check_config(run_dir, curriculum, config, resume)
     done = _finished(run_dir, curriculum, reporter)
     domain = curriculum.domain_dir()
-    planner = Planner(timeout=config.planner_timeout, cache=PlanCache(plan_cache or run_dir / "plan_cache"))
+    planner = Planner(timeout=config.planner_timeout, patience=config.planner_patience,
+                      cache=PlanCache(plan_cache or run_dir / "plan_cache"))
     start_dir = stage_dir(run_dir, len(done) - 1, done[-1].stage) if done else domain
     agent = agent_class(config.method).from_domain(start_dir, method=config.method, budget=config.learning_budget(),
                               planner=planner, seed=config.seed, reporter=reporter, max_steps=config.max_steps)
@@ -133,7 +144,8 @@ def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], e
               config: RunConfig, reporter: QuietReporter) -> StageResult:
     """Learning episodes (until one succeeds with nothing new to learn), then evaluation."""
     agent.enter_novelty(label)
-    start = time.perf_counter()
+    start, planner = time.perf_counter(), agent.planner
+    counts = (planner.calls, planner.engine_runs, planner.timeouts, planner.seconds)
     before = agent.kb.snapshot()
     first_record = len(agent.records)
     reporter.emit("message", f"\n== stage {index}: {label} (novelties: {', '.join(novelties) or 'none'})")
@@ -153,7 +165,9 @@ def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], e
                        all(r.reached for r in records), [name for r in records for name in r.operators],
                        rate, config.eval_episodes, time.perf_counter() - start,
                        [r.success_curve for r in records], len(agent.kb.enabled_operators()),
-                       str(before.diff(agent.kb)))
+                       str(before.diff(agent.kb)),
+                       *(now - then for now, then in zip((planner.calls, planner.engine_runs, planner.timeouts,
+                                                         planner.seconds), counts)))
 
 
 def save_knowledge(agent: Agent, out: Path, domain: Path, previous, result: StageResult) -> None:

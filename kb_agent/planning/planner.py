@@ -75,16 +75,26 @@ def java_problem() -> str | None:
 class Planner:
     """A one-shot planner over a KnowledgeBase.
 
+    ``timeout`` is a wall-clock limit per engine call. With ``patience`` above it, a call
+    that times out is made again with twice the limit, until one answers or the limit
+    reaches ``patience``: what the agent learns then does not depend on how busy the
+    machine was (a problem the engine solves in 2 s is solved, on a loaded machine too),
+    and only a problem hard at ``patience`` seconds is reported as a timeout.
+
     >>> planner = Planner(engine="enhsp", timeout=10)  # doctest: +SKIP
     >>> result = planner.solve(kb)                      # doctest: +SKIP
     """
 
-    def __init__(self, engine: str = "enhsp", timeout: float = 10.0, cache: PlanCache | None = None):
+    def __init__(self, engine: str = "enhsp", timeout: float = 10.0, cache: PlanCache | None = None,
+                 patience: float | None = None):
         if timeout <= 0:
             raise ValueError("the planner timeout must be positive")
         self.engine, self.timeout = engine, float(timeout)
+        self.patience = max(self.timeout, float(patience or 0.0))
         self.cache = cache if cache is not None else PlanCache()
-        self.engine_runs = 0
+        self.calls = 0  # plans asked for (cached answers included)
+        self.engine_runs = self.timeouts = 0  # calls to the engine; of them, calls that timed out
+        self.seconds = 0.0  # wall time spent in engine calls
         self._java_checked: str | None | bool = False
 
     def solve(self, kb: KnowledgeBase, init: State | None = None) -> PlanResult:
@@ -96,6 +106,7 @@ class Planner:
 
     def solve_text(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
         """Plan for PDDL text whose names are ``kb``'s (used to map the plan back)."""
+        self.calls += 1
         key = hashlib.sha256("\0".join((self.engine, domain, problem)).encode()).hexdigest()
         cached = self.cache.get(key)
         if cached is not None:
@@ -114,10 +125,17 @@ class Planner:
                 return PlanResult(PlanStatus.UNAVAILABLE, engine=self.engine, message=self._java_checked)
         from kb_agent.planning import up_bridge
 
-        start = time.perf_counter()
-        self.engine_runs += 1
-        status, steps, message = up_bridge.solve(domain, problem, self.engine, self.timeout)
+        start, limit = time.perf_counter(), self.timeout
+        while True:
+            self.engine_runs += 1
+            status, steps, message = up_bridge.solve(domain, problem, self.engine, limit)
+            if status is not PlanStatus.TIMEOUT or limit >= self.patience:
+                break
+            self.timeouts += 1
+            limit = min(2 * limit, self.patience)
         seconds = time.perf_counter() - start
+        self.seconds += seconds
+        self.timeouts += status is PlanStatus.TIMEOUT
         plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
         return PlanResult(status, plan, self.engine, seconds, message)
 

@@ -26,7 +26,7 @@ RUNS = {"default-s0": ("rapid_her_tl", 0, True), "default-s1": ("rapid_her_tl", 
 
 
 def _comparable(line: dict) -> dict:
-    line = {k: v for k, v in line.items() if k != "wall_time"}
+    line = {k: v for k, v in line.items() if k != "wall_time" and not k.startswith("planner_")}
     line["diff"] = "\n".join(x for x in line["diff"].splitlines() if x != "~ task (initial state or goal)")
     line["learned"] = sorted(name for item in line["learned"] for name in item.split(", "))
     line["curves"] = [[list(point) for point in curve] for curve in line["curves"]]
