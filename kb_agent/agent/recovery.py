@@ -48,6 +48,7 @@ class LearningRecord:
     operators: list[str] | None = None  # the written-back operator(s), when the gap was closed
     evaluation: float = 0.0  # greedy success rate of the executor after learning
     closed_by: str = "rl"  # "rl": a learned executor; "models": the planner with observed action models
+    experiments: int = 0  # actions tried to learn what they do
 
     def __post_init__(self) -> None:
         self.operators = list(self.operators or [])

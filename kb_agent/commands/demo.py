@@ -43,4 +43,4 @@ def run(args: argparse.Namespace) -> int:
         print(f"\nknowledge added by {r.stage}:\n{r.diff}")
     report = write_report([run_dir], run_dir / "report.html")
     print(f"\nthe KB after each stage: {run_dir / 'knowledge'}\nreport: {report}")
-    return 0 if results[-1].eval_success > 0 else 1
+    return 0 if all(r.recovered for r in results) else 1

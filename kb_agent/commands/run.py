@@ -46,4 +46,4 @@ def run(args: argparse.Namespace) -> int:
     print_summary(results)
     report = write_report([run_dir], run_dir / "report.html")
     print(f"run directory: {run_dir}\nreport: {report}")
-    return 0 if results and results[-1].eval_success > 0 else 1
+    return 0 if all(r.recovered for r in results) else 1

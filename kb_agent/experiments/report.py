@@ -19,10 +19,11 @@ def print_summary(results: list[StageResult]) -> None:
     from rich.table import Table
 
     table = Table(title="knowledge growth, stage by stage")
-    for column in ("stage", "method", "learning steps", "recovered", "eval success", "operators", "learned", "time"):
+    for column in ("stage", "method", "env steps", "of them RL", "recovered", "eval success", "operators", "learned",
+                   "time"):
         table.add_column(column)
     for r in results:
-        table.add_row(r.stage, r.method, f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
+        table.add_row(r.stage, r.method, f"{r.env_steps:,}", f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
                       f"{r.eval_success:.2f} / {r.eval_episodes}", str(r.operators),
                       ", ".join(r.learned) or "-", f"{r.wall_time:.0f} s")
     Console(width=max(Console().width, 120)).print(table)
@@ -75,13 +76,13 @@ def _plot_steps(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     for k, (name, results) in enumerate(runs.items()):
         by_stage = {r.stage: r for r in results}
         xs = [i + k * width for i in range(len(stages))]
-        heights = [by_stage[s].learning_steps if s in by_stage else 0 for s in stages]
+        heights = [by_stage[s].env_steps if s in by_stage else 0 for s in stages]
         bars = ax.bar(xs, heights, width, label=name)
         for bar, s in zip(bars, stages):
             if s in by_stage and not by_stage[s].recovered:
                 bar.set_hatch("//")
     ax.set_xticks([i + width * (len(runs) - 1) / 2 for i in range(len(stages))], stages)
-    ax.set_ylabel("env steps to threshold (hatched: not reached)")
+    ax.set_ylabel("env steps after the novelty (hatched: not recovered)")
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -104,11 +105,11 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
             parts.append(f"<img src='{image.name}' style='max-width:100%'>")
     for name, results in runs.items():
         parts.append(f"<h2>{html.escape(name)}</h2><table><tr><th>stage</th><th>novelties</th>"
-                     "<th>learning steps</th><th>recovered</th><th>eval success</th><th>operators</th>"
+                     "<th>env steps</th><th>of them RL</th><th>recovered</th><th>eval success</th><th>operators</th>"
                      "<th>learned</th></tr>")
         for r in results:
             parts.append(f"<tr><td>{r.stage}</td><td>{', '.join(r.novelties) or '-'}</td>"
-                         f"<td>{r.learning_steps:,}</td><td>{'yes' if r.recovered else 'no'}</td>"
+                         f"<td>{r.env_steps:,}</td><td>{r.learning_steps:,}</td><td>{'yes' if r.recovered else 'no'}</td>"
                          f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{r.operators}</td>"
                          f"<td>{html.escape(', '.join(r.learned) or '-')}</td></tr>")
         parts.append("</table><h3>knowledge growth</h3>")

@@ -21,6 +21,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
+
 from kb_agent import seeds
 from kb_agent.agent import Agent, LearningBudget, QuietReporter, agent_class, get_method
 from kb_agent.errors import KBAgentError, SourceError
@@ -66,9 +68,9 @@ class StageResult:
     novelties: list[str]
     method: str
     seed: int
-    learning_steps: int  # env steps spent learning executors in this stage
+    learning_steps: int  # of env_steps, those RL executors took while learning (the paper's count)
     learning_episodes: int
-    recovered: bool  # every learning attempt of the stage reached the threshold
+    recovered: bool  # the stage's evaluation met the success threshold
     learned: list[str]  # operators written back
     eval_success: float
     eval_episodes: int
@@ -76,6 +78,9 @@ class StageResult:
     curves: list[list[tuple[int, float]]]  # success curve of each learning attempt
     operators: int  # operators in the KB after the stage (enabled)
     diff: str
+    env_steps: int = 0  # every env step after the novelty until evaluation: plans, experiments, RL
+    eval_steps: int = 0  # env steps of the evaluation episodes, reported apart
+    experiments: int = 0  # actions the agent tried to learn what they do (not to follow a plan)
     planner_calls: int = 0  # plans asked for in the stage (cached answers included)
     # what the machine decides, like wall_time: engine runs (a timed-out call is run again with
     # more time), those that timed out, and the seconds spent in them
@@ -140,9 +145,34 @@ def check_run(curriculum: Curriculum, config: RunConfig) -> None:
     probe.meet(envs[0].reset(seed=config.seed)[1])
 
 
+class StepCounter(gym.Wrapper):
+    """Counts every step taken in an env, and in every copy of it (an executor's MDP deep-copies
+    the world): the stage's honest count, whoever took the step."""
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        self.counts = _Shared()
+
+    def step(self, action):
+        self.counts.steps += 1
+        return self.env.step(action)
+
+
+class _Shared:
+    """A mutable count that a deep copy shares instead of copying."""
+
+    def __init__(self) -> None:
+        self.steps = 0
+
+    def __deepcopy__(self, memo) -> _Shared:
+        return self
+
+
 def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], episodes: int,
               config: RunConfig, reporter: QuietReporter) -> StageResult:
-    """Learning episodes (until one succeeds with nothing new to learn), then evaluation."""
+    """Learning episodes (until one succeeds with nothing new to learn), then evaluation.
+    Every env step of the learning episodes (and of what they learn in) counts for the stage."""
+    env = StepCounter(env)
     agent.enter_novelty(label)
     start, planner = time.perf_counter(), agent.planner
     counts = (planner.calls, planner.engine_runs, planner.timeouts, planner.seconds)
@@ -156,16 +186,24 @@ def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], e
         if outcome.success and not outcome.learned:
             break
     records = agent.records[first_record:]
+    env_steps = env.counts.steps
     successes = sum(agent.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k),
                                       learn=False).success for k in range(config.eval_episodes))
-    rate = successes / config.eval_episodes if config.eval_episodes else 0.0
-    reporter.emit("message", f"stage {label}: evaluation success {rate:.2f} over {config.eval_episodes} episodes")
+    rate = successes / config.eval_episodes
+    recovered = rate >= agent.budget.success_threshold
+    reporter.emit("message", f"stage {label}: evaluation success {rate:.2f} over {config.eval_episodes} episodes "
+                  f"after {env_steps:,} env steps" + ("" if recovered else " (not recovered)"))
+    if not recovered:
+        tried = ", ".join(f"{r.failed_operator}: {r.closed_by} {r.steps:,} steps" for r in records) or "nothing"
+        reporter.emit("warning", f"stage {label} not recovered: evaluation {rate:.2f} is below "
+                      f"{agent.budget.success_threshold}; tried {tried}")
     return StageResult(index, label, novelties, config.method, config.seed,
                        sum(r.steps for r in records), sum(r.episodes for r in records),
-                       all(r.reached for r in records), [name for r in records for name in r.operators],
+                       recovered, [name for r in records for name in r.operators],
                        rate, config.eval_episodes, time.perf_counter() - start,
                        [r.success_curve for r in records], len(agent.kb.enabled_operators()),
-                       str(before.diff(agent.kb)),
+                       str(before.diff(agent.kb)), env_steps, env.counts.steps - env_steps,
+                       sum(r.experiments for r in records),
                        *(now - then for now, then in zip((planner.calls, planner.engine_runs, planner.timeouts,
                                                          planner.seconds), counts)))
 

@@ -4,7 +4,9 @@
 agent was split (axe_to_break -> dynamite, budget 20,000, 20 evaluation episodes, seeds 0
 and 1; the default method, and ``rapid_dqn --no-action-models``): each stage's metrics line
 and each knowledge folder's domain.pddl. The same runs now must give the same numbers and
-the same knowledge. What changed on purpose is normalised: wall times are left out, the
+the same knowledge. What changed on purpose is normalised: wall times, the fields added
+since (planner counts, env steps) and ``recovered`` (now: the evaluation met the threshold)
+are left out, the
 stage diff no longer shows the scratch task state (``~ task``: planning no longer writes the
 state it plans from into the KB), ``learned`` is a list of names (it held joined strings).
 """
@@ -26,7 +28,8 @@ RUNS = {"default-s0": ("rapid_her_tl", 0, True), "default-s1": ("rapid_her_tl", 
 
 
 def _comparable(line: dict) -> dict:
-    line = {k: v for k, v in line.items() if k != "wall_time" and not k.startswith("planner_")}
+    dropped = ("wall_time", "recovered", "env_steps", "eval_steps", "experiments")  # added or redefined since
+    line = {k: v for k, v in line.items() if k not in dropped and not k.startswith("planner_")}
     line["diff"] = "\n".join(x for x in line["diff"].splitlines() if x != "~ task (initial state or goal)")
     line["learned"] = sorted(name for item in line["learned"] for name in item.split(", "))
     line["curves"] = [[list(point) for point in curve] for curve in line["curves"]]

@@ -48,13 +48,14 @@ def run(args: argparse.Namespace) -> int:
                 rows[(method, seed)] = run_curriculum(curriculum, config, out / f"{method}-s{seed}",
                                                       reporter=QuietReporter(), resume=True,
                                                       plan_cache=out / "plan_cache")
-    table = Table(title=f"env steps to {0.99} (budget {args.budget:,} per attempt) and evaluation success")
+    table = Table(title=f"env steps after each novelty until evaluation (budget {args.budget:,} per RL attempt) "
+                        "and evaluation success")
     table.add_column("method")
     table.add_column("seed")
     for novelty in novelties:
         table.add_column(novelty)
     for (method, seed), results in rows.items():
-        cells = {r.stage: f"{r.learning_steps:,}{'' if r.recovered else ' (not reached)'}  eval {r.eval_success:.2f}"
+        cells = {r.stage: f"{r.env_steps:,}{'' if r.recovered else ' (not recovered)'}  eval {r.eval_success:.2f}"
                  for r in results}
         table.add_row(method, str(seed), *(cells.get(n, "-") for n in novelties))
     console.print(table)
