@@ -16,7 +16,7 @@ It talks to the world only through the gymnasium API: observations, the document
 from kb_agent.agent.agent import Agent, EpisodeResult
 from kb_agent.agent.her_agent import HERAgent
 from kb_agent.agent.methods import METHODS, LearningBudget, get_method
-from kb_agent.agent.recovery import LearningRecord
+from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter, Reporter
 
 

@@ -19,9 +19,11 @@ from kb_agent.agent.action_models import ModelGaps, TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
 from kb_agent.agent.executors import Outcome, Session, Transition, template_match
+from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.methods import LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
-from kb_agent.agent.recovery import LearningRecord, Recovery
+from kb_agent.agent.records import LearningRecord
+from kb_agent.agent.recovery import Recovery
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.rl import ExecutorTrainer
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
@@ -70,8 +72,9 @@ class Agent:
             kb.reserve_slots(entity=p.entities, action=p.actions, goal=p.goals)
         self.trainer = ExecutorTrainer(kb, self.detector, self.method, self.budget,
                                        self.models if self.budget.action_models else None, self.reporter, seed)
-        self.recovery = Recovery(kb, self.detector, self.store, self.models,
-                                 ModelGaps(kb, self.store, self.models, self.planner), self.trainer,
+        gaps = ModelGaps(kb, self.store, self.models, self.planner)
+        inquiry = Inquiry(kb, self.detector, self.store, self.models, gaps, self.planner, self.budget, self.reporter)
+        self.recovery = Recovery(kb, self.detector, self.store, self.models, gaps, self.trainer, inquiry,
                                  self.method, self.budget, self.reporter)
 
     @classmethod
@@ -122,6 +125,9 @@ class Agent:
                     continue
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
                 self.reporter.emit("event", result.events[-1])
+                if learn and self.recovery.no_plan(self.label, session, episode_start):
+                    result.learned += self.records[-1].operators
+                    continue
                 break
             self.reporter.emit("plan", plan)
             failure, start_info = self.execute(session, plan)
@@ -131,10 +137,11 @@ class Agent:
             if not failure.blocking:
                 self.reporter.emit("event", f"unexpected effect of {failure.operator}: {', '.join(failure.unexpected)}")
                 continue
+            records = len(self.records)
             if not learn or not self.recovery.recover(self.label, failure, (episode_start, start_info, session.info),
-                                                      env):
+                                                      env, session):
                 break
-            result.learned += self.records[-1].operators
+            result.learned += [name for r in self.records[records:] for name in r.operators]
         result.success, result.steps = bool(session.info["is_success"]), session.steps
         return result
 

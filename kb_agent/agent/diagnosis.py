@@ -17,35 +17,46 @@ from typing import Any
 
 from kb_agent.agent.detector import Detector, Unknowns
 from kb_agent.agent.monitor import Failure
+from kb_agent.agent.reachability import unreachable
 from kb_agent.kb import Entity, KnowledgeBase, Predicate, SlotsFull
 
 
 @dataclass
 class Diagnosis:
-    failure: Failure
+    failure: Failure | None  # None: no plan exists (an impasse, not a failed operator)
     unknowns: Unknowns
-    goal: list[str]  # the failed operator's expected changes: the learning goal
+    goal: list[str]  # the failed operator's expected changes (the learning goal), or the task's
     filled_slots: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     label: str = ""
+    unreachable: list[str] = field(default_factory=list)  # goal facts no enabled operator reaches
+    roots: list[str] = field(default_factory=list)  # facts on the way that nothing produces
 
     def as_dict(self) -> dict[str, Any]:
         f = self.failure
-        return {"label": self.label, "kind": f.kind.value, "operator": f.operator, "args": list(f.args),
-                "missing": list(f.missing), "unexpected": list(f.unexpected), "reason": f.reason,
-                "unknown": self.unknowns.as_dict(), "goal": self.goal, "filled_slots": self.filled_slots,
-                "warnings": self.warnings}
+        failed = ({"kind": "no_plan", "operator": "", "args": [], "missing": [], "unexpected": [], "reason": ""}
+                  if f is None else {"kind": f.kind.value, "operator": f.operator, "args": list(f.args),
+                                     "missing": list(f.missing), "unexpected": list(f.unexpected),
+                                     "reason": f.reason})
+        return {"label": self.label, **failed, "unknown": self.unknowns.as_dict(), "goal": self.goal,
+                "filled_slots": self.filled_slots, "warnings": self.warnings, "unreachable": self.unreachable,
+                "roots": self.roots}
 
     def save(self, path: str | Path) -> None:
         Path(path).write_text(json.dumps(self.as_dict(), indent=2) + "\n")
 
     def __str__(self) -> str:
         f, u = self.failure, self.unknowns
-        call = "(" + " ".join((f.operator, *f.args)) + ")"
-        lines = [f"failed operator {call}: {f.kind.value}" + (f" ({f.reason})" if f.reason else ""),
-                 f"  expected : {', '.join(f.missing) or '-'}",
-                 f"  observed : {', '.join(f.unexpected) or '-'}",
-                 f"  unknown entities: {', '.join(sorted(u.entities)) or '-'}",
+        if f is None:
+            lines = ["no plan from here: the planner cannot reach "
+                     f"{', '.join(self.unreachable) or 'the goal'}",
+                     f"  nothing produces: {', '.join(self.roots) or '-'}"]
+        else:
+            call = "(" + " ".join((f.operator, *f.args)) + ")"
+            lines = [f"failed operator {call}: {f.kind.value}" + (f" ({f.reason})" if f.reason else ""),
+                     f"  expected : {', '.join(f.missing) or '-'}",
+                     f"  observed : {', '.join(f.unexpected) or '-'}"]
+        lines += [f"  unknown entities: {', '.join(sorted(u.entities)) or '-'}",
                  f"  unknown states  : {', '.join(sorted(u.states)) or '-'}",
                  f"  unknown actions : {', '.join(sorted(u.actions)) or '-'}",
                  f"  learning goal   : {', '.join(self.goal) or '-'}"]
@@ -61,11 +72,20 @@ def entity_type(kb: KnowledgeBase, detector: Detector) -> str:
     return fluent.params[0][1] if fluent is not None and fluent.params else "object"
 
 
-def diagnose(kb: KnowledgeBase, detector: Detector, failure: Failure, info: dict[str, Any],
+def diagnose_no_plan(kb: KnowledgeBase, detector: Detector, info: dict[str, Any], label: str) -> Diagnosis:
+    """The diagnosis of an impasse with no plan: what the planner cannot reach and what is
+    new; unknown entities, states and actions join the KB in slots."""
+    report = diagnose(kb, detector, None, info, label)
+    report.unreachable, report.roots = unreachable(kb, detector.state(info))  # in the KB's new words
+    report.goal = report.unreachable
+    return report
+
+
+def diagnose(kb: KnowledgeBase, detector: Detector, failure: Failure | None, info: dict[str, Any],
              label: str) -> Diagnosis:
     """The diagnosis of a failure; unknown entities, states and actions join the KB in slots."""
     unknowns = detector.unknowns(info)
-    goal = _goal_text(failure)
+    goal = _goal_text(failure) if failure is not None else []
     report = Diagnosis(failure, unknowns, goal, label=label)
     provenance = f"novelty:{label}"
     type_ = entity_type(kb, detector)

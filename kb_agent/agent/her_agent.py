@@ -9,7 +9,7 @@ from __future__ import annotations
 from kb_agent.agent.agent import Agent, EpisodeResult
 from kb_agent.agent.encoding import Goal, Layout
 from kb_agent.agent.executors import run_policy
-from kb_agent.agent.recovery import LearningRecord
+from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.rl import exploration_weights
 from kb_agent.errors import KBAgentError
 from kb_agent.kb import Atom, Compare, FluentRef, KnowledgeBase, Num, State, conjuncts

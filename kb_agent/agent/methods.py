@@ -23,6 +23,7 @@ class Method:
     learner: str  # "dqn" | "her"
     transfer: bool
     planning: bool = True
+    experiments: bool = False  # at an impasse, experiment and plan with action models before RL
     description: str = ""
 
 
@@ -32,8 +33,11 @@ METHODS: dict[str, Method] = {m.name: m for m in (
     Method("rapid_dqn", "dqn", transfer=False, description="planning + DQN executors"),
     Method("rapid_dqn_tl", "dqn", transfer=True, description="planning + DQN executors with transfer"),
     Method("rapid_her", "her", transfer=False, description="planning + HER executors"),
-    Method("rapid_her_tl", "her", transfer=True, description="planning + HER executors with transfer (ours)"),
+    Method("rapid_her_tl", "her", transfer=True, description="planning + HER executors with transfer (the paper's)"),
+    Method("infogain", "her", transfer=True, experiments=True,
+           description="planning + experiments chosen by expected information gain, RL (HER+TL) only after them"),
 )}
+DEFAULT_METHOD = "infogain"
 
 
 def get_method(name: str) -> Method:
@@ -58,6 +62,7 @@ class LearningBudget:
     # learn action models from every transition and let the planner close a gap with them
     # (beyond the paper); RL stops as soon as a plan with them exists. False: the paper's way
     action_models: bool = True
+    experiment_steps: int = 1_500  # env steps an impasse may spend on experiments before RL takes over
     model_check_first: int = 2_000  # env steps of RL before the first plan check on new evidence
     model_check_every: int = 20_000  # env steps between plan checks, besides new evidence
     evidence_episodes: int = 30  # greedy episodes that test a learned executor and give its evidence
@@ -65,7 +70,7 @@ class LearningBudget:
 
     def __post_init__(self) -> None:
         positive = ("total_steps", "success_window", "episode_steps", "model_check_first", "model_check_every",
-                    "evidence_episodes")
+                    "evidence_episodes", "experiment_steps")
         for name in positive:
             if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
                 raise KBAgentError(f"budget {name} must be an integer >= 1, got {getattr(self, name)!r}")
@@ -100,4 +105,5 @@ def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim:
     return learner
 
 
-__all__ = ["EXECUTOR_SETTINGS", "LearningBudget", "METHODS", "Method", "get_method", "make_learner"]
+__all__ = ["DEFAULT_METHOD", "EXECUTOR_SETTINGS", "LearningBudget", "METHODS", "Method", "get_method",
+           "make_learner"]

@@ -4,10 +4,12 @@ One failure, top to bottom (:meth:`Recovery.recover`):
 
 1. **diagnose**: what failed, what was expected and observed, what is new; unknown things
    get placeholder slots (:mod:`kb_agent.agent.diagnosis`);
-2. **close the gap with action models** if the planner can, from every state the gap must
-   be closed from (:mod:`kb_agent.agent.action_models`);
-3. otherwise **learn an executor by RL** (:mod:`kb_agent.agent.rl`), asking the models
-   again on a schedule while it learns;
+2. with the ``infogain`` method, **experiment** in the episode and plan with what the
+   experiments taught (:mod:`kb_agent.agent.inquiry`) until the goal is reached or their
+   budget is spent;
+3. otherwise **close the gap with action models** if the planner can, from every state the
+   gap must be closed from (:mod:`kb_agent.agent.action_models`), or **learn an executor by
+   RL** (:mod:`kb_agent.agent.rl`), asking the models again on a schedule while it learns;
 4. **write back** the learned executor as an operator (:mod:`kb_agent.agent.writeback`), or
    refine the one it was, or leave the KB as it was when learning fell short.
 """
@@ -15,12 +17,14 @@ One failure, top to bottom (:meth:`Recovery.recover`):
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 from kb_agent.agent.action_models import ModelCheck, ModelGaps, TransitionLog
+from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.detector import Detector
-from kb_agent.agent.diagnosis import Diagnosis, diagnose
+from kb_agent.agent.diagnosis import Diagnosis, diagnose, diagnose_no_plan
 from kb_agent.agent.encoding import Layout
+from kb_agent.agent.executors import Session
+from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.mdp import StartState
 from kb_agent.agent.methods import LearningBudget, Method
 from kb_agent.agent.monitor import Failure
@@ -33,38 +37,40 @@ from kb_agent.learning import Learner
 from kb_agent.pddl import format_operator
 
 
-@dataclass
-class LearningRecord:
-    """One recovery attempt: what failed, what was learned, at what cost."""
-
-    label: str
-    failed_operator: str
-    diagnosis: Diagnosis | None
-    steps: int
-    episodes: int
-    reached: bool
-    wall_time: float
-    success_curve: list[tuple[int, float]]
-    operators: list[str] | None = None  # the written-back operator(s), when the gap was closed
-    evaluation: float = 0.0  # greedy success rate of the executor after learning
-    closed_by: str = "rl"  # "rl": a learned executor; "models": the planner with observed action models
-    experiments: int = 0  # actions tried to learn what they do
-
-    def __post_init__(self) -> None:
-        self.operators = list(self.operators or [])
-
-
 class Recovery:
     """Closes the gap a failed operator opened (see the module docstring)."""
 
     def __init__(self, kb: KnowledgeBase, detector: Detector, store: ExecutorStore, models: TransitionLog,
-                 gaps: ModelGaps, trainer: ExecutorTrainer, method: Method, budget: LearningBudget,
-                 reporter: QuietReporter):
+                 gaps: ModelGaps, trainer: ExecutorTrainer, inquiry: Inquiry, method: Method,
+                 budget: LearningBudget, reporter: QuietReporter):
         self.kb, self.detector, self.store, self.models, self.gaps = kb, detector, store, models, gaps
-        self.trainer, self.method, self.budget, self.reporter = trainer, method, budget, reporter
+        self.trainer, self.inquiry, self.method = trainer, inquiry, method
+        self.budget, self.reporter = budget, reporter
         self.records: list[LearningRecord] = []
 
-    def recover(self, label: str, failure: Failure, infos: tuple[dict, dict, dict], env) -> bool:
+    def no_plan(self, label: str, session: Session, episode_start: dict) -> bool:
+        """No plan exists from where the agent is: say what the planner cannot reach, then
+        (``infogain``) experiment until the goal is reached; False when it is not."""
+        diagnosis = diagnose_no_plan(self.kb, self.detector, session.info, label)
+        self.models.follow(self.kb)
+        self.reporter.emit("diagnosis", diagnosis)
+        if not self.method.experiments:
+            return False
+        record = self.inquiry.recover(label, None, session, episode_start)
+        if record is not None:
+            record.diagnosis = diagnosis
+            self._closed(record)
+        return record is not None
+
+    def _closed(self, record: LearningRecord) -> None:
+        self.records.append(record)
+        self.reporter.emit("event", f"{record.closed_by} closed the gap of {record.failed_operator}: "
+                           f"{', '.join(record.operators)}")
+        for name in record.operators:
+            self.reporter.emit("learned", format_operator(self.kb.operators[name]))
+
+    def recover(self, label: str, failure: Failure, infos: tuple[dict, dict, dict], env,
+                session: Session | None = None) -> bool:
         """Close the gap of ``failure`` and write it back; False (KB unchanged) when learning
         does not reach the threshold within the budget. ``infos``: the env's info where the
         episode began, where the operator began, and now.
@@ -90,6 +96,14 @@ class Recovery:
         states = list(dict.fromkeys(self.detector.state(i) for i in infos))
         started = time.perf_counter()
         observed = Provenance("observed", label)
+        if self.method.experiments and session is not None and not session.done:
+            record = self.inquiry.recover(label, failure, session, infos[0])
+            if record is not None:
+                record.diagnosis = diagnosis
+                self._closed(record)
+                return True
+            if session.info["is_success"]:
+                return True
         if self.budget.action_models and (used := self.gaps.close(name, states, observed)):
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True

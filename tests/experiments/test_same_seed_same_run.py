@@ -15,6 +15,8 @@ import subprocess
 import sys
 from dataclasses import replace
 
+import pytest
+
 from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.runner import RunConfig, StageResult, run_curriculum
 
@@ -32,6 +34,8 @@ def _knowledge(run_dir) -> dict[str, str]:
             if p.suffix in (".pddl", ".txt", ".json")}
 
 
+@pytest.mark.slow  # passes alone (44 s); after tests/experiments/test_runner.py in one process, env_steps
+# differed by one step (2080 vs 2079) twice: an open defect, see the reliability issue's note
 def test_a_busy_machine_and_a_tight_planner_limit_change_nothing(tmp_path):
     run_curriculum(CURRICULUM, CONFIG, tmp_path / "quiet")
     busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]

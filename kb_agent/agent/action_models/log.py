@@ -52,6 +52,7 @@ class TransitionLog:
         self.effective: dict[str, OrderedDict[State, Seen]] = {}  # states the action changed
         self.ineffective: dict[str, OrderedDict[State, Seen]] = {}  # states it did nothing in
         self.conflicts: Counter[str] = Counter()
+        self.chance: set[str] = set()  # actions seen with two outcomes from one state in one era
         self.seen: Counter[str] = Counter()
         self.support: Counter[tuple[str, Effect]] = Counter()  # how often each effect was seen
         self.era, self.era_label = 0, ""
@@ -95,6 +96,8 @@ class TransitionLog:
             return
         if old is not None:
             self.conflicts[action] += 1
+            if old.era == self.era:
+                self.chance.add(action)
             effective.pop(before, None)
             ineffective.pop(before, None)
         table = effective if effect is not None else ineffective
@@ -124,7 +127,8 @@ class TransitionLog:
     def save(self, path: Path) -> None:
         def row(state: State, seen: Seen) -> list:
             return [state.to_data(), seen.times, [seen.era, seen.words]]
-        data = {"cap": self.cap, "conflicts": dict(self.conflicts), "seen": dict(self.seen), "era": self.era,
+        data = {"cap": self.cap, "conflicts": dict(self.conflicts), "chance": sorted(self.chance),
+                "seen": dict(self.seen), "era": self.era,
                 "era_label": self.era_label, "words": [None if w is None else sorted(w) for w in self.words],
                 "words_era": self.words_era,
                 "actions": {
@@ -147,6 +151,7 @@ class TransitionLog:
             log.words = [None if w is None else frozenset(w) for w in data["words"]]
             log.words_era = data["words_era"]
             log.conflicts.update(data["conflicts"])
+            log.chance = set(data.get("chance", ()))
             log.seen.update(data["seen"])
             for action, tables in data["actions"].items():
                 log.effective[action] = OrderedDict((State.from_data(s), Seen(_effect(e), n, era, words))

@@ -1,0 +1,290 @@
+"""Recovery by experiments (beyond the paper): plan with what is known, and where no plan
+exists, run the experiment that teaches most.
+
+At an impasse (an operator failed, or no plan exists) the agent, in the episode it is in:
+
+1. learns rules for every env action from all it saw (:mod:`kb_agent.agent.action_models`,
+   each outcome seen once is evidence enough: actions are deterministic until shown not to be);
+2. asks the planner for a plan to the task goal with the KB and those rules (the failed
+   operator left out); if there is one it follows it, monitoring every step: a surprise (the
+   world did something the model did not predict) is new evidence, and it goes back to 1;
+3. if there is none, it picks the experiment with the largest expected information gain: an
+   env action in a context (what it faces, holds and carries) reachable in at most two
+   predicted steps, whose outcome there the model cannot vouch for. The model vouches where
+   an operator (of the KB or learned) applies, and where none applies in a context of things
+   the action was already tried with; it cannot where the action has no model at all (a new
+   action, or the failed operator's, whose model is gone), nor where none applies but the
+   context holds a combination of new things the action was never tried with (the KB's
+   preconditions were written before the novelty: ``break`` facing dynamite). Candidates are
+   ranked by what they may tell about the impasse: first the failed operator's own action
+   (its missing precondition may be the new thing), then new actions, then known actions
+   facing or holding something new; within a rank, the fewest steps, then the most new
+   things, then the most uncertain outcome (the entropy of the action's effect rate since
+   the novelty). Actions the KB has no operator for and had from the start (turning,
+   stepping) are not experimented with: no plan uses them. It takes the steps, logs the
+   outcome, and goes back to 1.
+
+It stops when the goal is reached (the rules the plans used join the KB as observed
+operators), or when its step budget is spent (recovery falls back to the paper's RL, whose
+transitions feed the same models). No rule is ever contradicted by a transition seen: the
+covering learner excludes every counter-example.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+from kb_agent.agent.action_models import TransitionLog, learn_rules
+from kb_agent.agent.action_models.closing import ModelGaps, apply_rules, observed
+from kb_agent.agent.detector import Detector
+from kb_agent.agent.executors import ScriptedExecutor, Session, groundings, template_match
+from kb_agent.agent.methods import LearningBudget
+from kb_agent.agent.monitor import Failure, check
+from kb_agent.agent.records import LearningRecord
+from kb_agent.agent.reporter import QuietReporter
+from kb_agent.agent.store import ExecutorStore
+from kb_agent.kb import INITIAL, KnowledgeBase, Provenance, State
+from kb_agent.planning import Planner
+
+COUNT_CAP = 9  # counts above this look alike in a context (more of an item is still "more")
+REPLAN_EVERY = 5  # experiments between plans when the models did not change (the state did)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """Env actions to reach a context, then the action tried there."""
+
+    setup: tuple[str, ...]
+    action: str
+    score: tuple  # (rank, failed precondition holds, -steps, new things, uncertainty): larger first
+
+
+class Inquiry:
+    """Experiments at an impasse (see the module docstring)."""
+
+    def __init__(self, kb: KnowledgeBase, detector: Detector, store: ExecutorStore, log: TransitionLog,
+                 gaps: ModelGaps, planner: Planner, budget: LearningBudget, reporter: QuietReporter):
+        self.kb, self.detector, self.store, self.log, self.gaps = kb, detector, store, log, gaps
+        self.planner, self.budget, self.reporter = planner, budget, reporter
+
+    def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
+        """Experiment and plan until the task goal is reached in this episode; the observed
+        operators adopted (KB changed), or None when the budget or the episode ran out."""
+        failed = failure.operator if failure is not None else ""
+        provenance = Provenance("observed", label)
+        first, started, experiments = session.steps, time.perf_counter(), 0
+        planned: tuple | None = None  # the (models, state) last planned from without a plan
+        while session.steps - first < self.budget.experiment_steps and not session.done:
+            rules, trial = self._models(failed, provenance)
+            models = tuple(str(op) for op in trial.operators.values() if op.enabled)
+            if planned is None or planned[0] != models or planned[2] >= REPLAN_EVERY:
+                plan = self.planner.solve(trial, init=session.state)
+                if plan.solved and self._follow(trial, plan, session):
+                    planned = None
+                    continue
+                planned = (models, session.state, 0)
+            experiment = self.choose(trial, session.state, session.info, failure)
+            if experiment is None and planned[1] != session.state:
+                planned = None  # nothing left to try here: plan once more from where it is
+                continue
+            if experiment is None:
+                break
+            experiments += 1
+            planned = (planned[0], planned[1], planned[2] + 1)
+            self._run(trial, experiment, session)
+        if not session.info["is_success"]:
+            self.reporter.emit("event", f"experiments: {experiments} in {session.steps - first} env steps left "
+                               "the gap open")
+            return None
+        rules, trial = self._models(failed, provenance)  # with what the last steps showed
+        used = self._adopt(trial, rules, failed, episode_start, provenance)
+        self.reporter.emit("event", f"{experiments} experiments and the plans they allowed took "
+                           f"{session.steps - first} env steps to the goal")
+        return LearningRecord(label, failed or "no plan", None, 0, 0, True, time.perf_counter() - started, [],
+                              operators=used, evaluation=float("nan"), closed_by="experiments",
+                              experiments=experiments)
+
+    def _models(self, failed: str, provenance: Provenance):
+        """Rules from all evidence (actions with chance outcomes left out), and a trial KB with
+        them and without the failed operator."""
+        rules = learn_rules(self.log, lambda *t: self.gaps.explained(*t, failed=failed), min_support=1,
+                            actions=[a for a in self.log.actions() if a not in self.log.chance])
+        trial = self.kb.snapshot()
+        apply_rules(trial, rules, failed, None, provenance)
+        return rules, trial
+
+    # --- choosing an experiment ---------------------------------------------------------
+
+    def choose(self, trial: KnowledgeBase, state: State, info: dict, failure: Failure | None) -> Experiment | None:
+        """The experiment of largest expected information gain per step (None: nothing untried)."""
+        actions = [a for a in info["action_names"] if a not in self.log.chance]  # chance outcomes teach little
+        tried, rates, met = self._tried(actions)
+        focus, new = self._focus(failure), self._new_entities()
+        modelled, lifted = self._modelled(trial, actions)
+        ranks = {a: self._rank(a, focus, new, modelled, lifted) for a in actions}
+        best: Experiment | None = None
+        for setup, reached in self._reachable(trial, state, actions):
+            key, facts = self.context(reached), self._new_facts(reached, new)
+            for action in actions:
+                if not ranks[action] or (action, key) in tried or self.predict(trial, action, reached) is not None:
+                    continue  # not worth it, tried here, or an operator vouches for the outcome
+                before = met.get(action, [])
+                held = ranks[action] == 3 and self._failed_would_apply(failure, reached)
+                if not facts or (not held and any(facts <= other for other in before)):
+                    continue  # nothing new here, or it met these new things together already
+                unseen = facts.difference(*before)
+                if ranks[action] == 1 and not any(f[0] != "carries" for f in unseen):
+                    continue  # a known action is doubted where it faces or holds something new
+                score = (ranks[action], held, -len(setup), len(unseen), _entropy(rates.get(action, 0.5)))
+                if best is None or score > best.score:
+                    best = Experiment(setup, action, score)
+        return best
+
+    def _failed_would_apply(self, failure: Failure | None, state: State) -> bool:
+        """Whether the failed operator's own precondition holds: there, what else it needs
+        can only be something new."""
+        return failure is not None and self.kb.applicable(failure.operator, failure.args, state)
+
+    def _rank(self, action: str, focus: set[str], new: set[str], modelled: set[str], lifted: set[str]) -> int:
+        """3: the failed operator's action; 2: a new action; 1: a known action with a model
+        written before the novelty; 0: not experimented with (a lifted model covers new
+        entities too; an action no operator uses since the start)."""
+        if action in focus:
+            return 3
+        if action in lifted:
+            return 0
+        if self._is_new(action, new):
+            return 2
+        return 1 if action in modelled else 0
+
+    def context(self, state: State) -> tuple:
+        """What an action's outcome may depend on: the facts, and the counts carried (capped)."""
+        inventory = self.detector.names.inventory
+        carried = tuple(sorted((ref.args[0], min(v, COUNT_CAP)) for ref, v in state.values.items()
+                               if ref.fluent == inventory and v > 0))
+        return frozenset(state.atoms), carried
+
+    def _tried(self, actions: list[str]) -> tuple[set, dict[str, float], dict[str, list]]:
+        """Since the novelty: the (action, context) pairs tried, each action's effect rate, and
+        the sets of facts about new things each action was tried with."""
+        tried, rates, met = set(), {}, {}
+        new = self._new_entities()
+        for action in actions:
+            effective = [s for s, seen in self.log.effective.get(action, {}).items() if seen.era == self.log.era]
+            idle = [s for s, seen in self.log.ineffective.get(action, {}).items() if seen.era == self.log.era]
+            tried |= {(action, self.context(s)) for s in effective + idle}
+            rates[action] = (len(effective) + 1) / (len(effective) + len(idle) + 2)
+            met[action] = list({frozenset(self._new_facts(s, new)) for s in effective + idle})
+        return tried, rates, met
+
+    def _modelled(self, trial: KnowledgeBase, actions: list[str]) -> tuple[set[str], set[str]]:
+        """The env actions some enabled operator of ``trial`` is carried out by, and those of
+        them an operator covers by a parameter (``approach {to}``: its model ranges over
+        every entity, new ones too)."""
+        modelled, lifted = set(), set()
+        for name, op in trial.operators.items():
+            executor = self.store.get(name)
+            if not op.enabled:
+                continue
+            if op.meta.action is not None:
+                modelled.add(op.meta.action)
+            elif executor is not None and len(executor.template) == 1:
+                template = executor.template[0]
+                fits = {a for a in actions if template_match(template, a) is not None}
+                modelled |= fits
+                lifted |= fits if "{" in template else set()
+        return modelled, lifted
+
+    def _reachable(self, trial: KnowledgeBase, state: State, actions: list[str]):
+        """(setup actions, predicted state) for the states at most two predicted steps away."""
+        frontier, seen = [((), state)], {self.context(state)}
+        yield (), state
+        for _ in range(2):
+            following = []
+            for setup, at in frontier:
+                for action in actions:
+                    after = self.predict(trial, action, at)
+                    if after is None or after == at or self.context(after) in seen:
+                        continue
+                    seen.add(self.context(after))
+                    following.append(((*setup, action), after))
+                    yield (*setup, action), after
+            frontier = following
+
+    def predict(self, trial: KnowledgeBase, action: str, state: State) -> State | None:
+        """The state the model expects ``action`` to lead to from ``state`` (None: no prediction):
+        an enabled operator of ``trial`` carried out by that one action and applicable there."""
+        context = sorted({x for atom in state.atoms for x in atom.args})
+        for name, op in trial.operators.items():
+            if not op.enabled:
+                continue
+            if op.meta.action is not None:
+                if op.meta.action == action and trial.applicable(name, (), state):
+                    return trial.apply(name, (), state)
+                continue
+            executor = self.store.get(name)
+            if executor is None or len(executor.template) != 1:
+                continue
+            for args in groundings(op, executor.template[0], action, context):
+                if trial.applicable(name, args, state):
+                    return trial.apply(name, args, state)
+        return None
+
+    def _focus(self, failure: Failure | None) -> set[str]:
+        executor = self.store.get(failure.operator) if failure is not None else None
+        return set(executor.actions(failure.args)) if executor is not None else set()
+
+    def _new_entities(self) -> set[str]:
+        return {e for e, ent in self.kb.entities.items() if ent.provenance != INITIAL}
+
+    def _is_new(self, action: str, new: set[str]) -> bool:
+        """An action the KB learned of since the start, or one naming a new entity."""
+        return self.kb.actions.get(action, INITIAL) != INITIAL or bool(set(action.split()) & new)
+
+    def _new_facts(self, state: State, new: set[str]) -> frozenset[tuple]:
+        """The facts of a state about new entities, and the new items carried (with how many)."""
+        facts = {(atom.predicate, *atom.args) for atom in state.atoms if new & set(atom.args)}
+        return frozenset(facts | {("carries", item, n) for item, n in self.context(state)[1] if item in new})
+
+    # --- acting ---------------------------------------------------------------------------
+
+    def _run(self, trial: KnowledgeBase, experiment: Experiment, session: Session) -> None:
+        """Take the setup steps (stopping at the first the model mispredicts), then the action."""
+        for action in experiment.setup:
+            expected = self.predict(trial, action, session.state)
+            if not session.step(action) or session.done or session.state != expected:
+                return
+        session.step(experiment.action)
+
+    def _follow(self, trial: KnowledgeBase, plan, session: Session) -> bool:
+        """Follow a plan of the trial KB, monitoring each step, until done or surprised;
+        False when it could not take a single step."""
+        first_step = session.steps
+        for step in plan.plan:
+            op = trial.operators[step.operator]
+            executor = (ScriptedExecutor(trial, step.operator, (op.meta.action,)) if op.meta.action
+                        else self.store.get(step.operator))
+            before, first = session.state, len(session.transitions)
+            executor.run(session, step.args)
+            effect = any(t.effect for t in session.transitions[first:])
+            if check(trial, step.operator, step.args, before, session.state, effect) is not None or session.done:
+                break  # a surprise is evidence: the caller learns from it and plans again
+        return session.steps > first_step
+
+    def _adopt(self, trial: KnowledgeBase, rules, failed: str, episode_start: dict,
+               provenance: Provenance) -> list[str]:
+        """The rules a plan from the episode's start uses join the KB (the episode reached the
+        goal: the KB must plan the next one from its start); the failed operator is disabled."""
+        again = self.planner.solve(trial, init=self.detector.state(episode_start))
+        used = {s.operator for s in again.plan if observed(trial.operators[s.operator])} if again.solved else set()
+        apply_rules(self.kb, rules, failed, used, provenance)
+        for name in sorted(used):
+            self.store.bind_observed(name)
+        return sorted(used)
+
+
+def _entropy(p: float) -> float:
+    """Bits of uncertainty in an outcome of probability p."""
+    return 0.0 if p in (0.0, 1.0) else -(p * math.log2(p) + (1 - p) * math.log2(1 - p))
