@@ -36,26 +36,24 @@ def at_least(least: int):
     return parse
 
 
-def positive_float(text: str) -> float:
-    """A number of seconds (or other amount) above zero."""
+def _number(text: str, fits, expected: str) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
+    if not fits(value):
+        raise argparse.ArgumentTypeError(f"must be {expected}, got {text}")
     return value
+
+
+def positive_float(text: str) -> float:
+    """A number of seconds (or other amount) above zero."""
+    return _number(text, lambda v: 0 < v < float("inf"), "a finite number > 0")
 
 
 def fraction(text: str) -> float:
     """A share or probability in [0, 1]."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"must be in [0, 1], got {text}")
-    return value
+    return _number(text, lambda v: 0.0 <= v <= 1.0, "in [0, 1]")
 
 
 def add_domain_arguments(parser: argparse.ArgumentParser) -> None:
