@@ -17,10 +17,8 @@ from kb_agent.kb import (
 )
 from kb_agent.kb.requirements import KNOWN_REQUIREMENTS
 from kb_agent.pddl.annotations import apply_annotations
-from kb_agent.pddl.expressions import (
-    Scope, applied_functions, parse_effect, parse_formula, parse_num_expr, parse_params, parse_term, token,
-    typed_list,
-)
+from kb_agent.pddl.expressions import applied_functions, parse_effect, parse_formula, parse_num_expr, parse_term
+from kb_agent.pddl.scope import Scope, expect_token, parse_params, typed_list
 from kb_agent.pddl.sexpr import SList, Source, Token, parse, to_text, uncomment_disabled
 
 RAW_SECTIONS = (":derived", ":durative-action", ":process", ":event", ":constraints")
@@ -107,7 +105,7 @@ def _requirements(src: Source, section: SList) -> tuple[str, ...]:
     here, where it is written, not later inside UP on a temporary file's line."""
     flags = []
     for item in section.items[1:]:
-        flag = token(src, item, "a requirement flag such as :typing")
+        flag = expect_token(src, item, "a requirement flag such as :typing")
         if flag.lower not in KNOWN_REQUIREMENTS:
             close = difflib.get_close_matches(flag.lower, sorted(KNOWN_REQUIREMENTS), n=1)
             raise src.error(f"unknown requirement flag {flag.text!r}"
@@ -121,7 +119,7 @@ def _symbols(src: Source, kb: KnowledgeBase, scope: Scope, section: SList, head:
     i = 0
     while i < len(items):
         decl = _expect(src, items[i], "a declaration such as (name ?x - type)")
-        name = token(src, decl.items[0] if decl.items else decl, "a name")
+        name = expect_token(src, decl.items[0] if decl.items else decl, "a name")
         params = tuple((v.text, t) for v, t in typed_list(scope, decl.items[1:], "parameter", variables=True))
         i += 1
         if head == ":functions" and i < len(items) and isinstance(items[i], Token) and items[i].text == "-":
@@ -146,7 +144,7 @@ def _action(src: Source, scope: Scope, node: SList) -> Operator:
     fields: dict[str, object] = {}
     items = node.items[2:]
     for i in range(0, len(items), 2):
-        key = token(src, items[i], "an action field such as :precondition")
+        key = expect_token(src, items[i], "an action field such as :precondition")
         if key.lower not in (":parameters", ":precondition", ":effect"):
             raise src.error(f"unknown action field {key.text!r}; expected :parameters, :precondition or :effect", key)
         if i + 1 >= len(items):
@@ -199,7 +197,7 @@ def parse_problem(src: Source, kb: KnowledgeBase) -> KnowledgeBase:
 
 
 def _check_domain_name(src: Source, kb: KnowledgeBase, section: SList) -> None:
-    name = token(src, section.items[1] if len(section.items) > 1 else section, "a domain name")
+    name = expect_token(src, section.items[1] if len(section.items) > 1 else section, "a domain name")
     if name.lower != kb.domain.lower():
         raise src.error(f"problem is for domain {name.text!r}, but the domain is {kb.domain!r}", name)
 
