@@ -39,13 +39,14 @@ from dataclasses import dataclass
 from kb_agent.agent.action_models import TransitionLog, learn_rules
 from kb_agent.agent.action_models.closing import ModelGaps, apply_rules, observed
 from kb_agent.agent.detector import Detector
-from kb_agent.agent.executors import ScriptedExecutor, Session, groundings, template_match
+from kb_agent.agent.executors import ScriptedExecutor, Session, template_match
 from kb_agent.agent.methods import LearningBudget
 from kb_agent.agent.monitor import Failure, check
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.kb import INITIAL, KnowledgeBase, Provenance, State
+from kb_agent.agent.rl import is_new_action, new_entities
+from kb_agent.kb import KnowledgeBase, Provenance, State
 from kb_agent.planning import Planner
 
 COUNT_CAP = 9  # counts above this look alike in a context (more of an item is still "more")
@@ -121,7 +122,7 @@ class Inquiry:
         """The experiment of largest expected information gain per step (None: nothing untried)."""
         actions = [a for a in info["action_names"] if a not in self.log.chance]  # chance outcomes teach little
         tried, rates, met = self._tried(actions)
-        focus, new = self._focus(failure), self._new_entities()
+        focus, new = self._focus(failure), new_entities(self.kb)
         modelled, lifted = self._modelled(trial, actions)
         ranks = {a: self._rank(a, focus, new, modelled, lifted) for a in actions}
         best: Experiment | None = None
@@ -155,7 +156,7 @@ class Inquiry:
             return 3
         if action in lifted:
             return 0
-        if self._is_new(action, new):
+        if is_new_action(self.kb, action, new):
             return 2
         return 1 if action in modelled else 0
 
@@ -170,7 +171,7 @@ class Inquiry:
         """Since the novelty: the (action, context) pairs tried, each action's effect rate, and
         the sets of facts about new things each action was tried with."""
         tried, rates, met = set(), {}, {}
-        new = self._new_entities()
+        new = new_entities(self.kb)
         for action in actions:
             effective = [s for s, seen in self.log.effective.get(action, {}).items() if seen.era == self.log.era]
             idle = [s for s, seen in self.log.ineffective.get(action, {}).items() if seen.era == self.log.era]
@@ -216,32 +217,12 @@ class Inquiry:
     def predict(self, trial: KnowledgeBase, action: str, state: State) -> State | None:
         """The state the model expects ``action`` to lead to from ``state`` (None: no prediction):
         an enabled operator of ``trial`` carried out by that one action and applicable there."""
-        context = sorted({x for atom in state.atoms for x in atom.args})
-        for name, op in trial.operators.items():
-            if not op.enabled:
-                continue
-            if op.meta.action is not None:
-                if op.meta.action == action and trial.applicable(name, (), state):
-                    return trial.apply(name, (), state)
-                continue
-            executor = self.store.get(name)
-            if executor is None or len(executor.template) != 1:
-                continue
-            for args in groundings(op, executor.template[0], action, context):
-                if trial.applicable(name, args, state):
-                    return trial.apply(name, args, state)
-        return None
+        return next((trial.apply(name, args, state) for name, args in self.store.carried_out_by(trial, action, state)
+                     if trial.applicable(name, args, state)), None)
 
     def _focus(self, failure: Failure | None) -> set[str]:
         executor = self.store.get(failure.operator) if failure is not None else None
         return set(executor.actions(failure.args)) if executor is not None else set()
-
-    def _new_entities(self) -> set[str]:
-        return {e for e, ent in self.kb.entities.items() if ent.provenance != INITIAL}
-
-    def _is_new(self, action: str, new: set[str]) -> bool:
-        """An action the KB learned of since the start, or one naming a new entity."""
-        return self.kb.actions.get(action, INITIAL) != INITIAL or bool(set(action.split()) & new)
 
     def _new_facts(self, state: State, new: set[str]) -> frozenset[tuple]:
         """The facts of a state about new entities, and the new items carried (with how many)."""

@@ -102,8 +102,6 @@ class Recovery:
                 record.diagnosis = diagnosis
                 self._closed(record)
                 return True
-            if session.info["is_success"]:
-                return True
         if self.budget.action_models and (used := self.gaps.close(name, states, observed)):
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True

@@ -100,17 +100,26 @@ def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
     (actions in filled slots, actions that name a new entity) and what the failed operator
     itself involves (``focus``: its own actions, and actions on the entities it tests), and
     disfavour known actions that no operator of the KB uses (``used`` lists those that are)."""
-    new_entities = {e for e, ent in kb.entities.items() if ent.provenance != INITIAL}
+    new = new_entities(kb)
     weights = np.ones(layout.n_actions, dtype=np.float64)
     for i, action in enumerate(layout.actions):
         if action is None:
             continue
-        words = set(action.split())
-        if kb.actions.get(action, INITIAL) != INITIAL or words & new_entities or action in focus:
+        if is_new_action(kb, action, new) or action in focus:
             weights[i] = boost
         elif used and action not in used:
             weights[i] = 1.0 / boost
     return weights
+
+
+def new_entities(kb: KnowledgeBase) -> set[str]:
+    """The entities the KB learned of since its domain file (a novelty's)."""
+    return {e for e, ent in kb.entities.items() if ent.provenance != INITIAL}
+
+
+def is_new_action(kb: KnowledgeBase, action: str, new: set[str]) -> bool:
+    """An env action the KB learned of since the start, or one naming a new entity."""
+    return kb.actions.get(action, INITIAL) != INITIAL or bool(set(action.split()) & new)
 
 
 def focus(kb: KnowledgeBase, store: ExecutorStore, failure: Failure) -> set[str]:

@@ -11,11 +11,14 @@ disk, a written domain folder holds the checkpoints beside its PDDL.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Iterator
 
-from kb_agent.agent.executors import Executor, LearnedExecutor, ScriptedExecutor, scripted_executors, template_match
+from kb_agent.agent.executors import (
+    Executor, LearnedExecutor, ScriptedExecutor, groundings, scripted_executors, template_match,
+)
 from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import KnowledgeBase
+from kb_agent.kb import KnowledgeBase, State
 from kb_agent.learning import Learner
 
 
@@ -65,6 +68,23 @@ class ExecutorStore:
         if missing:
             raise KBAgentError(f"agent.yaml [executors]: no executor for operator(s) {', '.join(missing)}; "
                                "map each to the env actions that carry it out")
+
+    def carried_out_by(self, kb: KnowledgeBase, action: str, state: State) -> Iterator[tuple[str, tuple[str, ...]]]:
+        """The enabled operators of ``kb`` (the store's KB or a trial copy of it) that the one env
+        ``action`` carries out, with their arguments: an observed operator by the action it
+        models, a scripted one by its single-action template, whose free parameters range over
+        the entities in the state's facts (``approach ?from ?to``: ``?from`` is what is faced)."""
+        context = sorted({x for atom in state.atoms for x in atom.args})
+        for name, op in kb.operators.items():
+            if not op.enabled:
+                continue
+            if op.meta.action is not None:
+                if op.meta.action == action:
+                    yield name, ()
+                continue
+            executor = self.executors.get(name)
+            if executor is not None and len(executor.template) == 1:
+                yield from ((name, args) for args in groundings(op, executor.template[0], action, context))
 
     def used_actions(self) -> set[str]:
         """Env actions the KB's operators are carried out with (templates filled every way)."""

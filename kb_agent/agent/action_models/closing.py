@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from kb_agent.agent.action_models.log import TransitionLog
 from kb_agent.agent.action_models.rules import Rule, learn_rules, operator_base
-from kb_agent.agent.executors import groundings
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.kb import KnowledgeBase, Operator, Provenance, State
 from kb_agent.planning import Planner
@@ -48,18 +47,11 @@ class ModelGaps:
         return sorted(used)
 
     def explained(self, action: str, before: State, after: State, failed: str = "") -> bool:
-        """Whether an enabled operator of the KB (not an observed one) carried out by this one
-        action predicts the transition; free parameters range over the entities in the
-        state's facts (e.g. ``approach ?from ?to``: ``?from`` is what the agent faces)."""
-        context = sorted({x for atom in before.atoms for x in atom.args})
-        for name, executor in self.store.executors.items():
-            op = self.kb.operators.get(name)
-            if op is None or not op.enabled or observed(op) or name == failed or len(executor.template) != 1:
-                continue
-            for args in groundings(op, executor.template[0], action, context):
-                if self.kb.applicable(name, args, before) and self.kb.apply(name, args, before) == after:
-                    return True
-        return False
+        """Whether an enabled operator of the KB (not an observed one, nor the failed one)
+        carried out by this one action predicts the transition."""
+        return any(self.kb.applicable(name, args, before) and self.kb.apply(name, args, before) == after
+                   for name, args in self.store.carried_out_by(self.kb, action, before)
+                   if name != failed and not observed(self.kb.operators[name]))
 
 
 def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str] | None,
