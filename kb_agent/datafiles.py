@@ -43,15 +43,18 @@ def format_validation_error(err: ValidationError) -> tuple[str, str]:
 def read_yaml(path: Path) -> dict[str, Any]:
     """A YAML file's top-level mapping, or a SourceError saying why there is none."""
     text = read_text(path)
-    try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    loader = yaml.SafeLoader(text)
+    try:  # composed first, so its size with aliases expanded is known before anything is built
+        node = loader.get_single_node()
         if node is not None and _expanded_size(node, {}) > MAX_NODES:
             raise SourceError(f"expands to more than {MAX_NODES:,} YAML nodes (aliases of aliases?)", file=str(path))
-        data = yaml.safe_load(text)
+        data = None if node is None else loader.construct_document(node)
     except yaml.YAMLError as err:
         line = getattr(getattr(err, "problem_mark", None), "line", None)
         raise SourceError(f"not valid YAML: {' '.join(str(err).split())}", file=str(path),
                           line=None if line is None else line + 1) from None
+    finally:
+        loader.dispose()
     if not isinstance(data, dict):
         raise SourceError("expected a mapping at the top level", file=str(path))
     return data

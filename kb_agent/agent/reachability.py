@@ -14,7 +14,9 @@ import itertools
 
 import networkx as nx
 
-from kb_agent.kb import Atom, Compare, FluentRef, KnowledgeBase, Num, NumericEffect, Operator, State, conjuncts
+from kb_agent.kb import (
+    Atom, Compare, FluentRef, KnowledgeBase, Num, NumericEffect, Operator, State, conjuncts, holds,
+)
 from kb_agent.kb.effects import Add
 
 MAX_GROUNDINGS = 20_000  # ground operators considered; more is a domain this check is not for
@@ -38,11 +40,6 @@ def _fact(part) -> str | None:
     return None
 
 
-def _holds_now(part, state: State) -> bool:
-    from kb_agent.kb import holds
-    return holds(part, state)
-
-
 def producer_graph(kb: KnowledgeBase, state: State) -> tuple[nx.DiGraph, set[str]]:
     """The graph fact -> ground operator (needs) and ground operator -> fact (gives), and the
     facts reachable from ``state`` in the relaxation."""
@@ -64,7 +61,7 @@ def producer_graph(kb: KnowledgeBase, state: State) -> tuple[nx.DiGraph, set[str
         for key, needs, gives in ground:
             if gives <= reached:
                 continue
-            if all(f in reached or _holds_now(p, state) for f, p in needs.items()):
+            if all(f in reached or holds(p, state) for f, p in needs.items()):
                 reached |= gives
                 changed = True
     return graph, reached
@@ -74,7 +71,7 @@ def unreachable(kb: KnowledgeBase, state: State) -> tuple[list[str], list[str]]:
     """(goal facts the relaxation cannot reach, the root facts blocking them)."""
     graph, reached = producer_graph(kb, state)
     goals = [(f, p) for p in conjuncts(kb.task.goal) if (f := _fact(p)) is not None]
-    missing = [f for f, p in goals if f not in reached and not _holds_now(p, state)]
+    missing = [f for f, p in goals if f not in reached and not holds(p, state)]
     roots: set[str] = set()
     for fact in missing:
         if fact not in graph:
