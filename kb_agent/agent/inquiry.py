@@ -36,8 +36,8 @@ import math
 import time
 from dataclasses import dataclass
 
-from kb_agent.agent.action_models import TransitionLog, learn_rules
-from kb_agent.agent.action_models.closing import ModelGaps, apply_rules, observed
+from kb_agent.agent.action_models import TransitionLog
+from kb_agent.agent.action_models.closing import ModelGaps, observed
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.executors import ScriptedExecutor, Session, template_match
 from kb_agent.agent.methods import LearningBudget
@@ -76,7 +76,7 @@ class Inquiry:
         failed = failure.operator if failure is not None else ""
         provenance = Provenance("observed", label)
         first, started, experiments = session.steps, time.perf_counter(), 0
-        planned: tuple | None = None  # the (models, state) last planned from without a plan
+        planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self._models(failed, provenance)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
@@ -110,11 +110,8 @@ class Inquiry:
     def _models(self, failed: str, provenance: Provenance):
         """Rules from all evidence (actions with chance outcomes left out), and a trial KB with
         them and without the failed operator."""
-        rules = learn_rules(self.log, lambda *t: self.gaps.explained(*t, failed=failed), min_support=1,
-                            actions=[a for a in self.log.actions() if a not in self.log.chance])
-        trial = self.kb.snapshot()
-        apply_rules(trial, rules, failed, None, provenance)
-        return rules, trial
+        return self.gaps.trial(failed, provenance, min_support=1,
+                               actions=[a for a in self.log.actions() if a not in self.log.chance])
 
     # --- choosing an experiment ---------------------------------------------------------
 
@@ -260,10 +257,7 @@ class Inquiry:
         goal: the KB must plan the next one from its start); the failed operator is disabled."""
         again = self.planner.solve(trial, init=self.detector.state(episode_start))
         used = {s.operator for s in again.plan if observed(trial.operators[s.operator])} if again.solved else set()
-        apply_rules(self.kb, rules, failed, used, provenance)
-        for name in sorted(used):
-            self.store.bind_observed(name)
-        return sorted(used)
+        return self.gaps.adopt(rules, failed, used, provenance)
 
 
 def _entropy(p: float) -> float:

@@ -32,15 +32,26 @@ class ModelGaps:
         failed operator, reaches the goal from every state in ``states``, put the rules its
         plans use into the KB (and refine the observed operators already there) and return
         the names of the observed operators the plans use; otherwise change nothing, return []."""
-        rules = learn_rules(self.log, lambda *t: self.explained(*t, failed=failed))
-        trial = self.kb.snapshot()
-        apply_rules(trial, rules, failed, None, provenance)
+        rules, trial = self.trial(failed, provenance)
         used: set[str] = set()
         for state in states:
             plan = self.planner.solve(trial, init=state)
             if not plan.solved:
                 return []
             used |= {step.operator for step in plan.plan if observed(trial.operators[step.operator])}
+        return self.adopt(rules, failed, used, provenance)
+
+    def trial(self, failed: str, provenance: Provenance, **learning) -> tuple[list[Rule], KnowledgeBase]:
+        """Rules from all evidence (``learning``: :func:`learn_rules`' options) and a trial copy
+        of the KB with them, without the failed operator."""
+        rules = learn_rules(self.log, lambda *t: self.explained(*t, failed=failed), **learning)
+        trial = self.kb.snapshot()
+        apply_rules(trial, rules, failed, None, provenance)
+        return rules, trial
+
+    def adopt(self, rules: list[Rule], failed: str, used: set[str], provenance: Provenance) -> list[str]:
+        """The rules named in ``used`` join the KB (the failed operator disabled), each carried
+        out by its env action; their names."""
         apply_rules(self.kb, rules, failed, used, provenance)
         for name in sorted(used):
             self.store.bind_observed(name)
