@@ -57,6 +57,16 @@ class Detector:
                 values[FluentRef(fluent, (entity,))] = int(counts.get(entity, 0))
         return State(frozenset(atoms), values)
 
+    def observed_init(self, init: State, info: Mapping[str, Any]) -> State:
+        """``init`` with what ``info`` shows put over it: the counts and the atoms of the
+        predicates the detector reads (facing, holding, entity states) are taken as seen;
+        everything else the domain's init says is kept."""
+        seen = self.state(info)
+        read = {self.names.facing, self.names.selected} | {s for states in (info.get("states") or {}).values()
+                                                           for s in states}
+        atoms = {a for a in init.atoms if a.predicate not in read} | seen.atoms
+        return State(frozenset(atoms), {**init.values, **seen.values})
+
     def unknowns(self, info: Mapping[str, Any]) -> Unknowns:
         """Entities, states and actions present in the world but absent from the KB."""
         known = self.kb.entities

@@ -11,9 +11,9 @@ this report against it.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 from kb_agent.agent.detector import Detector, Unknowns
 from kb_agent.agent.monitor import Failure
@@ -72,18 +72,21 @@ def entity_type(kb: KnowledgeBase, detector: Detector) -> str:
     return fluent.params[0][1] if fluent is not None and fluent.params else "object"
 
 
-def diagnose_no_plan(kb: KnowledgeBase, detector: Detector, info: dict[str, Any], label: str) -> Diagnosis:
+def diagnose_no_plan(kb: KnowledgeBase, detector: Detector, info: dict[str, Any], label: str,
+                     start: Mapping[str, Any] | None = None) -> Diagnosis:
     """The diagnosis of an impasse with no plan: what the planner cannot reach and what is
     new; unknown entities, states and actions join the KB in slots."""
-    report = diagnose(kb, detector, None, info, label)
+    report = diagnose(kb, detector, None, info, label, start)
     report.unreachable, report.roots = unreachable(kb, detector.state(info))  # in the KB's new words
     report.goal = report.unreachable
     return report
 
 
 def diagnose(kb: KnowledgeBase, detector: Detector, failure: Failure | None, info: dict[str, Any],
-             label: str) -> Diagnosis:
-    """The diagnosis of a failure; unknown entities, states and actions join the KB in slots."""
+             label: str, start: Mapping[str, Any] | None = None) -> Diagnosis:
+    """The diagnosis of a failure; unknown entities, states and actions join the KB in slots.
+    When entities or states join, the task's initial state takes what ``start`` (the info
+    where the episode began) shows, so the KB's own problem plans in the new world too."""
     unknowns = detector.unknowns(info)
     goal = _goal_text(failure) if failure is not None else []
     report = Diagnosis(failure, unknowns, goal, label=label)
@@ -101,6 +104,8 @@ def diagnose(kb: KnowledgeBase, detector: Detector, failure: Failure | None, inf
     for action in sorted(unknowns.actions):
         kb.add_action(action, provenance)
         _fill(kb, report, "action", action, provenance)
+    if start is not None and (unknowns.entities or unknowns.states):
+        kb.set_task(replace(kb.task, init=detector.observed_init(kb.task.init, start)))
     return report
 
 

@@ -51,7 +51,7 @@ class Recovery:
     def no_plan(self, label: str, session: Session, episode_start: dict) -> bool:
         """No plan exists from where the agent is: say what the planner cannot reach, then
         (``infogain``) experiment until the goal is reached; False when it is not."""
-        diagnosis = diagnose_no_plan(self.kb, self.detector, session.info, label)
+        diagnosis = diagnose_no_plan(self.kb, self.detector, session.info, label, episode_start)
         self.models.follow(self.kb)
         self.reporter.emit("diagnosis", diagnosis)
         if not self.method.experiments:
@@ -79,7 +79,7 @@ class Recovery:
         executor trains on, from all the states it failed from. One that fails in a later
         novelty gets a new executor (starting from the last one's weights with transfer)."""
         snapshot = self.kb.snapshot()
-        diagnosis = diagnose(self.kb, self.detector, failure, infos[2], label)
+        diagnosis = diagnose(self.kb, self.detector, failure, infos[2], label, infos[0])
         self.models.follow(self.kb)
         self.reporter.emit("diagnosis", diagnosis)
         name, start_info = failure.operator, infos[1]

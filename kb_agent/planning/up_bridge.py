@@ -198,6 +198,7 @@ def _quiet_environment():
     import unified_planning.io  # noqa: F401 - loaded once here, not in the first request
     from unified_planning.shortcuts import get_environment
 
+    _constants_in_order()
     env = get_environment()
     env.credits_stream = None  # engines print credits on every call otherwise
     env.error_used_name = False
@@ -278,3 +279,33 @@ def write_temp(domain: str, problem: str) -> tuple[tempfile.TemporaryDirectory, 
 
 
 _WORKER = _Worker()
+
+
+def _constants_in_order() -> None:
+    """Make UP write a domain's constants sorted by name.
+
+    UP's PDDL writer (which hands the engine its files) keeps the constants of each type in a
+    set, so their order in the file changes from process to process (the objects hash by
+    their type as well as their name), and ENHSP, breaking ties by that order, finds
+    different plans for the same problem: a run's plans depended on which worker process
+    answered. Sorted, the same PDDL text gives the same plan in every process.
+    """
+    from unified_planning.io.pddl_writer import PDDLWriter
+
+    if getattr(PDDLWriter, "_kb_agent_sorted", False):
+        return
+    populate = PDDLWriter._populate_domain_objects
+
+    def populate_sorted(self, extractor) -> None:
+        populate(self, extractor)
+        self.domain_objects = {t: _ByName(objects) for t, objects in self.domain_objects.items()}
+
+    PDDLWriter._populate_domain_objects = populate_sorted
+    PDDLWriter._kb_agent_sorted = True
+
+
+class _ByName(set):
+    """A set of UP objects that iterates in name order (see :func:`_constants_in_order`)."""
+
+    def __iter__(self):
+        return iter(sorted(set.__iter__(self), key=lambda o: o.name))

@@ -14,7 +14,7 @@ import pytest
 
 from kb_agent.agent import Agent, LearningBudget
 from kb_agent.kb import conjuncts
-from kb_agent.pddl import write
+from kb_agent.pddl import read_dir, write
 from kb_agent.world import load_novelty, make_env
 from tests.agent.scoring import score
 from tests.conftest import POGOSTICK
@@ -70,6 +70,18 @@ def test_a_fresh_agent_plans_with_the_written_back_domain(run, request, planner)
     successes = sum(fresh.run_episode(env, seed=900 + k, learn=False).success for k in range(10))
     assert successes >= 9
     assert fresh.records == []  # nothing was learned again
+
+
+@pytest.mark.parametrize("run", ["learned", "modelled"])
+def test_the_written_problem_plans_in_the_new_world(run, request, planner):
+    """The new entities (the axe) get the values seen where the episode began, so the
+    written folder plans as it is (what `kb-agent plan <knowledge folder>` does)."""
+    _, _, _, out = request.getfixturevalue(run)
+    kb = read_dir(out)
+    assert any(ref.args == ("axe",) for ref in kb.task.init.values)
+    result = planner.solve(kb)
+    assert result.solved, result.message
+    assert kb.validate_plan((s.operator, s.args) for s in result.plan)
 
 
 def test_action_models_let_the_planner_close_the_gap(modelled):

@@ -5,7 +5,9 @@ planner) is run twice in fresh run directories: once on a quiet machine with a g
 planner limit, once with both cores kept busy by other processes and the planner's first
 limit far below a cold solve's time (so its calls time out and are made again with more
 time). Metrics (wall and planner times aside) and the knowledge written must be identical:
-nothing the agent learns may depend on wall time.
+nothing the agent learns may depend on wall time (nor on which planner worker process
+answered: UP used to write a domain's constants in a per-process order, and ENHSP's plans
+followed it; see ``up_bridge._constants_in_order``).
 """
 
 from __future__ import annotations
@@ -15,7 +17,6 @@ import subprocess
 import sys
 from dataclasses import replace
 
-import pytest
 
 from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.runner import RunConfig, StageResult, run_curriculum
@@ -34,8 +35,6 @@ def _knowledge(run_dir) -> dict[str, str]:
             if p.suffix in (".pddl", ".txt", ".json")}
 
 
-@pytest.mark.slow  # passes alone (44 s); after tests/experiments/test_runner.py in one process, env_steps
-# differed by one step (2080 vs 2079) twice: an open defect, see the reliability issue's note
 def test_a_busy_machine_and_a_tight_planner_limit_change_nothing(tmp_path):
     run_curriculum(CURRICULUM, CONFIG, tmp_path / "quiet")
     busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]

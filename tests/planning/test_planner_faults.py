@@ -241,3 +241,27 @@ def test_real_outcomes_exit_with_their_status(case, argv, timeout, code, line, t
     args = write_pddl(tmp_path, argv) if isinstance(argv, tuple) else argv
     assert main(["plan", *args, "--timeout", timeout]) == code
     assert re.fullmatch(line, capsys.readouterr().out.splitlines()[-1])
+
+
+_WRITE = ("import sys; from kb_agent.planning import up_bridge; up_bridge._quiet_environment(); "
+          "from unified_planning.io import PDDLReader, PDDLWriter; "
+          "print(PDDLWriter(PDDLReader().parse_problem(sys.argv[1], sys.argv[2])).get_domain())")
+
+
+def test_the_engine_gets_the_same_text_in_every_process(tmp_path):
+    """UP keeps a domain's constants in sets, and ENHSP breaks ties by their order in the file
+    it is given: the worker makes UP write them sorted, so a problem's plan does not depend on
+    which process (hash seed, memory layout) answered."""
+    _, domain, problem = up_bridge.write_temp(*_texts(read_dir(POGOSTICK)))
+    texts = {subprocess.run([sys.executable, "-c", _WRITE, str(domain), str(problem)], capture_output=True,
+                            text=True, check=True, cwd=ROOT, env={**os.environ, "PYTHONHASHSEED": seed}).stdout
+             for seed in ("1", "2", "3")}
+    assert len(texts) == 1
+    [text] = texts
+    names = text.split("(:constants")[1].split(" - ")[0].split()
+    assert len(names) >= 5 and names == sorted(names)
+
+
+def _texts(kb):
+    from kb_agent.pddl import format_domain, format_problem
+    return format_domain(kb), format_problem(kb)
