@@ -100,8 +100,8 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
                    plan_cache: Path | None = None) -> list[StageResult]:
     """Run every stage not already on disk; returns the results of all stages.
 
-    ENHSP's plans can differ from one call to the next, so plans are cached on disk (in the
-    run directory, or in ``plan_cache`` shared by runs that should meet the same plans)."""
+    Plans are cached on disk (in the run directory, or in ``plan_cache`` shared by runs),
+    so a resumed run starts no JVM for a problem it has planned before."""
     from kb_agent.planning import PlanCache, Planner
     from kb_agent.world import make_env
 
