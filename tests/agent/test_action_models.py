@@ -113,7 +113,8 @@ def test_an_outcome_only_a_past_era_showed_is_dropped():
     for n in range(5):
         before = State(frozenset({Atom("facing", ("tree",))}), {log_count: n, air: 93})
         log.add("break", before, State(frozenset({Atom("facing", ("air",))}), {log_count: n + 1, air: 94}))
-    assert [r.conditions for r in learn_rules(log)] == [()]
+    # only what the effect itself implies: the deleted atom held
+    assert [[str(c) for c in r.conditions] for r in learn_rules(log)] == [["(facing tree)"]]
     log.start_era("axe_to_break")  # an axe now fills a cell, and bare hands fell no tree
     log.add("break", State(frozenset({Atom("facing", ("tree",))}), {log_count: 0, air: 92}),
             State(frozenset({Atom("facing", ("tree",))}), {log_count: 0, air: 92}))
@@ -139,3 +140,17 @@ def test_a_fact_the_kb_had_no_word_for_is_unknown_not_false():
     log.add("craft_tree_tap", burning, burning)
     [rule] = learn_rules(log)
     assert "(not (on_fire crafting_table))" in map(str, rule.conditions)
+
+
+def test_a_deleted_atom_is_a_condition_of_its_rule():
+    """The blast took the ore the agent faced: every rule for that outcome needs the ore faced,
+    even where another fact (an axe held) was what set the one failure apart."""
+    log = TransitionLog()
+    iron, dynamite = FluentRef("inventory", ("iron",)), FluentRef("inventory", ("dynamite",))
+    ore = State(frozenset({Atom("facing", ("iron_ore",))}), {iron: 0, dynamite: 1})
+    log.add("blast", ore, State(frozenset({Atom("facing", ("air",))}), {iron: 4, dynamite: 0}))
+    held = State(frozenset({Atom("facing", ("tree",)), Atom("holding", ("axe",))}), {iron: 0, dynamite: 1})
+    log.add("blast", held, held)
+    [rule] = learn_rules(log, min_support=1)
+    assert "(facing iron_ore)" in map(str, rule.conditions)
+    assert "(>= (inventory dynamite) 1)" in map(str, rule.conditions)

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from world_helpers import executors, make, run_plan
+from world_helpers import NOVELTIES, executors, make, run_plan
 from kb_agent.world import load_novelty
 
 AIR, TREE, TABLE = {"from": "air", "to": "tree"}, "tree", "crafting_table"
@@ -73,8 +73,7 @@ def step_named(env, name):
     return env.step(names.index(name))
 
 
-@pytest.mark.parametrize("name", ["axe_to_break", "dynamite", "fire", "rubber_tree", "scrape_planks",
-                                  "fence", "swapped_crafts"])
+@pytest.mark.parametrize("name", [n for n in NOVELTIES if load_novelty(n).ground_truth.expected_failure])
 def test_solution_recovers_from_failure_state(name):
     """From where the plan fails, the ground truth's solution makes the failed step work."""
     novelty = load_novelty(name)

@@ -144,15 +144,17 @@ class _Features:
                 self.x[i, index[r]] = v
         self.index = index
 
-    def candidates(self, rows: np.ndarray) -> list[tuple[Condition, np.ndarray, int]]:
+    def candidates(self, rows: np.ndarray) -> list[tuple[Condition, np.ndarray, float]]:
         """Every condition over the columns, with the states it holds in, and a rank to break
-        ties with: atoms first, then the era, then counts."""
+        ties with: atoms first (an atom that holds before one that does not: preconditions
+        say what must be there far more often than what must not), then the era, then counts."""
         out = []
         for j, column in enumerate(self.columns):
             col = self.x[:, j]
             if isinstance(column, Atom):
                 rank = 0 if len(column.args) == 1 else 1
-                out += [(Condition(column, "true"), col == 1.0, rank), (Condition(column, "false"), col == 0.0, rank)]
+                out += [(Condition(column, "true"), col == 1.0, rank),
+                        (Condition(column, "false"), col == 0.0, rank + 0.5)]
                 continue
             at_least, at_most = (2, 2) if column is ERA else (3, 4)
             for v in np.unique(col[rows & ~np.isnan(col)]):
@@ -168,9 +170,8 @@ def _cover(features: _Features, positive: np.ndarray, negative: np.ndarray, effe
     uncovered = positive.copy()
     everywhere = np.ones(len(positive), dtype=bool)
     while times[uncovered].sum() >= min_support:
-        required = [(cond, features.x[:, features.index[cond.feature]] >= cond.value) for cond in (
-            Condition(ref, ">=", -delta) for ref, delta in effect[2] if delta < 0 and ref in features.index)]
-        chosen: list[tuple[Condition, np.ndarray]] = []  # a count cannot go below zero: required
+        required = _implied(features, effect)
+        chosen: list[tuple[Condition, np.ndarray]] = []
         holds = _all([m for _, m in required], everywhere)
         while (holds & negative).any():
             best = _best_condition(features, holds & uncovered, holds & negative)
@@ -187,6 +188,25 @@ def _cover(features: _Features, positive: np.ndarray, negative: np.ndarray, effe
         rules.append((tuple(c for c, _ in required + chosen), int(times[covered].sum())))
         uncovered &= ~covered
     return rules
+
+
+def _implied(features: _Features, effect: Effect) -> list[tuple[Condition, np.ndarray]]:
+    """The conditions an effect itself implies held wherever it was seen, with where they
+    hold: a deleted atom was true, an added one false, a count that fell by d was >= d.
+    Every rule for the effect carries them (a rule without them predicts the effect where it
+    cannot happen, e.g. ``blast`` taking ore from a cell the agent does not face)."""
+    adds, deletes, deltas = effect
+    conditions = [Condition(a, "true") for a in sorted(deletes, key=str)]
+    conditions += [Condition(a, "false") for a in sorted(adds, key=str)]
+    conditions += [Condition(ref, ">=", -d) for ref, d in deltas if d < 0]
+    out = []
+    for cond in conditions:
+        if cond.feature not in features.index:
+            continue
+        col = features.x[:, features.index[cond.feature]]
+        out.append((cond, col == 1.0 if cond.test == "true" else col == 0.0 if cond.test == "false"
+                    else col >= cond.value))
+    return out
 
 
 def _all(masks: list[np.ndarray], everywhere: np.ndarray) -> np.ndarray:
