@@ -20,7 +20,7 @@ from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
 from kb_agent.agent.executors import Outcome, Session, Transition, template_match
 from kb_agent.agent.inquiry import Inquiry
-from kb_agent.agent.methods import LearningBudget, get_method
+from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.recovery import Recovery
@@ -52,7 +52,7 @@ class Agent:
 
     plans = True  # the methods it runs plan with the KB (all but the pure-HER baseline)
 
-    def __init__(self, kb: KnowledgeBase, spec: AgentSpec, method: str = "rapid_her_tl",
+    def __init__(self, kb: KnowledgeBase, spec: AgentSpec, method: str = DEFAULT_METHOD,
                  budget: LearningBudget | None = None, planner: Planner | None = None, seed: int = 0,
                  reporter: QuietReporter | None = None, max_steps: int = 400, models: TransitionLog | None = None):
         self.kb, self.spec, self.method = kb, spec, get_method(method)

@@ -20,7 +20,10 @@ At an impasse (an operator failed, or no plan exists) the agent, in the episode 
    (its missing precondition may be the new thing), then new actions, then known actions
    facing or holding something new; within a rank, the fewest steps, then the most new
    things, then the most uncertain outcome (the entropy of the action's effect rate since
-   the novelty). Actions the KB has no operator for and had from the start (turning,
+   the novelty). New things are the entities and entity states the current novelty brought
+   (all those since the domain file when it brought none). Where the failed operator's own
+   precondition holds, its action is tried again only carrying more of some item than it
+   ever was (a numeric requirement is probed), not merely holding another one. Actions the KB has no operator for and had from the start (turning,
    stepping) are not experimented with: no plan uses them. It takes the steps, logs the
    outcome, and goes back to 1.
 
@@ -46,7 +49,7 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.agent.rl import is_new_action, new_entities
-from kb_agent.kb import KnowledgeBase, Provenance, State
+from kb_agent.kb import INITIAL, KnowledgeBase, Provenance, State
 from kb_agent.planning import Planner
 
 COUNT_CAP = 9  # counts above this look alike in a context (more of an item is still "more")
@@ -69,12 +72,13 @@ class Inquiry:
                  gaps: ModelGaps, planner: Planner, budget: LearningBudget, reporter: QuietReporter):
         self.kb, self.detector, self.store, self.log, self.gaps = kb, detector, store, log, gaps
         self.planner, self.budget, self.reporter = planner, budget, reporter
+        self.label = ""  # the novelty the agent is in (set at each impasse)
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
         operators adopted (KB changed), or None when the budget or the episode ran out."""
         failed = failure.operator if failure is not None else ""
-        provenance = Provenance("observed", label)
+        provenance, self.label = Provenance("observed", label), label
         first, started, experiments = session.steps, time.perf_counter(), 0
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         while session.steps - first < self.budget.experiment_steps and not session.done:
@@ -118,8 +122,8 @@ class Inquiry:
     def choose(self, trial: KnowledgeBase, state: State, info: dict, failure: Failure | None) -> Experiment | None:
         """The experiment of largest expected information gain per step (None: nothing untried)."""
         actions = [a for a in info["action_names"] if a not in self.log.chance]  # chance outcomes teach little
-        tried, rates, met = self._tried(actions)
-        focus, new = self._focus(failure), new_entities(self.kb)
+        tried, rates, met, most = self._tried(actions)
+        focus, new = self._focus(failure), self._new()
         modelled, lifted = self._modelled(trial, actions)
         ranks = {a: self._rank(a, focus, new, modelled, lifted) for a in actions}
         best: Experiment | None = None
@@ -130,7 +134,8 @@ class Inquiry:
                     continue  # not worth it, tried here, or an operator vouches for the outcome
                 before = met.get(action, [])
                 held = ranks[action] == 3 and self._failed_would_apply(failure, reached)
-                if not facts or (not held and any(facts <= other for other in before)):
+                probe = held and _more(key[1], most.get(action, {}))
+                if not facts or (not probe and any(facts <= other for other in before)):
                     continue  # nothing new here, or it met these new things together already
                 unseen = facts.difference(*before)
                 if ranks[action] == 1 and not any(f[0] != "carries" for f in unseen):
@@ -164,18 +169,23 @@ class Inquiry:
                                if ref.fluent == inventory and v > 0))
         return frozenset(state.atoms), carried
 
-    def _tried(self, actions: list[str]) -> tuple[set, dict[str, float], dict[str, list]]:
-        """Since the novelty: the (action, context) pairs tried, each action's effect rate, and
-        the sets of facts about new things each action was tried with."""
-        tried, rates, met = set(), {}, {}
-        new = new_entities(self.kb)
+    def _tried(self, actions: list[str]) -> tuple[set, dict[str, float], dict[str, list], dict[str, dict]]:
+        """Since the novelty: the (action, context) pairs tried, each action's effect rate, the
+        sets of facts about new things each action was tried with, and the most of each item
+        it was tried carrying."""
+        tried, rates, met, most = set(), {}, {}, {}
+        new = self._new()
         for action in actions:
             effective = [s for s, seen in self.log.effective.get(action, {}).items() if seen.era == self.log.era]
             idle = [s for s, seen in self.log.ineffective.get(action, {}).items() if seen.era == self.log.era]
             tried |= {(action, self.context(s)) for s in effective + idle}
             rates[action] = (len(effective) + 1) / (len(effective) + len(idle) + 2)
             met[action] = list({frozenset(self._new_facts(s, new)) for s in effective + idle})
-        return tried, rates, met
+            most[action] = {}
+            for s in effective + idle:
+                for item, n in self.context(s)[1]:
+                    most[action][item] = max(n, most[action].get(item, 0))
+        return tried, rates, met, most
 
     def _modelled(self, trial: KnowledgeBase, actions: list[str]) -> tuple[set[str], set[str]]:
         """The env actions some enabled operator of ``trial`` is carried out by, and those of
@@ -221,9 +231,20 @@ class Inquiry:
         executor = self.store.get(failure.operator) if failure is not None else None
         return set(executor.actions(failure.args)) if executor is not None else set()
 
+    def _new(self) -> set[str]:
+        """The new things experiments look for: the entities and entity states of the novelty
+        the agent is in, or, when it brought none, all those learned since the domain file."""
+        states = {p for p, pred in self.kb.predicates.items() if pred.provenance != INITIAL}
+        new = new_entities(self.kb) | states
+        current = {n for n in new if (self.kb.entities.get(n) or self.kb.predicates[n]).provenance.novelty
+                   == self.label}
+        return current or new
+
     def _new_facts(self, state: State, new: set[str]) -> frozenset[tuple]:
-        """The facts of a state about new entities, and the new items carried (with how many)."""
-        facts = {(atom.predicate, *atom.args) for atom in state.atoms if new & set(atom.args)}
+        """The facts of a state about new things (entities, states), and the new items
+        carried (with how many)."""
+        facts = {(atom.predicate, *atom.args) for atom in state.atoms
+                 if atom.predicate in new or new & set(atom.args)}
         return frozenset(facts | {("carries", item, n) for item, n in self.context(state)[1] if item in new})
 
     # --- acting ---------------------------------------------------------------------------
@@ -258,6 +279,13 @@ class Inquiry:
         again = self.planner.solve(trial, init=self.detector.state(episode_start))
         used = {s.operator for s in again.plan if observed(trial.operators[s.operator])} if again.solved else set()
         return self.gaps.adopt(rules, failed, used, provenance)
+
+
+def _more(carried: tuple, most: dict[str, int]) -> bool:
+    """Whether a context carries more of some item than any the action was tried with: where
+    the failed operator's precondition holds, only more of what it may consume is worth
+    another try (a numeric requirement), not another item held."""
+    return any(n > most.get(item, 0) for item, n in carried)
 
 
 def _entropy(p: float) -> float:

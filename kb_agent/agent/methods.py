@@ -1,7 +1,10 @@
-"""The five methods of the paper, selectable by name, and the learners they build.
+"""The five methods of the paper and our own (``infogain``, the default), selectable by
+name, and the learners they build.
 
 ``rapid_*`` plan with the KB and learn an executor only for a failed operator;
-``her`` learns the whole task with HER and no planner. ``_tl`` methods start each new
+``her`` learns the whole task with HER and no planner. ``infogain`` meets an impasse
+with experiments chosen for what they teach and plans with the action models they give
+(:mod:`kb_agent.agent.inquiry`); RL (HER + transfer) only takes over when they run out. ``_tl`` methods start each new
 executor from the previous executor's weights (transfer); the placeholder layout keeps the
 shapes equal, so this is always possible.
 """

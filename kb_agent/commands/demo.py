@@ -10,13 +10,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from kb_agent.agent.methods import METHODS
+from kb_agent.agent.methods import DEFAULT_METHOD, METHODS
 from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--novelty", action="append", metavar="NAME",
                         help="novelties to inject, in order (default: axe_to_break dynamite)")
-    parser.add_argument("--method", default="rapid_her_tl", choices=sorted(METHODS))
+    parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
     add_budget_arguments(parser)
     parser.add_argument("--eval-episodes", type=at_least(1), default=20)
     parser.add_argument("--run-dir", default="runs/demo")

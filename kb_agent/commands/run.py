@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from kb_agent.agent.methods import METHODS
+from kb_agent.agent.methods import DEFAULT_METHOD, METHODS
 from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
 
 
@@ -14,7 +14,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--novelty", action="append", default=[], metavar="NAME",
                         help="a novelty to inject; repeat to stack them in order")
     parser.add_argument("--curriculum", help="a curriculum YAML file instead of DOMAIN and --novelty")
-    parser.add_argument("--method", default="rapid_her_tl", choices=sorted(METHODS))
+    parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
     parser.add_argument("--seed", type=at_least(0), default=0)
     add_budget_arguments(parser)
     parser.add_argument("--episodes", type=at_least(1), default=3, help="task episodes per stage the agent may learn in")

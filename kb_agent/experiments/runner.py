@@ -25,6 +25,7 @@ import gymnasium as gym
 
 from kb_agent import seeds
 from kb_agent.agent import Agent, LearningBudget, QuietReporter, agent_class, get_method
+from kb_agent.agent.methods import DEFAULT_METHOD
 from kb_agent.errors import KBAgentError, SourceError
 from kb_agent.files import append_record, read_json, read_records, write_text
 from kb_agent.experiments.curriculum import Curriculum
@@ -35,7 +36,7 @@ from kb_agent.pddl import write
 class RunConfig:
     """Everything that decides a run (saved as config.json)."""
 
-    method: str = "rapid_her_tl"
+    method: str = DEFAULT_METHOD
     seed: int = 0
     eval_episodes: int = 100
     budget: dict[str, Any] = field(default_factory=dict)  # LearningBudget fields

@@ -2,18 +2,12 @@
 
 from __future__ import annotations
 
-import pytest
-
 from kb_agent.agent import Agent, LearningBudget
 from kb_agent.agent.reachability import unreachable
 from kb_agent.pddl import read_dir
 from kb_agent.world import make_env
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="infogain is not robust yet: with rules from single transitions, "
-                   "over-general rules make plans fail again and again (a loop the agent does not escalate); "
-                   "this run spends its episode without reaching the goal")
 def test_axe_is_recovered_by_experiments_with_no_rl(planner):
     """From a real env run: the failed break, three experiments (break facing the new axe,
     break facing a tree, break facing a tree holding the axe), a plan, the goal."""

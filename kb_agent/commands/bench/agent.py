@@ -17,7 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--novelty", action="append", metavar="NAME",
                         help="novelties in order (default: axe_to_break dynamite fire)")
     parser.add_argument("--method", action="append", choices=sorted(METHODS),
-                        help="methods to compare (default: all five)")
+                        help="methods to compare (default: all of them)")
     parser.add_argument("--seeds", type=at_least(1), default=1)
     add_budget_arguments(parser)
     parser.add_argument("--eval-episodes", type=at_least(1), default=100)
@@ -59,6 +59,29 @@ def run(args: argparse.Namespace) -> int:
                  for r in results}
         table.add_row(method, str(seed), *(cells.get(n, "-") for n in novelties))
     console.print(table)
+    console.print(_summary(rows, novelties, methods))
     report = write_report([out / f"{m}-s{s}" for m, s in rows], out / "report.html")
     console.print(f"report: {report}")
     return 0
+
+
+def _summary(rows: dict, novelties: list[str], methods: list[str]):
+    """Per method and novelty over the seeds: median env steps [min-max] and how many seeds
+    recovered (evaluation met the threshold)."""
+    from statistics import median
+
+    from rich.table import Table
+
+    table = Table(title="over seeds: median env steps [min-max], seeds recovered")
+    table.add_column("method")
+    for novelty in novelties:
+        table.add_column(novelty)
+    for method in methods:
+        cells = []
+        for novelty in novelties:
+            stages = [r for (m, _), results in rows.items() if m == method for r in results if r.stage == novelty]
+            steps = [r.env_steps for r in stages]
+            cells.append(f"{median(steps):,.0f} [{min(steps):,}-{max(steps):,}], "
+                         f"{sum(r.recovered for r in stages)}/{len(stages)}" if stages else "-")
+        table.add_row(method, *cells)
+    return table
