@@ -20,10 +20,11 @@ At an impasse (an operator failed, or no plan exists) the agent, in the episode 
    (its missing precondition may be the new thing), then new actions, then known actions
    facing or holding something new; within a rank, the fewest steps, then the most new
    things, then the most uncertain outcome (the entropy of the action's effect rate since
-   the novelty). New things are the entities and entity states the current novelty brought
-   (all those since the domain file when it brought none). Where the failed operator's own
-   precondition holds, its action is tried again only carrying more of some item than it
-   ever was (a numeric requirement is probed), not merely holding another one. Actions the KB has no operator for and had from the start (turning,
+   the novelty). New things: the entities and states the current novelty brought (all
+   since the domain file if none). Where the failed operator's precondition holds, its action
+   is tried again only carrying more of some item (a numeric probe), not holding another.
+   When nothing is left to try, a *role experiment* (:mod:`kb_agent.agent.roles`) tries a
+   known operator with a new entity in the place of a gone one. Actions the KB has no operator for and had from the start (turning,
    stepping) are not experimented with: no plan uses them. It takes the steps, logs the
    outcome, and goes back to 1.
 
@@ -49,6 +50,7 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.agent.rl import is_new_action, new_entities
+from kb_agent.agent.roles import next_probe, run_probe
 from kb_agent.kb import INITIAL, KnowledgeBase, Provenance, State
 from kb_agent.planning import Planner
 
@@ -81,6 +83,7 @@ class Inquiry:
         provenance, self.label = Provenance("observed", label), label
         first, started, experiments = session.steps, time.perf_counter(), 0
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
+        probed: set[tuple[str, str]] = set()  # role experiments made: (operator, new entity)
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self._models(failed, provenance)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
@@ -93,6 +96,13 @@ class Inquiry:
             experiment = self.choose(trial, session.state, session.info, failure)
             if experiment is None and planned[1] != session.state:
                 planned = None  # nothing left to try here: plan once more from where it is
+                continue
+            if experiment is None and (probe := next_probe(trial, self.store, session.state, self._new(),
+                                                           self.detector.names.world, probed)) is not None:
+                experiments += 1
+                self.reporter.emit("event", f"role experiment: {probe}")
+                run_probe(trial, probe, session, self.planner, self._follow)
+                planned = None
                 continue
             if experiment is None:
                 break
@@ -114,7 +124,7 @@ class Inquiry:
     def _models(self, failed: str, provenance: Provenance):
         """Rules from all evidence (actions with chance outcomes left out), and a trial KB with
         them and without the failed operator."""
-        return self.gaps.trial(failed, provenance, min_support=1,
+        return self.gaps.trial(failed, provenance, min_support=1, anchored=(self.detector.names.facing,),
                                actions=[a for a in self.log.actions() if a not in self.log.chance])
 
     # --- choosing an experiment ---------------------------------------------------------
@@ -133,7 +143,8 @@ class Inquiry:
                 if not ranks[action] or (action, key) in tried or self.predict(trial, action, reached) is not None:
                     continue  # not worth it, tried here, or an operator vouches for the outcome
                 before = met.get(action, [])
-                held = ranks[action] == 3 and self._failed_would_apply(failure, reached)
+                # the failed operator's precondition holds: what else it needs can only be new
+                held = ranks[action] == 3 and self.kb.applicable(failure.operator, failure.args, reached)
                 probe = held and _more(key[1], most.get(action, {}))
                 if not facts or (not probe and any(facts <= other for other in before)):
                     continue  # nothing new here, or it met these new things together already
@@ -144,11 +155,6 @@ class Inquiry:
                 if best is None or score > best.score:
                     best = Experiment(setup, action, score)
         return best
-
-    def _failed_would_apply(self, failure: Failure | None, state: State) -> bool:
-        """Whether the failed operator's own precondition holds: there, what else it needs
-        can only be something new."""
-        return failure is not None and self.kb.applicable(failure.operator, failure.args, state)
 
     def _rank(self, action: str, focus: set[str], new: set[str], modelled: set[str], lifted: set[str]) -> int:
         """3: the failed operator's action; 2: a new action; 1: a known action with a model

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from kb_agent.agent import Agent, LearningBudget
 from kb_agent.agent.reachability import unreachable
 from kb_agent.pddl import read_dir
@@ -22,6 +24,29 @@ def test_axe_is_recovered_by_experiments_with_no_rl(planner):
     assert fells and all("(holding axe)" in str(op.precondition) for op in fells)
     assert not agent.kb.operators["break"].enabled
     again = agent.run_episode(make_env("pogostick", ["axe_to_break"]), seed=6, learn=False)
+    assert again.success  # the KB now plans the task from a fresh map
+
+
+@pytest.mark.parametrize("novelty,gone,new", [("new_workbench", "crafting_table", "workbench"),
+                                               ("pine_forest", "tree", "pine")])
+def test_a_role_moved_to_a_new_entity_is_recovered_from_no_plan(planner, novelty, gone, new):
+    """From a real env run: the entity the KB's operators need is gone, so no plan exists
+    from the start; the impasse is diagnosed, role experiments try the KB's operators with
+    the new entity in its place, and the observed operators make the task plannable, with
+    no RL step."""
+    agent = Agent.from_domain("pogostick", method="infogain", planner=planner,
+                              budget=LearningBudget(total_steps=2_000))
+    agent.enter_novelty(novelty)
+    env = make_env("pogostick", [novelty])
+    result = agent.run_episode(env, seed=3)
+    [record] = agent.records
+    assert result.success and record.failed_operator == "no plan" and record.closed_by == "experiments"
+    assert record.steps == 0 and result.steps < 100
+    assert record.diagnosis is not None and record.diagnosis.failure is None  # an impasse, diagnosed
+    learned = [agent.kb.operators[n] for n in record.operators]
+    assert learned and all(f"(facing {new})" in str(op.precondition) for op in learned)
+    assert not any(f"(facing {gone})" in str(op.precondition) for op in learned)
+    again = agent.run_episode(env, seed=4, learn=False)
     assert again.success  # the KB now plans the task from a fresh map
 
 

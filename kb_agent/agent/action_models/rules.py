@@ -82,11 +82,17 @@ def operator_base(action: str) -> str:
 
 
 def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], bool] | None = None,
-                min_support: int = 3, actions: Iterable[str] | None = None) -> list[Rule]:
+                min_support: int = 3, actions: Iterable[str] | None = None,
+                anchored: Iterable[str] = ()) -> list[Rule]:
     """Rules for every deterministic action of the log (see the module docstring).
 
     ``explained(action, before, after)`` says whether the KB already predicts a transition;
-    such transitions make no rule (they still count against other effects)."""
+    such transitions make no rule (they still count against other effects). An atom of an
+    ``anchored`` predicate (what the agent faces) that held wherever a rule's outcome was
+    seen joins its conditions, needed to tell the outcome apart or not: an action acts on
+    what is faced, and a rule that fires facing anything is one the planner can apply
+    without end (``extract_rubber`` anywhere: ENHSP searched for minutes)."""
+    anchored = set(anchored)
     rules = []
     for action in sorted(actions) if actions is not None else log.actions():
         effective = log.effective.get(action) or {}
@@ -104,13 +110,25 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
             if times[rows].sum() < min_support or (explained is not None and all(
                     explained(action, states[i], _after(states[i], effect)) for i in rows[-10:])):
                 continue  # too little evidence, or the KB already knows it (checked on the newest)
-            positive = np.zeros(len(states), dtype=bool)
-            positive[rows] = True
             negative = np.array([e != effect for e in effects])
-            for conditions, covered in _cover(features, positive, negative, effect, times, min_support):
-                if all(c.holds_now(log.era) for c in conditions if c.feature is ERA):  # else: outdated
-                    rules.append(Rule(action, tuple(c for c in conditions if c.feature is not ERA), effect, covered))
+            for group in _by_anchor(states, rows, anchored):
+                positive = np.zeros(len(states), dtype=bool)
+                positive[group] = True
+                for conditions, covered in _cover(features, positive, negative, effect, times, min_support, anchored):
+                    if all(c.holds_now(log.era) for c in conditions if c.feature is ERA):  # else: outdated
+                        rules.append(Rule(action, tuple(c for c in conditions if c.feature is not ERA), effect,
+                                          covered))
     return rules
+
+
+def _by_anchor(states: list[State], rows: list[int], anchored: set[str]) -> list[list[int]]:
+    """``rows`` grouped by the atoms of anchored predicates their states hold (one group
+    when there are none): an outcome seen facing a tree and facing a pine makes two rules,
+    each facing its own."""
+    groups: dict[frozenset, list[int]] = {}
+    for i in rows:
+        groups.setdefault(frozenset(a for a in states[i].atoms if a.predicate in anchored), []).append(i)
+    return [groups[k] for k in sorted(groups, key=lambda k: sorted(map(str, k)))]
 
 
 def _after(before: State, effect: Effect) -> State:
@@ -163,7 +181,7 @@ class _Features:
 
 
 def _cover(features: _Features, positive: np.ndarray, negative: np.ndarray, effect: Effect,
-           times: np.ndarray, min_support: int) -> list[tuple[tuple[Condition, ...], int]]:
+           times: np.ndarray, min_support: int, anchored: set[str] = frozenset()) -> list[tuple[tuple[Condition, ...], int]]:
     """Sequential covering: rules until the positives are covered (or too few are left);
     support counts every time a state was seen."""
     rules = []
@@ -185,7 +203,11 @@ def _cover(features: _Features, positive: np.ndarray, negative: np.ndarray, effe
             uncovered &= ~(covered if covered.any() else uncovered)
             continue
         chosen = _prune(required, chosen, negative, everywhere)
-        rules.append((tuple(c for c, _ in required + chosen), int(times[covered].sum())))
+        conditions = [c for c, _ in required + chosen]
+        conditions += [Condition(atom, "true") for atom in features.atoms if atom.predicate in anchored
+                       and Condition(atom, "true") not in conditions
+                       and (features.x[covered, features.index[atom]] == 1.0).all()]
+        rules.append((tuple(conditions), int(times[covered].sum())))
         uncovered &= ~covered
     return rules
 
