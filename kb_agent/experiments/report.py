@@ -55,7 +55,8 @@ def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
         ax.set_ylim(-0.02, 1.02)
         ax.axhline(0.99, color="grey", lw=0.6, ls="--")
     axes[0][0].set_ylabel("success rate (last 100 episodes)")
-    axes[0][-1].legend(fontsize=7, loc="lower right")
+    if axes[0][-1].get_legend_handles_labels()[0]:  # no curve at all when experiments closed every gap
+        axes[0][-1].legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -72,7 +72,7 @@ def _summary(rows: dict, novelties: list[str], methods: list[str]):
 
     from rich.table import Table
 
-    table = Table(title="over seeds: median env steps [min-max], seeds recovered")
+    table = Table(title="over seeds: median env steps \\[min-max], seeds recovered")
     table.add_column("method")
     for novelty in novelties:
         table.add_column(novelty)
