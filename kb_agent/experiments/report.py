@@ -25,7 +25,7 @@ def print_summary(results: list[StageResult]) -> None:
     for r in results:
         table.add_row(r.stage, r.method, f"{r.env_steps:,}", f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
                       f"{r.eval_success:.2f} / {r.eval_episodes}", str(r.operators),
-                      ", ".join(r.learned) or "-", f"{r.wall_time:.0f} s")
+                      ", ".join(dict.fromkeys(r.learned)) or "-", f"{r.wall_time:.0f} s")
     Console(width=max(Console().width, 120)).print(table)
 
 
@@ -35,7 +35,7 @@ def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    stages = sorted({r.stage for results in runs.values() for r in results if r.curves},
+    stages = sorted({r.stage for results in runs.values() for r in results if any(r.curves)},
                     key=lambda s: min(r.index for res in runs.values() for r in res if r.stage == s))
     if not stages:
         return None
@@ -69,7 +69,7 @@ def _plot_steps(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    stages = [r.stage for r in max(runs.values(), key=len) if r.curves]
+    stages = [r.stage for r in max(runs.values(), key=len) if r.index > 0]  # every novelty, RL or not
     if not stages:
         return None
     fig, ax = plt.subplots(figsize=(1.6 + 1.3 * len(stages) * max(1, len(runs)) / 2, 3.2))
@@ -83,7 +83,8 @@ def _plot_steps(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
             if s in by_stage and not by_stage[s].recovered:
                 bar.set_hatch("//")
     ax.set_xticks([i + width * (len(runs) - 1) / 2 for i in range(len(stages))], stages)
-    ax.set_ylabel("env steps after the novelty (hatched: not recovered)")
+    ax.set_ylabel("env steps after the novelty")
+    ax.set_title("hatched: not recovered", fontsize=8)
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -112,7 +113,7 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
             parts.append(f"<tr><td>{r.stage}</td><td>{', '.join(r.novelties) or '-'}</td>"
                          f"<td>{r.env_steps:,}</td><td>{r.learning_steps:,}</td><td>{'yes' if r.recovered else 'no'}</td>"
                          f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{r.operators}</td>"
-                         f"<td>{html.escape(', '.join(r.learned) or '-')}</td></tr>")
+                         f"<td>{html.escape(', '.join(dict.fromkeys(r.learned)) or '-')}</td></tr>")
         parts.append("</table><h3>knowledge growth</h3>")
         run_dir = next(Path(d) for d in run_dirs if Path(d).name == name)
         for r in results:
