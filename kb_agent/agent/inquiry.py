@@ -132,8 +132,8 @@ class Inquiry:
     def choose(self, trial: KnowledgeBase, state: State, info: dict, failure: Failure | None) -> Experiment | None:
         """The experiment of largest expected information gain per step (None: nothing untried)."""
         actions = [a for a in info["action_names"] if a not in self.log.chance]  # chance outcomes teach little
-        tried, rates, met, most = self._tried(actions)
         focus, new = self._focus(failure), self._new()
+        tried, rates, met, most = self._tried(actions, new)
         modelled, lifted = self._modelled(trial, actions)
         ranks = {a: self._rank(a, focus, new, modelled, lifted) for a in actions}
         best: Experiment | None = None
@@ -175,21 +175,21 @@ class Inquiry:
                                if ref.fluent == inventory and v > 0))
         return frozenset(state.atoms), carried
 
-    def _tried(self, actions: list[str]) -> tuple[set, dict[str, float], dict[str, list], dict[str, dict]]:
+    def _tried(self, actions: list[str], new: set[str]) -> tuple[set, dict, dict, dict]:
         """Since the novelty: the (action, context) pairs tried, each action's effect rate, the
         sets of facts about new things each action was tried with, and the most of each item
         it was tried carrying."""
         tried, rates, met, most = set(), {}, {}, {}
-        new = self._new()
         for action in actions:
             effective = [s for s, seen in self.log.effective.get(action, {}).items() if seen.era == self.log.era]
             idle = [s for s, seen in self.log.ineffective.get(action, {}).items() if seen.era == self.log.era]
-            tried |= {(action, self.context(s)) for s in effective + idle}
+            contexts = [self.context(s) for s in effective + idle]
+            tried |= {(action, key) for key in contexts}
             rates[action] = (len(effective) + 1) / (len(effective) + len(idle) + 2)
             met[action] = list({frozenset(self._new_facts(s, new)) for s in effective + idle})
             most[action] = {}
-            for s in effective + idle:
-                for item, n in self.context(s)[1]:
+            for _, carried in contexts:
+                for item, n in carried:
                     most[action][item] = max(n, most[action].get(item, 0))
         return tried, rates, met, most
 

@@ -44,11 +44,12 @@ def role_probes(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[
     probes = []
     for name, op in kb.operators.items():
         executor = store.get(name)
-        if op.params or not op.enabled or executor is None or len(executor.actions(())) != 1:
+        actions = executor.actions(()) if executor is not None and not op.params and op.enabled else []
+        if len(actions) != 1:
             continue
         named = {arg for part in conjuncts(op.precondition) if isinstance(part, Atom) for arg in part.args}
         for entity in sorted(named & gone):
-            probes += [RoleProbe(name, executor.actions(())[0], entity, other, op.precondition.bind({entity: other}))
+            probes += [RoleProbe(name, actions[0], entity, other, op.precondition.bind({entity: other}))
                        for other in present]
     return probes
 

@@ -25,8 +25,13 @@ def print_summary(results: list[StageResult]) -> None:
     for r in results:
         table.add_row(r.stage, r.method, f"{r.env_steps:,}", f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
                       f"{r.eval_success:.2f} / {r.eval_episodes}", str(r.operators),
-                      ", ".join(dict.fromkeys(r.learned)) or "-", f"{r.wall_time:.0f} s")
+                      _learned(r), f"{r.wall_time:.0f} s")
     Console(width=max(Console().width, 120)).print(table)
+
+
+def _learned(r: StageResult) -> str:
+    """The operators a stage learned, each once (one refined later is learned again)."""
+    return ", ".join(dict.fromkeys(r.learned)) or "-"
 
 
 def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
@@ -113,7 +118,7 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
             parts.append(f"<tr><td>{r.stage}</td><td>{', '.join(r.novelties) or '-'}</td>"
                          f"<td>{r.env_steps:,}</td><td>{r.learning_steps:,}</td><td>{'yes' if r.recovered else 'no'}</td>"
                          f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{r.operators}</td>"
-                         f"<td>{html.escape(', '.join(dict.fromkeys(r.learned)) or '-')}</td></tr>")
+                         f"<td>{html.escape(_learned(r))}</td></tr>")
         parts.append("</table><h3>knowledge growth</h3>")
         run_dir = next(Path(d) for d in run_dirs if Path(d).name == name)
         for r in results:

@@ -162,6 +162,15 @@ class _Features:
                 self.x[i, index[r]] = v
         self.index = index
 
+    def mask(self, cond: Condition) -> np.ndarray:
+        """The states ``cond`` holds in (an unknown value passes no test)."""
+        col = self.x[:, self.index[cond.feature]]
+        if cond.test == "true":
+            return col == 1.0
+        if cond.test == "false":
+            return col == 0.0
+        return col >= cond.value if cond.test == ">=" else col <= cond.value
+
     def candidates(self, rows: np.ndarray) -> list[tuple[Condition, np.ndarray, float]]:
         """Every condition over the columns, with the states it holds in, and a rank to break
         ties with: atoms first (an atom that holds before one that does not: preconditions
@@ -221,14 +230,7 @@ def _implied(features: _Features, effect: Effect) -> list[tuple[Condition, np.nd
     conditions = [Condition(a, "true") for a in sorted(deletes, key=str)]
     conditions += [Condition(a, "false") for a in sorted(adds, key=str)]
     conditions += [Condition(ref, ">=", -d) for ref, d in deltas if d < 0]
-    out = []
-    for cond in conditions:
-        if cond.feature not in features.index:
-            continue
-        col = features.x[:, features.index[cond.feature]]
-        out.append((cond, col == 1.0 if cond.test == "true" else col == 0.0 if cond.test == "false"
-                    else col >= cond.value))
-    return out
+    return [(cond, features.mask(cond)) for cond in conditions if cond.feature in features.index]
 
 
 def _all(masks: list[np.ndarray], everywhere: np.ndarray) -> np.ndarray:
