@@ -111,7 +111,8 @@ class Agent:
         return session
 
     def run_episode(self, env, seed: int | None = None, learn: bool = True) -> EpisodeResult:
-        """One task episode: plan, act, and (when ``learn``) recover from failures."""
+        """One task episode: plan, act, and (when ``learn``) recover from failures; without
+        learning, a step that changed the world otherwise than the KB said is replanned from."""
         session = self.start(env, seed)
         episode_start = session.info  # a gap closed by models must be closed from here too
         result = EpisodeResult(False, 0)
@@ -139,6 +140,8 @@ class Agent:
                 if learn and self.recovery.revise(self.label, failure, session.transitions):
                     result.learned += self.records[-1].operators
                 continue
+            if not learn and failure.kind is not FailureKind.PRECONDITION:
+                continue  # the world moved elsewhere than the KB said: replan from there (FF-Replan)
             records = len(self.records)
             if not learn or not self.recovery.recover(self.label, failure, (episode_start, start_info, session.info),
                                                       env, session):

@@ -12,7 +12,8 @@ At an impasse (an operator failed, or no plan exists) the agent, in the episode 
    (:mod:`kb_agent.agent.curiosity`: an env action in a nearby context whose outcome the
    models cannot vouch for); when none is left, a *role experiment*
    (:mod:`kb_agent.agent.roles`: a known operator with a new entity in a gone one's place),
-   then a *doubt experiment* (:mod:`kb_agent.agent.doubts`: a learned rule's chosen
+   then an *amount experiment* (:mod:`kb_agent.agent.amounts`: the failed operator carrying
+   more of what it consumes), then a *doubt experiment* (:mod:`kb_agent.agent.doubts`: a learned rule's chosen
    condition made false, the rest of it true), each context reached by the planner. It
    takes the steps, logs the outcome, and goes back to 1.
 
@@ -28,6 +29,7 @@ import time
 
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.action_models.closing import ModelGaps, observed
+from kb_agent.agent.amounts import next_amount
 from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.doubts import next_doubt
@@ -64,6 +66,7 @@ class Inquiry:
         seen_from = len(session.transitions)
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         probed: set[tuple[str, str]] = set()  # role experiments made: (operator, new entity)
+        amounts: set[tuple[str, int]] = set()  # amount experiments made: (operator, factor)
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self.models(failed, provenance)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
@@ -83,6 +86,12 @@ class Inquiry:
                 experiments += 1
                 self.reporter.emit("event", f"role experiment: {probe}")
                 run_probe(trial, probe, session, self.planner, self._follow)
+                planned = None
+                continue
+            if experiment is None and (amount := next_amount(self.kb, self.store, failed, amounts)) is not None:
+                experiments += 1
+                self.reporter.emit("event", f"amount experiment: {amount}")
+                run_probe(trial, amount, session, self.planner, self._follow)
                 planned = None
                 continue
             if experiment is None and (doubt := self._doubt(rules, trial, session, failure)) is not None:
@@ -112,8 +121,10 @@ class Inquiry:
         """Rules from all evidence (actions with chance outcomes left out), and a trial KB with
         them and without the failed operator."""
         self.curiosity.label = provenance.novelty
-        return self.gaps.trial(failed, provenance, min_support=1, anchored=(self.detector.names.facing,),
+        names = self.detector.names
+        return self.gaps.trial(failed, provenance, min_support=1, anchored=(names.facing,),
                                cautious=self.curiosity.new() & set(self.kb.predicates),
+                               held=(names.selected,), nothing=names.nothing,
                                actions=[a for a in self.log.actions() if a not in self.log.chance])
 
     def _doubt(self, rules, trial: KnowledgeBase, session: Session, failure: Failure | None):

@@ -15,7 +15,7 @@ from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--novelty", action="append", metavar="NAME",
-                        help="novelties to inject, in order (default: axe_to_break dynamite)")
+                        help="novelties to inject, in order (default: axe_to_break dynamite fire)")
     parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
     add_budget_arguments(parser)
     parser.add_argument("--eval-episodes", type=at_least(1), default=20)
@@ -34,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
     run_dir = Path(args.run_dir)
     if args.fresh and run_dir.exists():
         shutil.rmtree(run_dir)
-    curriculum = from_novelties("pogostick", args.novelty or ["axe_to_break", "dynamite"], episodes=3)
+    curriculum = from_novelties("pogostick", args.novelty or ["axe_to_break", "dynamite", "fire"], episodes=3)
     config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget=budget_of(args))
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=True), resume=True)
     print()

@@ -19,7 +19,7 @@ from pathlib import Path
 from kb_agent.kb import KnowledgeBase, State, holds
 from kb_agent.pddl import format_domain, format_problem, metric_functions
 from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
-from kb_agent.planning.up_bridge import ENGINE_PARAMS
+from kb_agent.planning.up_bridge import searches
 
 JAVA_ENGINES = ("enhsp", "enhsp-opt", "enhsp-any")
 TIMED_SECTIONS = (":durative-action", ":process", ":event")  # where (total-time) means something
@@ -76,11 +76,13 @@ def java_problem() -> str | None:
 class Planner:
     """A one-shot planner over a KnowledgeBase.
 
-    ``timeout`` is a wall-clock limit per engine call. With ``patience`` above it, a call
-    that times out is made again with twice the limit, until one answers or the limit
-    reaches ``patience``: what the agent learns then does not depend on how busy the
-    machine was (a problem the engine solves in 2 s is solved, on a loaded machine too),
-    and only a problem hard at ``patience`` seconds is reported as a timeout.
+    ``timeout`` is a wall-clock limit per engine call. A call that times out is made again
+    with the engine's next search (``up_bridge.SEARCHES``: a plateau that traps one rarely
+    traps all). With ``patience`` above the timeout, when every search timed out, the first
+    is run again with twice the limit, until it answers or the limit reaches ``patience``:
+    what the agent learns then does not depend on how busy the machine was (a problem the
+    engine solves in 2 s is solved, on a loaded machine too), and only a problem hard at
+    ``patience`` seconds is reported as a timeout.
 
     >>> planner = Planner(engine="enhsp", timeout=10)  # doctest: +SKIP
     >>> result = planner.solve(kb)                      # doctest: +SKIP
@@ -110,7 +112,7 @@ class Planner:
     def solve_text(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
         """Plan for PDDL text whose names are ``kb``'s (used to map the plan back)."""
         self.calls += 1
-        engine = f"{self.engine} {ENGINE_PARAMS.get(self.engine, '')}"  # another search, another answer
+        engine = " | ".join((self.engine, *searches(self.engine)))  # other searches, other answers
         key = hashlib.sha256("\0".join((engine, domain, problem)).encode()).hexdigest()
         cached = self.cache.get(key)
         if cached is not None:
@@ -130,16 +132,20 @@ class Planner:
         from kb_agent.planning import up_bridge
 
         start, limit = time.perf_counter(), self.timeout
-        while True:
+        first, *others = searches(self.engine)
+        for search in (first, *others):  # each search once within the timeout
             self.engine_runs += 1
-            status, steps, message = up_bridge.solve(domain, problem, self.engine, limit)
-            if status is not PlanStatus.TIMEOUT or limit >= self.patience:
+            status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, search)
+            if status is not PlanStatus.TIMEOUT:
                 break
             self.timeouts += 1
+        while status is PlanStatus.TIMEOUT and limit < self.patience:  # then the first, with more time
             limit = min(2 * limit, self.patience)
+            self.engine_runs += 1
+            status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, first)
+            self.timeouts += status is PlanStatus.TIMEOUT
         seconds = time.perf_counter() - start
         self.seconds += seconds
-        self.timeouts += status is PlanStatus.TIMEOUT
         plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
         return PlanResult(status, plan, self.engine, seconds, message)
 

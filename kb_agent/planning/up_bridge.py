@@ -23,9 +23,10 @@ _UNSOLVABLE = ("UNSOLVABLE_PROVEN", "UNSOLVABLE_INCOMPLETELY")
 _CRASH = re.compile(r"Exception in thread|java\.lang\.|\bError:|^[\w.$]+(Exception|Error)\b")
 
 
-def solve(domain: str, problem: str, engine: str, timeout: float) -> tuple[PlanStatus, list, str]:
-    """(status, [(action name, (arg, ...)), ...], message) for PDDL text, within ``timeout`` s."""
-    return _WORKER.solve((domain, problem, engine, timeout), timeout)
+def solve(domain: str, problem: str, engine: str, timeout: float, search: str = "") -> tuple[PlanStatus, list, str]:
+    """(status, [(action name, (arg, ...)), ...], message) for PDDL text, within ``timeout`` s,
+    by one of the engine's ``searches`` ("": its default)."""
+    return _WORKER.solve((domain, problem, engine, timeout, search), timeout)
 
 
 def _serve(fd: int, scratch: str) -> None:
@@ -65,14 +66,25 @@ def _quiet_environment():
     return env
 
 
-# ENHSP's search: greedy best-first with the MRP heuristic (complete: no helpful-action
-# pruning). UP's default (hadd) searched over 5 minutes, lost on a plateau, on a learned fire
-# model this solves in 4 s. Its plans may hold steps that change nothing the goal needs (a
-# select on a plateau): the planner drops them (see planner.shortened).
-ENGINE_PARAMS = {"enhsp": "-planner sat-hmrp"}
+# ENHSP's searches, tried in turn on a timeout (a portfolio, as planning competitions run):
+# greedy best-first with the MRP heuristic (complete: no helpful-action pruning), then with
+# helpful-action pruning (incomplete: its "unsolvable" is not believed), then with hadd.
+# UP's default (hadd) alone searched over 5 minutes, lost on a plateau, on a learned fire
+# model sat-hmrp solves in 4 s; on another, sat-hmrp ran past 100 s where sat-hmrph and
+# sat-hadd answered in about 1 s: which one a plateau traps depends on the order the actions
+# are ground in. Their plans may hold steps that change nothing the goal needs (a select on
+# a plateau): the planner drops them (see planner.shortened).
+SEARCHES = {"enhsp": ("-planner sat-hmrp", "-planner sat-hmrph", "-planner sat-hadd")}
+INCOMPLETE = {"-planner sat-hmrph"}
 
 
-def solve_here(domain: str, problem: str, engine: str, timeout: float) -> tuple[PlanStatus, list, str]:
+def searches(engine: str) -> tuple[str, ...]:
+    """The engine's searches in the order they are tried ("": the engine's own default)."""
+    return SEARCHES.get(engine, ("",))
+
+
+def solve_here(domain: str, problem: str, engine: str, timeout: float,
+               search: str = "") -> tuple[PlanStatus, list, str]:
     """What :func:`solve` returns, computed in this process (the worker's side of it)."""
     import unified_planning.exceptions as up_errors
     from unified_planning.io import PDDLReader
@@ -91,7 +103,7 @@ def solve_here(domain: str, problem: str, engine: str, timeout: float) -> tuple[
         except Exception as err:  # UP's reader raises many kinds; all mean "UP cannot read this"
             return PlanStatus.UNSUPPORTED, [], _one_line(f"unified-planning cannot read the PDDL: {err}")
         try:
-            params = {"params": ENGINE_PARAMS[engine]} if engine in ENGINE_PARAMS else {}
+            params = {"params": search} if search else {}
             with OneshotPlanner(name=engine, problem_kind=up_problem.kind, params=params) as planner:
                 # the caller enforces the limit; the engine's own timeout only covers a vanished caller.
                 # With a stream UP reads the output as it comes and waits for the engine to end.
@@ -100,7 +112,10 @@ def solve_here(domain: str, problem: str, engine: str, timeout: float) -> tuple[
             return PlanStatus.UNSUPPORTED, [], _one_line(f"engine {engine!r} cannot handle this problem: {err}")
         except FileNotFoundError as err:  # java itself missing at call time
             return PlanStatus.UNAVAILABLE, [], f"planner could not start: {err}"
-    return _outcome(result, engine)
+    status, steps, message = _outcome(result, engine)
+    if status is PlanStatus.UNSOLVABLE and search in INCOMPLETE:
+        return PlanStatus.TIMEOUT, [], f"{search} found no plan (it prunes, so that proves nothing)"
+    return status, steps, message
 
 
 def _outcome(result, engine: str) -> tuple[PlanStatus, list, str]:

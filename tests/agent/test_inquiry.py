@@ -80,3 +80,24 @@ def test_a_one_transition_effect_change_is_adopted_with_no_rl(planner):
     again = agent.run_episode(env, seed=1, learn=False)
     assert again.success  # and the KB now predicts what felling a tree does
     assert not [f for f in again.failures if f.operator in (name, "break")]
+
+
+@pytest.mark.parametrize("novelty,action,amount", [("heavy_pogo", "craft_pogo_stick", "(inventory stick) 8"),
+                                                    ("heavy_tap", "craft_tree_tap", "(inventory plank) 8")])
+def test_a_higher_requirement_is_found_by_an_amount_experiment(planner, novelty, action, amount):
+    """From a real env run: an action now takes more of an ingredient than the KB says, so
+    it does nothing where the KB's precondition holds and nothing new is there to try; the
+    amount experiment gathers twice what it consumes, and the one transition where it works
+    shows how much it takes, with no RL step."""
+    agent = Agent.from_domain("pogostick", method="infogain", planner=planner,
+                              budget=LearningBudget(total_steps=2_000))
+    agent.enter_novelty(novelty)
+    env = make_env("pogostick", [novelty])
+    result = agent.run_episode(env, seed=2)
+    [record] = [r for r in agent.records if r.closed_by != "surprise"]  # (deselections are surprises too)
+    assert result.success and record.closed_by == "experiments" and record.failed_operator == action
+    assert record.steps == 0 and 1 <= record.experiments <= 3
+    learned = [agent.kb.operators[n] for n in record.operators if agent.kb.operators[n].meta.action == action]
+    assert learned and all(f"(>= {amount})" in format_operator(op) for op in learned)
+    again = agent.run_episode(env, seed=3, learn=False)
+    assert again.success  # the KB now plans the task from a fresh map

@@ -84,7 +84,8 @@ def operator_base(action: str) -> str:
 
 def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], bool] | None = None,
                 min_support: int = 3, actions: Iterable[str] | None = None,
-                anchored: Iterable[str] = (), cautious: Iterable[str] = ()) -> list[Rule]:
+                anchored: Iterable[str] = (), cautious: Iterable[str] = (), held: Iterable[str] = (),
+                nothing: str = "") -> list[Rule]:
     """Rules for every deterministic action of the log (see the module docstring).
 
     ``explained(action, before, after)`` says whether the KB already predicts a transition;
@@ -99,8 +100,14 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
     (the pogo stick was only ever crafted at a table not on fire). N-SAM keeps every
     literal that held; here only the absent new ones: a new state required wherever it
     was seen (water drawn only while the table burned) is chance far more often, and a
-    plan that must wait for it is one ENHSP may search minutes to rule out."""
+    plan that must wait for it is one ENHSP may search minutes to rule out. An atom of a
+    ``held`` predicate (what is selected) true wherever a rule's outcome was seen joins its
+    conditions too, unless it holds ``nothing``: an action may use what is held, and the
+    safe guess is that it does (a blast seen only with dynamite selected is not a blast
+    with whatever is carried, as covering alone concluded from the bowl carried meanwhile);
+    it costs a plan one select."""
     anchored, cautious = set(anchored), set(cautious)
+    held = set(held)
     rules = []
     for action in sorted(actions) if actions is not None else log.actions():
         effective = log.effective.get(action) or {}
@@ -122,29 +129,32 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
                 continue  # too little evidence, or the KB already knows it (checked on the newest)
             negative = np.array([e != effect for e in effects])
             for group in _by_anchor(states, rows, anchored):
-                if anchored and _outdated(group, negative, states, seen, anchored, log.era):
+                if anchored and _outdated(group, effects, effect, states, seen, anchored, log.era):
                     continue
                 positive = np.zeros(len(states), dtype=bool)
                 positive[group] = True
                 for conditions, covered in _cover(features, positive, negative, effect, times, min_support, anchored,
-                                                  cautious):
+                                                  cautious, held, nothing):
                     if all(c.holds_now(log.era) for c in conditions if c.feature is ERA):  # else: outdated
                         rules.append(Rule(action, tuple(c for c in conditions if c.feature is not ERA), effect,
                                           covered))
     return rules
 
 
-def _outdated(group: list[int], negative: np.ndarray, states: list[State], seen: list, anchored: set[str],
-              era: int) -> bool:
+def _outdated(group: list[int], effects: list[Effect | None], effect: Effect, states: list[State], seen: list,
+              anchored: set[str], era: int) -> bool:
     """Whether an outcome seen only before the current novelty is contradicted in it: the
-    action, on the same faced thing, has done something else since. The novelty is then
-    the simplest explanation, and the old outcome is history (the blast that set no fire);
-    else covering would tell the eras apart by a count that merely grew meanwhile."""
+    action, on the same faced thing, has had another effect since. The novelty is then the
+    simplest explanation, and the old outcome is history (the blast that set no fire); else
+    covering would tell the eras apart by a count that merely grew meanwhile. An action that
+    did nothing since contradicts nothing: a new precondition explains it as well, and
+    covering finds it (the pogo stick not crafted at a burning table is still crafted at
+    one not on fire)."""
     if any(seen[i].era == era for i in group):
         return False
     anchor = _anchors(states[group[0]], anchored)
-    return any(negative[j] and seen[j].era == era and _anchors(states[j], anchored) == anchor
-               for j in range(len(states)))
+    return any(effects[j] is not None and effects[j] != effect and seen[j].era == era
+               and _anchors(states[j], anchored) == anchor for j in range(len(states)))
 
 
 def _anchors(state: State, anchored: set[str]) -> frozenset:
@@ -250,7 +260,8 @@ class _Features:
 
 def _cover(features: _Features, positive: np.ndarray, negative: np.ndarray, effect: Effect,
            times: np.ndarray, min_support: int, anchored: set[str] = frozenset(),
-           cautious: set[str] = frozenset()) -> list[tuple[tuple[Condition, ...], int]]:
+           cautious: set[str] = frozenset(), held: set[str] = frozenset(),
+           nothing: str = "") -> list[tuple[tuple[Condition, ...], int]]:
     """Sequential covering: rules until the positives are covered (or too few are left);
     support counts every time a state was seen."""
     rules = []
@@ -275,6 +286,7 @@ def _cover(features: _Features, positive: np.ndarray, negative: np.ndarray, effe
         chosen = _prune(required, chosen, negative, everywhere)
         conditions = [c for c, _ in required + chosen]
         conditions += [c for c in _absent(features, covered, cautious) if c not in conditions]
+        conditions += [c for c in _present(features, covered, held, nothing) if c not in conditions]
         rules.append((tuple(conditions), int(times[covered].sum())))
         uncovered &= ~covered
     return rules
@@ -313,6 +325,13 @@ def _absent(features: _Features, rows: np.ndarray, cautious: set[str]) -> list[C
     """The atoms of ``cautious`` predicates known false in every one of ``rows``, negated."""
     return [Condition(atom, "false") for atom in features.atoms
             if atom.predicate in cautious and (features.x[rows, features.index[atom]] == 0.0).all()]
+
+
+def _present(features: _Features, rows: np.ndarray, held: set[str], nothing: str) -> list[Condition]:
+    """The atoms of ``held`` predicates true in every one of ``rows`` (not of ``nothing``)."""
+    return [Condition(atom, "true") for atom in features.atoms
+            if atom.predicate in held and nothing not in atom.args
+            and (features.x[rows, features.index[atom]] == 1.0).all()]
 
 
 def _all(masks: list[np.ndarray], everywhere: np.ndarray) -> np.ndarray:
