@@ -116,6 +116,7 @@ class Agent:
         session = self.start(env, seed)
         episode_start = session.info  # a gap closed by models must be closed from here too
         result = EpisodeResult(False, 0)
+        seen: set[tuple] = set()  # the failures recovered from in this episode
         for _ in range(REPLANS):
             if session.info["is_success"] or session.done:
                 break
@@ -142,9 +143,13 @@ class Agent:
                 continue
             if not learn and failure.kind is not FailureKind.PRECONDITION:
                 continue  # the world moved elsewhere than the KB said: replan from there (FF-Replan)
+            again = (failure.operator, failure.args, failure.kind, failure.before) in seen
+            seen.add((failure.operator, failure.args, failure.kind, failure.before))
+            if again and learn:  # what was learned from it did not hold: a loop, escalated to RL
+                self.reporter.emit("event", f"{failure.operator} failed again as before: RL takes over")
             records = len(self.records)
             if not learn or not self.recovery.recover(self.label, failure, (episode_start, start_info, session.info),
-                                                      env, session):
+                                                      env, session, escalate=again):
                 break
             result.learned += [name for r in self.records[records:] for name in r.operators]
         result.success, result.steps = bool(session.info["is_success"]), session.steps

@@ -98,10 +98,12 @@ class Recovery:
             self.reporter.emit("learned", format_operator(self.kb.operators[name]))
 
     def recover(self, label: str, failure: Failure, infos: tuple[dict, dict, dict], env,
-                session: Session | None = None) -> bool:
+                session: Session | None = None, escalate: bool = False) -> bool:
         """Close the gap of ``failure`` and write it back; False (KB unchanged) when learning
         does not reach the threshold within the budget. ``infos``: the env's info where the
-        episode began, where the operator began, and now.
+        episode began, where the operator began, and now. ``escalate``: the same failure came
+        back after a recovery from it in this episode (a loop), so experiments and action
+        models, which closed it before, are skipped for RL.
 
         A learned operator that fails in the novelty it was learned for is *refined*: its
         executor trains on, from all the states it failed from. One that fails in a later
@@ -124,13 +126,13 @@ class Recovery:
         states = list(dict.fromkeys(self.detector.state(i) for i in infos))
         started = time.perf_counter()
         observed = Provenance("observed", label)
-        if self.method.experiments and session is not None and not session.done:
+        if self.method.experiments and session is not None and not session.done and not escalate:
             record = self.inquiry.recover(label, failure, session, infos[0])
             if record is not None:
                 record.diagnosis = diagnosis
                 self._closed(record)
                 return True
-        if self.budget.action_models and (used := self.gaps.close(name, states, observed)):
+        if self.budget.action_models and not escalate and (used := self.gaps.close(name, states, observed)):
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True
         tasks = (self.store.tasks[name] if refine else []) + [(StartState.from_info(start_info), goal)]

@@ -101,3 +101,20 @@ def test_a_higher_requirement_is_found_by_an_amount_experiment(planner, novelty,
     assert learned and all(f"(>= {amount})" in format_operator(op) for op in learned)
     again = agent.run_episode(env, seed=3, learn=False)
     assert again.success  # the KB now plans the task from a fresh map
+
+
+def test_the_same_failure_after_a_recovery_is_escalated(planner, monkeypatch):
+    """From a real env run: a recovery that claims to close a gap but changes nothing meets
+    the same failure at the same step from the same state; the second time, the agent
+    escalates (experiments and action models, which 'closed' it, are skipped for RL)."""
+    agent = Agent.from_domain("pogostick", method="infogain", planner=planner, budget=LearningBudget(total_steps=500))
+    calls = []
+
+    def recover(label, failure, infos, env, session=None, escalate=False):
+        calls.append((failure.operator, escalate))
+        return len(calls) < 3  # "closed", twice, with the KB unchanged
+
+    monkeypatch.setattr(agent.recovery, "recover", recover)
+    agent.enter_novelty("axe_to_break")
+    agent.run_episode(make_env("pogostick", ["axe_to_break"]), seed=0)
+    assert calls[:2] == [("break", False), ("break", True)]
