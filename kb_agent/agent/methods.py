@@ -98,7 +98,7 @@ def _number(value) -> bool:
 
 # The executors' learner settings, the same for every method (each may be overridden through
 # LearningBudget.overrides); the rest are DQNConfig's / HERConfig's defaults.
-EXECUTOR_SETTINGS: dict[str, Any] = dict(exploration_fraction=0.3, learning_starts=1000,
+EXECUTOR_SETTINGS: dict[str, Any] = dict(exploration_steps=2_000, learning_starts=1000,
                                          target_update_interval=1000, exploration_final_eps=0.02,
                                          hidden_sizes=(128, 128))
 

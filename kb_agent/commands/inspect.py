@@ -1,7 +1,9 @@
 """`kb-agent inspect`: how a KB grew: operators with provenance, slots, stage by stage diffs.
 
 Give a domain folder (e.g. ``runs/demo/knowledge/01_axe_to_break``) or a run directory (every
-stage's KB in turn).
+stage's KB in turn). ``--graph`` also draws each KB as a graph of what its operators need and
+give, with what the stage added or disabled highlighted (``graph.png`` in each folder; the
+HTML report shows them).
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ from kb_agent.errors import SourceError
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("path", help="a domain folder, or a run directory with knowledge/")
+    parser.add_argument("--graph", action="store_true",
+                        help="draw each KB's graph to graph.png in its folder (what a stage added or disabled highlighted)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -45,6 +49,11 @@ def run(args: argparse.Namespace) -> int:
         console.print(f"placeholder slots filled: {slots}")
         if previous is not None:
             console.print(f"changes since {previous[0]}:\n{previous[1].diff(kb)}")
+        if args.graph:
+            from kb_agent.experiments.knowledge_graph import draw_knowledge
+
+            drawn = draw_knowledge(kb, folder / "graph.png", previous[1] if previous else None, folder.name)
+            console.print(f"graph: {drawn}")
         previous = (folder.name, kb)
         console.print()
     return 0

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import html
 import json
+import os
 from pathlib import Path
 
 from kb_agent.experiments.runner import StageResult, load_results, stage_dir
@@ -123,6 +124,9 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
         run_dir = next(Path(d) for d in run_dirs if Path(d).name == name)
         for r in results:
             parts.append(f"<h4>{r.index:02d} {html.escape(r.stage)}</h4><pre>{html.escape(r.diff)}</pre>")
+            graph = stage_dir(run_dir, r.index, r.stage) / "graph.png"  # kb-agent inspect RUN_DIR --graph
+            if graph.is_file():
+                parts.append(f"<img src='{html.escape(os.path.relpath(graph, out.parent))}' style='max-width:100%'>")
             diagnoses = stage_dir(run_dir, r.index, r.stage) / "diagnoses.json"
             for d in json.loads(diagnoses.read_text()) if diagnoses.is_file() else []:
                 parts.append(f"<pre>diagnosis: ({html.escape(' '.join([d['operator'], *d['args']]))}) "

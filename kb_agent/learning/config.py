@@ -40,7 +40,10 @@ class DQNConfig:
     exploration_final_eps: float = 0.05
     """Probability of a random action once the schedule has decayed."""
     exploration_fraction: float = 0.2
-    """Share of `total_steps` over which epsilon decays linearly from initial to final."""
+    """Share of `total_steps` over which epsilon decays linearly from initial to final ..."""
+    exploration_steps: int = 0
+    """... or, when above 0, this many steps, whatever the budget: a schedule set by the
+    budget makes the steps to a threshold grow with the budget."""
     hidden_sizes: tuple[int, ...] = (256, 256)
     """Widths of the Q network's hidden layers (ReLU MLP)."""
     double_q: bool = True
@@ -83,7 +86,7 @@ class DQNConfig:
                 self._fail(name, "in [0, 1]")
         if not 0.0 < self.tau <= 1.0:
             self._fail("tau", "in (0, 1]")
-        for name in ("learning_starts", "num_threads"):
+        for name in ("learning_starts", "num_threads", "exploration_steps"):
             if getattr(self, name) < 0:
                 self._fail(name, ">= 0")
         if not self.hidden_sizes or min(self.hidden_sizes) < 1:

@@ -133,7 +133,7 @@ class DQN:
         self._begin(env)
         window = SuccessWindow(cfg.success_window, cfg.success_threshold)
         result = LearnResult()
-        decay_steps = cfg.exploration_fraction * cfg.total_steps
+        decay_steps = cfg.exploration_steps or cfg.exploration_fraction * cfg.total_steps
         start = time.perf_counter()
         # Seed only the env's first reset: later resets continue its RNG stream (gymnasium's rule).
         obs, info = env.reset(seed=cfg.seed if self.num_episodes == 0 else None)
