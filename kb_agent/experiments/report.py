@@ -20,11 +20,12 @@ def print_summary(results: list[StageResult]) -> None:
     from rich.table import Table
 
     table = Table(title="knowledge growth, stage by stage")
-    for column in ("stage", "method", "env steps", "of them RL", "recovered", "eval success", "operators", "learned",
-                   "time"):
+    for column in ("stage", "method", "jump-start", "env steps", "of them RL", "recovered", "eval success", "operators",
+                   "learned", "time"):
         table.add_column(column)
     for r in results:
-        table.add_row(r.stage, r.method, f"{r.env_steps:,}", f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
+        jump = "-" if r.jump_start is None else f"{r.jump_start:.2f}"
+        table.add_row(r.stage, r.method, jump, f"{r.env_steps:,}", f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
                       f"{r.eval_success:.2f} / {r.eval_episodes}", str(r.operators),
                       _learned(r), f"{r.wall_time:.0f} s")
     Console(width=max(Console().width, 120)).print(table)
@@ -112,11 +113,12 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
         if image:
             parts.append(f"<img src='{image.name}' style='max-width:100%'>")
     for name, results in runs.items():
-        parts.append(f"<h2>{html.escape(name)}</h2><table><tr><th>stage</th><th>novelties</th>"
+        parts.append(f"<h2>{html.escape(name)}</h2><table><tr><th>stage</th><th>novelties</th><th>jump-start</th>"
                      "<th>env steps</th><th>of them RL</th><th>recovered</th><th>eval success</th><th>operators</th>"
                      "<th>learned</th></tr>")
         for r in results:
-            parts.append(f"<tr><td>{r.stage}</td><td>{', '.join(r.novelties) or '-'}</td>"
+            jump = "-" if r.jump_start is None else f"{r.jump_start:.2f}"
+            parts.append(f"<tr><td>{r.stage}</td><td>{', '.join(r.novelties) or '-'}</td><td>{jump}</td>"
                          f"<td>{r.env_steps:,}</td><td>{r.learning_steps:,}</td><td>{'yes' if r.recovered else 'no'}</td>"
                          f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{r.operators}</td>"
                          f"<td>{html.escape(_learned(r))}</td></tr>")

@@ -88,6 +88,9 @@ class StageResult:
     planner_engine_runs: int = 0
     planner_timeouts: int = 0
     planner_seconds: float = 0.0
+    # success right after the novelty, before any learning: the KB the stage began with (a
+    # fresh agent loaded from it), on the stage's evaluation maps, learning off
+    jump_start: float | None = None
 
     MACHINE_DEPENDENT = ("wall_time", "planner_engine_runs", "planner_timeouts", "planner_seconds")
 
@@ -124,13 +127,27 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
         if index < len(done):
             continue
         novelties = curriculum.novelties_at(index)
+        began = stage_dir(run_dir, index - 1, results[-1].stage) if results else domain
+        jump = jump_start(began, make_env(domain, novelties, max_steps=config.max_steps), index, config, planner)
         env = make_env(domain, novelties, max_steps=config.max_steps)
         result = run_stage(agent, env, index, stage.label, novelties, stage.episodes, config, reporter)
+        result.jump_start = jump
         out = stage_dir(run_dir, index, stage.label)
         save_knowledge(agent, out, domain, previous=results[-1] if results else None, result=result)
         results.append(result)
         append_record(run_dir / "metrics.jsonl", asdict(result))
     return results
+
+
+def jump_start(began: Path, env, index: int, config: RunConfig, planner) -> float:
+    """The success rate, learning off, of a fresh agent loaded from the KB folder a stage
+    began with, on the stage's evaluation maps: what the agent carries into the novelty.
+    Nothing it sees reaches the agent that learns (another agent, another env)."""
+    probe = agent_class(config.method).from_domain(began, method=config.method, budget=config.learning_budget(),
+                                                   planner=planner, seed=config.seed, max_steps=config.max_steps)
+    wins = sum(probe.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k), learn=False).success
+               for k in range(config.eval_episodes))
+    return wins / config.eval_episodes
 
 
 def check_run(curriculum: Curriculum, config: RunConfig) -> None:

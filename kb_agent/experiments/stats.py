@@ -126,6 +126,7 @@ def _title(curriculum: Curriculum, config: dict) -> str:
 # metric name -> (value of a stage result, formats of the median and of the mean)
 METRICS: dict[str, tuple[Callable[[StageResult], float], str, str]] = {
     "env steps to recover": (lambda r: r.env_steps, "{:,.0f}", "{:,.1f}"),
+    "jump-start": (lambda r: r.jump_start, "{:.2f}", "{:.2f}"),  # success before learning (None: not measured)
     "final evaluation": (lambda r: r.eval_success, "{:.2f}", "{:.2f}"),
     "planner calls": (lambda r: r.planner_calls, "{:,.0f}", "{:,.1f}"),
     "wall time (s)": (lambda r: r.wall_time, "{:,.1f}", "{:,.1f}"),
@@ -153,6 +154,7 @@ def _method_lines(group: Group, resamples: int, seed: int) -> list[str]:
              + ", ".join(map(str, seeds))]
     for name, (value, median_format, mean_format) in METRICS.items():
         over = group.recovered if name == "env steps to recover" else list(group.results.values())
+        over = [r for r in over if value(r) is not None]  # runs from before a metric existed
         marked = name + (" *" if name == "env steps to recover" and len(over) < len(seeds) else "")
         found = estimate([value(r) for r in over], resamples, seed)
         if found is None:

@@ -23,6 +23,7 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     results = run_curriculum(CURRICULUM, CONFIG, tmp_path, reporter=QuietReporter())
     assert [r.stage for r in results] == ["initial", "double_logs"]
     assert all(r.eval_success == 1.0 for r in results)
+    assert [r.jump_start for r in results] == [1.0, 1.0]  # more logs a tree spoils no plan
     lines = (tmp_path / "metrics.jsonl").read_text().splitlines()
     assert [json.loads(line)["stage"] for line in lines] == ["initial", "double_logs"]
     knowledge = tmp_path / "knowledge" / "01_double_logs"
@@ -102,4 +103,5 @@ def test_a_stage_whose_evaluation_falls_short_is_not_recovered(tmp_path, capsys)
     stage = json.loads((tmp_path / "metrics.jsonl").read_text().splitlines()[-1])
     assert code == 1 and stage["stage"] == "fence"
     assert stage["recovered"] is False and stage["eval_success"] < 0.99
+    assert stage["jump_start"] == 0.0  # the KB the stage began with fails on its maps, before any learning
     assert "not recovered" in capsys.readouterr().out
