@@ -125,7 +125,7 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
                 by_effect.setdefault(effect, []).append(i)
         for effect, rows in sorted(by_effect.items(), key=lambda item: -len(item[1])):
             if times[rows].sum() < min_support or (explained is not None and all(
-                    explained(action, states[i], _after(states[i], effect)) for i in rows[-10:])):
+                    explained(action, states[i], after(states[i], effect)) for i in rows[-10:])):
                 continue  # too little evidence, or the KB already knows it (checked on the newest)
             negative = np.array([e != effect for e in effects])
             for group in _by_anchor(states, rows, anchored):
@@ -200,7 +200,8 @@ def _by_anchor(states: list[State], rows: list[int], anchored: set[str]) -> list
     return [groups[k] for k in sorted(groups, key=lambda k: sorted(map(str, k)))]
 
 
-def _after(before: State, effect: Effect) -> State:
+def after(before: State, effect: Effect) -> State:
+    """The state an effect leads to from ``before``."""
     adds, deletes, deltas = effect
     values = {ref: before.values.get(ref, 0) + d for ref, d in deltas}
     return before.with_changes(adds, deletes, values)
