@@ -37,61 +37,101 @@ def _learned(r: StageResult) -> str:
 
 
 def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
+    """Per novelty, each method's learning curve over seeds: the median of the RL learners'
+    windowed training success against env steps since the novelty, shaded between the seeds'
+    lowest and highest (a seed's curve holds its last value once it stopped), and each seed's
+    evaluation as a star where its learning ended: a stage closed by experiments has a star
+    and no curve, and the star, not the training curve, says whether it was recovered."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import numpy as np
 
-    stages = sorted({r.stage for results in runs.values() for r in results if any(r.curves)},
-                    key=lambda s: min(r.index for res in runs.values() for r in res if r.stage == s))
+    stages = list(dict.fromkeys(r.stage for results in runs.values() for r in results if r.index > 0))
     if not stages:
         return None
+    methods = list(dict.fromkeys(results[0].method for results in runs.values() if results))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     fig, axes = plt.subplots(1, len(stages), figsize=(4.2 * len(stages), 3.2), squeeze=False)
     for ax, stage in zip(axes[0], stages):
-        for name, results in runs.items():
-            for r in results:
-                if r.stage != stage:
-                    continue
-                offset = 0
-                for curve in r.curves:
-                    if curve:
-                        ax.plot([offset + s for s, _ in curve], [v for _, v in curve], label=name)
-                        offset += curve[-1][0]
+        for k, method in enumerate(methods):
+            colour = colours[k % len(colours)]
+            found = [r for results in runs.values() for r in results if r.method == method and r.stage == stage]
+            series = [_joined(r.curves) for r in found]
+            series = [c for c in series if c]
+            if series:
+                grid = np.linspace(0, max(c[-1][0] for c in series), 200)
+                ys = np.array([np.interp(grid, [x for x, _ in c], [y for _, y in c], right=c[-1][1]) for c in series])
+                ax.plot(grid, np.median(ys, axis=0), color=colour, lw=1.2, label=f"{method} (n={len(series)})")
+                if len(series) > 1:
+                    ax.fill_between(grid, ys.min(axis=0), ys.max(axis=0), color=colour, alpha=0.2, lw=0)
+            ax.scatter([r.env_steps for r in found], [r.eval_success for r in found], marker="*", s=60,
+                       color=colour, edgecolors="black", linewidths=0.4, zorder=3,
+                       label=None if series or not found else f"{method}: evaluation")
         ax.set_title(stage)
-        ax.set_xlabel("env steps")
-        ax.set_ylim(-0.02, 1.02)
+        ax.set_xlabel("env steps since the novelty")
+        ax.set_xlim(left=0)
+        ax.set_ylim(-0.02, 1.05)
         ax.axhline(0.99, color="grey", lw=0.6, ls="--")
-    axes[0][0].set_ylabel("success rate (last 100 episodes)")
-    if axes[0][-1].get_legend_handles_labels()[0]:  # no curve at all when experiments closed every gap
-        axes[0][-1].legend(fontsize=7, loc="lower right")
+    axes[0][0].set_ylabel("success (line: training, star: evaluation)")
+    legend = {}
+    for ax in axes[0]:
+        legend.update(zip(*reversed(ax.get_legend_handles_labels())))
+    if legend:
+        axes[0][-1].legend(list(legend.values()), list(legend), fontsize=7, loc="lower right")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
 
+def _joined(curves: list[list[tuple[int, float]]]) -> list[tuple[int, float]]:
+    """A stage's learning attempts one after the other, in env steps since the first began."""
+    out, offset = [], 0
+    for curve in curves:
+        if curve:
+            out += [(offset + x, y) for x, y in curve]
+            offset += curve[-1][0]
+    return out
+
+
 def _plot_steps(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
+    """Env steps to recover per novelty: one column of points per method (one point per seed,
+    hollow where the stage was not recovered), the median marked, on a log scale (experiments
+    take tens of steps, RL thousands)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    stages = [r.stage for r in max(runs.values(), key=len) if r.index > 0]  # every novelty, RL or not
+    stages = list(dict.fromkeys(r.stage for results in runs.values() for r in results if r.index > 0))
     if not stages:
         return None
-    fig, ax = plt.subplots(figsize=(1.6 + 1.3 * len(stages) * max(1, len(runs)) / 2, 3.2))
-    width = 0.8 / max(1, len(runs))
-    for k, (name, results) in enumerate(runs.items()):
-        by_stage = {r.stage: r for r in results}
-        xs = [i + k * width for i in range(len(stages))]
-        heights = [by_stage[s].env_steps if s in by_stage else 0 for s in stages]
-        bars = ax.bar(xs, heights, width, label=name)
-        for bar, s in zip(bars, stages):
-            if s in by_stage and not by_stage[s].recovered:
-                bar.set_hatch("//")
-    ax.set_xticks([i + width * (len(runs) - 1) / 2 for i in range(len(stages))], stages)
+    methods = list(dict.fromkeys(results[0].method for results in runs.values() if results))
+    fig, ax = plt.subplots(figsize=(2.0 + 1.4 * len(stages) * max(1, len(methods)) / 2, 3.4))
+    width = 0.8 / max(1, len(methods))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, method in enumerate(methods):
+        colour = colours[k % len(colours)]
+        for i, stage in enumerate(stages):
+            found = [r for results in runs.values() for r in results if r.method == method and r.stage == stage]
+            if not found:
+                continue
+            x = i + (k - (len(methods) - 1) / 2) * width
+            jitter = [x + width * 0.25 * ((j % 5) - 2) / 2 for j in range(len(found))]
+            ax.scatter([jx for jx, r in zip(jitter, found) if r.recovered],
+                       [max(1, r.env_steps) for r in found if r.recovered], color=colour, s=18,
+                       label=method if i == 0 else None)
+            ax.scatter([jx for jx, r in zip(jitter, found) if not r.recovered],
+                       [max(1, r.env_steps) for r in found if not r.recovered], facecolors="none",
+                       edgecolors=colour, s=18)
+            median = sorted(r.env_steps for r in found)[len(found) // 2]
+            ax.hlines(max(1, median), x - width * 0.4, x + width * 0.4, color=colour, lw=1.5)
+    ax.set_xticks(range(len(stages)), stages, rotation=20 if len(stages) > 4 else 0, fontsize=8)
+    ax.set_yscale("log")
     ax.set_ylabel("env steps after the novelty")
-    ax.set_title("hatched: not recovered", fontsize=8)
+    ax.set_title("one point per seed; hollow: not recovered; bar: median", fontsize=8)
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

@@ -29,7 +29,8 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     knowledge = tmp_path / "knowledge" / "01_double_logs"
     assert {p.name for p in knowledge.iterdir()} >= {"domain.pddl", "problem.pddl", "agent.yaml", "diff.txt"}
     report = write_report([tmp_path], tmp_path / "report.html")
-    assert "knowledge growth" in report.read_text() and (tmp_path / "learning_curves.png").exists() is False
+    assert "knowledge growth" in report.read_text()
+    assert (tmp_path / "learning_curves.png").is_file()  # the evaluation is marked, with no RL curve to draw
 
 
 def test_an_interrupted_run_resumes_where_it_stopped(tmp_path, monkeypatch):
