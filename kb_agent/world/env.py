@@ -5,6 +5,8 @@ See :mod:`kb_agent.world` for the observation layout and every `info` key.
 
 from __future__ import annotations
 
+import hashlib
+
 from typing import Any
 
 import gymnasium as gym
@@ -59,6 +61,10 @@ class GridWorldEnv(gym.Env):
         if seed is None and self._state is None:
             seed = self._default_seed
         super().reset(seed=seed)
+        # chance rules draw from a stream of their own, derived from the episode's without
+        # advancing it: maps stay as they were, and do not depend on how many draws were made
+        state = repr(self.np_random.bit_generator.state).encode()
+        self._chance = np.random.default_rng(int.from_bytes(hashlib.sha256(state).digest()[:8], "little"))
         request = parse_options(self.world, options)
         grid, agent, heading = generate_map(self.world, self.geometry, self.np_random, list(request.counts),
                                             request.facing, strict="world" not in (options or {}))
@@ -120,7 +126,7 @@ class GridWorldEnv(gym.Env):
         front = state.agent + self.geometry.offsets[state.heading]
         rules = self.world.rules[action]
         for rule in rules:
-            if rule.applies(state, front):
+            if rule.applies(state, front) and (rule.chance >= 1.0 or self._chance.random() < rule.chance):
                 if rule.faced != NO_ID:
                     self.lidar.invalidate()
                 if rule.fire(state, front):

@@ -27,6 +27,7 @@ class RuleChange(FrozenModel):
     action: str | None = None
     when: dict[str, Any] = Field(default_factory=dict)
     do: dict[str, Any] = Field(default_factory=dict)
+    chance: float | None = Field(None, gt=0.0, le=1.0)
 
 
 class RulePatch(FrozenModel):
@@ -137,6 +138,8 @@ def _patch_rules(rules: list[dict[str, Any]], patch: RulePatch, fail) -> list[di
         rule = by_name[name]
         if change.action is not None:
             rule["action"] = change.action
+        if change.chance is not None:
+            rule["chance"] = change.chance
         for part in ("when", "do"):
             for key, value in getattr(change, part).items():
                 if value is None:

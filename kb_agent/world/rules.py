@@ -2,7 +2,8 @@
 
 Rules come from the world file (:class:`~kb_agent.world.spec.RuleSpec`); nothing here knows
 any particular entity, item or action. An action's rules are tried in order and the first
-whose condition holds fires. A negative inventory change is also a requirement, so no rule
+whose condition holds fires (a rule with a ``chance`` below 1 fires only when the env's draw
+says so; on a miss the next rule is tried). A negative inventory change is also a requirement, so no rule
 can leave a count negative.
 """
 
@@ -46,6 +47,7 @@ class CompiledRule:
     remove_faced: tuple[str, ...]
     add_states: tuple[tuple[int, tuple[str, ...]], ...]
     remove_states: tuple[tuple[int, tuple[str, ...]], ...]
+    chance: float = 1.0  # probability it fires where it applies (the env draws)
 
     def applies(self, state: WorldState, front: int) -> bool:
         """Whether this rule's condition holds with the agent facing cell `front`."""
@@ -126,4 +128,5 @@ def compile_rule(rule: RuleSpec, entity_ids: dict[str, int], item_ids: dict[str,
         add_faced=tuple(do.add_faced_states), remove_faced=tuple(do.remove_faced_states),
         add_states=tuple((entity_ids[e], tuple(s)) for e, s in do.add_states.items()),
         remove_states=tuple((entity_ids[e], tuple(s)) for e, s in do.remove_states.items()),
+        chance=rule.chance,
     )

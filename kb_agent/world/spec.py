@@ -63,6 +63,9 @@ class RuleSpec(FrozenModel):
     action: str = Field(min_length=1)
     when: Condition = Field(default_factory=Condition)
     do: Effect
+    chance: float = Field(1.0, gt=0.0, le=1.0, description=(
+        "probability the rule fires where its condition holds, drawn from the episode's seeded "
+        "stream; on a miss the action's next rule is tried"))
 
 
 class MapSpec(FrozenModel):
