@@ -126,7 +126,8 @@ class GridWorldEnv(gym.Env):
         front = state.agent + self.geometry.offsets[state.heading]
         rules = self.world.rules[action]
         for rule in rules:
-            if rule.applies(state, front) and (rule.chance >= 1.0 or self._chance.random() < rule.chance):
+            if rule.applies(state, front, self.geometry.width, self.world.free) and (
+                    rule.chance >= 1.0 or self._chance.random() < rule.chance):
                 if rule.faced != NO_ID:
                     self.lidar.invalidate()
                 if rule.fire(state, front):

@@ -48,9 +48,11 @@ class CompiledRule:
     add_states: tuple[tuple[int, tuple[str, ...]], ...]
     remove_states: tuple[tuple[int, tuple[str, ...]], ...]
     chance: float = 1.0  # probability it fires where it applies (the env draws)
+    clear_within: int = 0  # free space all around the faced cell up to this distance (0: no test)
 
-    def applies(self, state: WorldState, front: int) -> bool:
-        """Whether this rule's condition holds with the agent facing cell `front`."""
+    def applies(self, state: WorldState, front: int, width: int = 0, free: int = 0) -> bool:
+        """Whether this rule's condition holds with the agent facing cell `front` (``width``
+        and ``free``: the map's, for a ``clear_within`` test)."""
         if self.facing != NO_ID and state.grid[front] != self.facing:
             return False
         if self.selected != NO_ID and state.selected != self.selected:
@@ -66,7 +68,7 @@ class CompiledRule:
             states = state.cell_states.get(front, ())
             if any(s not in states for s in self.faced_has) or any(s in states for s in self.faced_lacks):
                 return False
-        return True
+        return not self.clear_within or _clear(state, front, self.clear_within, width, free)
 
     def fire(self, state: WorldState, front: int) -> bool:
         """Apply the effect; True when entity states changed (the caller refreshes its views)."""
@@ -87,6 +89,21 @@ class CompiledRule:
         for entity, names in self.remove_states:
             states_changed |= _edit_type_states(state, entity, (), names)
         return states_changed
+
+
+def _clear(state: WorldState, cell: int, radius: int, width: int, free: int) -> bool:
+    """Whether every cell within ``radius`` king moves of ``cell`` (itself included) is free
+    space or the agent's own; cells off the map count as not free."""
+    row, col = divmod(cell, width)
+    height = len(state.grid) // width
+    for r in range(row - radius, row + radius + 1):
+        for c in range(col - radius, col + radius + 1):
+            if not (0 <= r < height and 0 <= c < width):
+                return False
+            other = r * width + c
+            if other != state.agent and state.grid[other] != free:
+                return False
+    return True
 
 
 def _edit_states(state: WorldState, cell: int, add: tuple[str, ...], remove: tuple[str, ...]) -> bool:
@@ -128,5 +145,5 @@ def compile_rule(rule: RuleSpec, entity_ids: dict[str, int], item_ids: dict[str,
         add_faced=tuple(do.add_faced_states), remove_faced=tuple(do.remove_faced_states),
         add_states=tuple((entity_ids[e], tuple(s)) for e, s in do.add_states.items()),
         remove_states=tuple((entity_ids[e], tuple(s)) for e, s in do.remove_states.items()),
-        chance=rule.chance,
+        chance=rule.chance, clear_within=when.clear_within or 0,
     )

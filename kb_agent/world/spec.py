@@ -41,6 +41,9 @@ class Condition(FrozenModel):
     less_than: dict[str, int] = Field(default_factory=dict, description="item -> count it must stay under")
     faced_has: list[str] = Field(default_factory=list, description="states the faced entity must have")
     faced_lacks: list[str] = Field(default_factory=list, description="states the faced entity must not have")
+    clear_within: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
+        "every cell within this many steps of the faced cell (king moves) is free space, the "
+        "agent's own cell excepted: room to place something"))
 
 
 class Effect(FrozenModel):
