@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from kb_agent.world import make_env
 
 PLANTING = """
