@@ -27,6 +27,7 @@ class CompiledWorld:
     rules: tuple[tuple[CompiledRule, ...], ...]   # per world action id: its rules in order
     counts: tuple[int, ...]                       # default count per entity type id
     near: tuple[tuple[int, int], ...]             # (entity id, entity id it is placed beside)
+    movers: tuple[int, ...]                       # entity type ids that walk at random
     goal: tuple[tuple[int, int], ...]             # (item id, minimum count)
     free: int
     border: int
@@ -45,6 +46,7 @@ class CompiledWorld:
             action_names=names, actions=table, rules=tuple(tuple(r) for r in per_action),
             counts=tuple(e.count for e in spec.entities.values()),
             near=tuple((entity_ids[n], entity_ids[e.near]) for n, e in spec.entities.items() if e.near),
+            movers=tuple(entity_ids[n] for n, e in spec.entities.items() if e.moves == "random_walk"),
             goal=tuple((item_ids[i], n) for i, n in spec.goal.inventory.items()),
             free=entity_ids[spec.map.free], border=entity_ids[spec.map.border],
         )

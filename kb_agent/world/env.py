@@ -99,6 +99,8 @@ class GridWorldEnv(gym.Env):
         else:  # a turn: right is clockwise, left three quarters clockwise
             state.heading = (state.heading + (1 if kind == RIGHT else 3)) % 4
             effect, reason = True, ""
+        if self.world.movers:
+            self._move(state)
         self._steps += 1
         success = self._goal_holds(state)
         truncated = self._steps >= self.max_steps and not success
@@ -114,6 +116,28 @@ class GridWorldEnv(gym.Env):
         return None
 
     # -- actions -------------------------------------------------------------------------
+
+    def _move(self, state: WorldState) -> None:
+        """Every entity of a moving type steps to a free neighbouring cell (not the agent's)
+        or stays, each choice as likely, in cell order, with the states it carries. Draws come
+        from the chance stream: maps stay as they were."""
+        movers, free, grid = set(self.world.movers), self.world.free, state.grid
+        moved = carried = False
+        for cell in [c for c, kind in enumerate(grid) if kind in movers]:
+            choices = [cell] + [other for _, other in self.geometry.neighbours[cell]
+                                if grid[other] == free and other != state.agent]
+            target = choices[int(self._chance.integers(len(choices)))]
+            if target == cell:
+                continue
+            grid[target], grid[cell] = grid[cell], free
+            if cell in state.cell_states:
+                state.cell_states[target] = state.cell_states.pop(cell)
+                carried = True
+            moved = True
+        if moved:
+            self.lidar.invalidate()
+        if carried:
+            self._refresh_states_view()
 
     def _forward(self, state: WorldState) -> tuple[bool, str]:
         front = state.agent + self.geometry.offsets[state.heading]

@@ -9,7 +9,7 @@ field and what was expected. The engine (:mod:`kb_agent.world.rules`) interprets
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import Field
 
@@ -28,6 +28,9 @@ class EntitySpec(FrozenModel):
     count: int = Field(0, ge=0, description="how many a new map holds")
     near: str | None = Field(None, description="placed on every free cell beside this entity type")
     approachable: bool = Field(True, description="gets an `approach <entity>` action")
+    moves: Literal["random_walk"] | None = Field(None, description=(
+        "how each one moves after every env step: random_walk takes one step to a random free "
+        "neighbouring cell (or stays where there is none)"))
     glyph: str = Field("?", min_length=1, max_length=1, description="character in the ansi render")
     color: tuple[int, int, int] = Field((128, 128, 128), description="RGB in the rgb_array render")
 
