@@ -26,7 +26,7 @@ def generate_map(world: CompiledWorld, geometry: Geometry, rng: np.random.Genera
     asked for in reset options are honoured as far as the map allows (the last draw)."""
     for _ in range(MAX_ATTEMPTS):
         grid, agent, heading, placed = _draw(world, geometry, rng, counts, facing)
-        if _all_reachable(geometry, grid, agent, placed, world.free) and \
+        if _all_reachable(geometry, _opened(world, grid), agent, placed, world.free) and \
                 _outside_rings(world, geometry, grid, agent, heading, facing):
             break
     else:
@@ -41,7 +41,9 @@ def generate_map(world: CompiledWorld, geometry: Geometry, rng: np.random.Genera
 def _draw(world, geometry, rng, counts, facing):
     size = geometry.width * geometry.height
     grid = [world.border if geometry.is_border(cell) else world.free for cell in range(size)]
-    interior = geometry.interior()
+    doors = _split(world, geometry, grid, rng) if world.rooms > 1 else []
+    kept = {c for door in doors for c in (door - 1, door, door + 1)}  # doorways stay passable
+    interior = [cell for cell in geometry.interior() if grid[cell] == world.free and cell not in kept]
     cells = [interior[i] for i in rng.permutation(len(interior))]
     heading = int(rng.integers(4))
     remaining = list(counts)
@@ -56,7 +58,26 @@ def _draw(world, geometry, rng, counts, facing):
             cell = cells.pop()
             grid[cell] = kind
             placed.append(cell)
+    for cell in doors if world.door >= 0 else ():
+        grid[cell] = world.door  # after the reachability check's view of them as open (below)
     return grid, agent, heading, placed
+
+
+def _split(world, geometry, grid, rng) -> list[int]:
+    """Walls (of the border's type) splitting the interior into ``world.rooms`` rooms side by
+    side, each with one doorway at a seeded row, the cells beside it kept free so a door can
+    be reached from both rooms; the doorway cells."""
+    width, height = geometry.width, geometry.height
+    inner = width - 2 - (world.rooms - 1)
+    columns = [1 + (k * inner) // world.rooms + (k - 1) for k in range(1, world.rooms)]
+    doors = []
+    for col in columns:
+        row = 1 + int(rng.integers(height - 2))
+        for r in range(1, height - 1):
+            grid[r * width + col] = world.border
+        doors.append(row * width + col)
+        grid[doors[-1]] = world.free
+    return doors
 
 
 def _place_agent(geometry, cells, heading, facing, border):
@@ -72,6 +93,11 @@ def _place_agent(geometry, cells, heading, facing, border):
                 cells.remove(front)
             return cell, front
     raise AssertionError("every heading has interior cells beside the border and inside it")
+
+
+def _opened(world, grid: list[int]) -> list[int]:
+    """The grid with its doors open (what the agent can reach once it removes them)."""
+    return grid if world.door < 0 else [world.free if kind == world.door else kind for kind in grid]
 
 
 def _all_reachable(geometry, grid, agent, placed, free) -> bool:

@@ -17,7 +17,7 @@ from pydantic import Field
 from kb_agent.errors import SourceError
 from kb_agent.datafiles import FrozenModel, read_yaml, validate
 from kb_agent.resources import novelty_file
-from kb_agent.world.spec import EntitySpec, RuleSpec, WorldSpec, parse_world
+from kb_agent.world.spec import EntitySpec, RoomsSpec, RuleSpec, WorldSpec, parse_world
 
 
 
@@ -79,6 +79,7 @@ class Novelty(FrozenModel):
     actions: list[str] = Field(default_factory=list)
     states: list[str] = Field(default_factory=list)
     rules: RulePatch = Field(default_factory=RulePatch)
+    rooms: RoomsSpec | None = Field(None, description="the map splits into rooms (see the world file's map.rooms)")
     ground_truth: GroundTruth
     source: str = Field("", description="file it was read from (set on load)")
 
@@ -104,6 +105,8 @@ def apply_novelty(world: WorldSpec, novelty: Novelty) -> WorldSpec:
     data = world.model_dump()
     _patch_names(data, novelty, fail)
     data["rules"] = _patch_rules(data["rules"], novelty.rules, fail)
+    if novelty.rooms is not None:
+        data["map"]["rooms"] = novelty.rooms.model_dump()
     data["novelties"] = [*world.novelties, novelty.name]
     try:
         return parse_world(data, file)

@@ -74,6 +74,16 @@ class RuleSpec(FrozenModel):
         "stream; on a miss the action's next rule is tried"))
 
 
+class RoomsSpec(FrozenModel):
+    """Rooms side by side: walls of the border's type split the map into ``count`` rooms of
+    (about) equal width, each wall with one doorway at a seeded row."""
+
+    count: int = Field(2, ge=2, le=MAX_SIDE // 3)
+    door: str | None = Field(None, description=(
+        "entity type standing in each doorway (it blocks until something removes it); null: "
+        "the doorway is free space"))
+
+
 class MapSpec(FrozenModel):
     """Map size and the two structural entity types: free space and the border."""
 
@@ -81,6 +91,7 @@ class MapSpec(FrozenModel):
     height: int = Field(12, ge=3, le=MAX_SIDE)
     free: str = "air"
     border: str = "wall"
+    rooms: RoomsSpec | None = None
 
 
 class StartSpec(FrozenModel):
@@ -150,6 +161,12 @@ def _check_entities(spec: WorldSpec, fail) -> None:
             fail(f"map.{role}", f"expected one of the entity types {entities}, got {name!r}")
         if spec.entities[name].count:
             fail(f"entities.{name}.count", f"the {role} entity's count is derived from the map; leave it out")
+    rooms = spec.map.rooms
+    if rooms is not None and rooms.door is not None and rooms.door not in spec.entities:
+        fail("map.rooms.door", f"expected one of the entity types {entities}, got {rooms.door!r}")
+    if rooms is not None and spec.map.width - 2 - (rooms.count - 1) < 2 * rooms.count:
+        fail("map.rooms.count", f"{rooms.count} rooms need a map at least {3 * rooms.count + 1} wide, "
+                                f"got {spec.map.width}")
     for name, entity in spec.entities.items():
         if entity.near is not None and entity.near not in spec.entities:
             fail(f"entities.{name}.near", f"expected one of the entity types {entities}, got {entity.near!r}")
