@@ -49,11 +49,15 @@ class CompiledRule:
     remove_states: tuple[tuple[int, tuple[str, ...]], ...]
     chance: float = 1.0  # probability it fires where it applies (the env draws)
     clear_within: int = 0  # free space all around the faced cell up to this distance (0: no test)
+    within: int = 0  # the `facing` type within this Manhattan distance of the agent, not faced (0: faced)
 
     def applies(self, state: WorldState, front: int, width: int = 0, free: int = 0) -> bool:
         """Whether this rule's condition holds with the agent facing cell `front` (``width``
         and ``free``: the map's, for a ``clear_within`` test)."""
-        if self.facing != NO_ID and state.grid[front] != self.facing:
+        if self.within:
+            if not _near(state, self.facing, self.within, width):
+                return False
+        elif self.facing != NO_ID and state.grid[front] != self.facing:
             return False
         if self.selected != NO_ID and state.selected != self.selected:
             return False
@@ -89,6 +93,18 @@ class CompiledRule:
         for entity, names in self.remove_states:
             states_changed |= _edit_type_states(state, entity, (), names)
         return states_changed
+
+
+def _near(state: WorldState, kind: int, distance: int, width: int) -> bool:
+    """Whether an entity of type ``kind`` stands within ``distance`` steps (Manhattan) of the agent."""
+    row, col = divmod(state.agent, width)
+    height = len(state.grid) // width
+    for r in range(max(0, row - distance), min(height, row + distance + 1)):
+        span = distance - abs(r - row)
+        for c in range(max(0, col - span), min(width, col + span + 1)):
+            if state.grid[r * width + c] == kind:
+                return True
+    return False
 
 
 def _clear(state: WorldState, cell: int, radius: int, width: int, free: int) -> bool:
@@ -145,5 +161,5 @@ def compile_rule(rule: RuleSpec, entity_ids: dict[str, int], item_ids: dict[str,
         add_faced=tuple(do.add_faced_states), remove_faced=tuple(do.remove_faced_states),
         add_states=tuple((entity_ids[e], tuple(s)) for e, s in do.add_states.items()),
         remove_states=tuple((entity_ids[e], tuple(s)) for e, s in do.remove_states.items()),
-        chance=rule.chance, clear_within=when.clear_within or 0,
+        chance=rule.chance, clear_within=when.clear_within or 0, within=when.within or 0,
     )

@@ -44,6 +44,9 @@ class Condition(FrozenModel):
     less_than: dict[str, int] = Field(default_factory=dict, description="item -> count it must stay under")
     faced_has: list[str] = Field(default_factory=list, description="states the faced entity must have")
     faced_lacks: list[str] = Field(default_factory=list, description="states the faced entity must not have")
+    within: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
+        "the `facing` entity type need only be this many steps away (Manhattan), not in front: "
+        "an action that works at a distance (a trade across a counter)"))
     clear_within: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
         "every cell within this many steps of the faced cell (king moves) is free space, the "
         "agent's own cell excepted: room to place something"))
@@ -235,6 +238,14 @@ def _check_rule(rule: RuleSpec, where: str, spec: WorldSpec, fail) -> None:
             known(entity, entities, f"do.{field}", "entity type")
             for state in names:
                 known(state, states, f"do.{field}.{entity}", "state")
+    if rule.when.within is not None:
+        if rule.when.facing is None:
+            fail(f"{where}.when.within", f"rule {rule.name!r} works within a distance of something: "
+                                         "say what, under when.facing")
+        if rule.do.faced or rule.do.add_faced_states or rule.do.remove_faced_states or \
+                rule.when.faced_has or rule.when.faced_lacks:
+            fail(f"{where}.when.within", f"rule {rule.name!r} works at a distance, so it cannot test or "
+                                         "change the faced cell")
     if rule.do.faced is not None and rule.when.facing is None:
         fail(f"{where}.when.facing", f"rule {rule.name!r} changes the faced cell, "
                                      "so it must say what it faces")

@@ -1,0 +1,62 @@
+"""Actions that work at a distance (`when: {within: d}`)."""
+
+from __future__ import annotations
+
+import pytest
+
+from kb_agent.errors import KBAgentError
+from kb_agent.world import make_env
+
+TRADER = """
+name: trader
+description: A trader gives 4 planks for a log to an agent within 2 steps of it.
+world: pogostick
+entities:
+  trader: {count: 1, glyph: "T", color: [200, 60, 200]}
+actions: [trade]
+rules:
+  add:
+    - name: trade_log
+      action: trade
+      when: {facing: trader, within: 2, at_least: {tree_log: 1}}
+      do: {inventory: {tree_log: -1, plank: 4}}
+ground_truth:
+  new_entities: [trader]
+  new_actions: [trade]
+  added_rules: [trade_log]
+  expected_failure: null
+  failure_kind: none
+"""
+
+
+def test_a_rule_within_a_distance_works_there_and_not_further(tmp_path):
+    path = tmp_path / "trader.yaml"
+    path.write_text(TRADER)
+    env = make_env("pogostick", [path])
+    world, geometry = env.unwrapped.world, env.unwrapped.geometry
+    trader, trade = world.entity_names.index("trader"), world.action_names.index("trade")
+    seen = set()
+    for seed in range(300):
+        env.reset(seed=seed, options={"inventory": {"tree_log": 1}})
+        state = env.unwrapped._state
+        (ar, ac), (tr, tc) = divmod(state.agent, geometry.width), divmod(state.grid.index(trader), geometry.width)
+        distance = abs(ar - tr) + abs(ac - tc)
+        info = env.step(trade)[4]
+        assert info["action_effect"] == (distance <= 2), (seed, distance)
+        seen.add(distance <= 2)
+    assert seen == {True, False}
+
+
+@pytest.mark.parametrize("change,field", [("when: {facing: trader, within: 2, at_least: {tree_log: 1}}",
+                                           None),
+                                          ("when: {within: 2, at_least: {tree_log: 1}}", "within"),
+                                          ("when: {facing: trader, within: 0}", "within")])
+def test_a_distance_rule_must_say_what_it_is_near(tmp_path, change, field):
+    path = tmp_path / "trader.yaml"
+    path.write_text(TRADER.replace("when: {facing: trader, within: 2, at_least: {tree_log: 1}}", change))
+    if field is None:
+        make_env("pogostick", [path])
+        return
+    with pytest.raises(KBAgentError) as err:
+        make_env("pogostick", [path])
+    assert "trader.yaml" in str(err.value) and field in str(err.value)
