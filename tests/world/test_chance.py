@@ -6,6 +6,7 @@ import pytest
 
 from kb_agent.errors import KBAgentError
 from kb_agent.world import make_env
+from world_helpers import novelty_env
 
 LUCK = """
 name: fishing
@@ -30,9 +31,7 @@ ground_truth:
 
 
 def casts(tmp_path, seed: int, n: int) -> list[bool]:
-    path = tmp_path / "fishing.yaml"
-    path.write_text(LUCK)
-    env = make_env("pogostick", [path], max_steps=100_000)
+    env = novelty_env(tmp_path, "fishing", LUCK, max_steps=100_000)
     _, info = env.reset(seed=seed)
     fish = info["action_names"].index("fish")
     return [bool(env.step(fish)[4]["action_effect"]) for _ in range(n)]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from kb_agent.world import make_env
+from world_helpers import novelty_env
 
 PLANTING = """
 name: planting
@@ -29,9 +29,7 @@ ground_truth:
 
 
 def env_and_names(tmp_path):
-    path = tmp_path / "planting.yaml"
-    path.write_text(PLANTING)
-    env = make_env("pogostick", [path])
+    env = novelty_env(tmp_path, "planting", PLANTING)
     return env, env.unwrapped.world
 
 

@@ -6,6 +6,7 @@ import pytest
 
 from kb_agent.errors import KBAgentError
 from kb_agent.world import make_env
+from world_helpers import novelty_env
 
 TRADER = """
 name: trader
@@ -30,9 +31,7 @@ ground_truth:
 
 
 def test_a_rule_within_a_distance_works_there_and_not_further(tmp_path):
-    path = tmp_path / "trader.yaml"
-    path.write_text(TRADER)
-    env = make_env("pogostick", [path])
+    env = novelty_env(tmp_path, "trader", TRADER)
     world, geometry = env.unwrapped.world, env.unwrapped.geometry
     trader, trade = world.entity_names.index("trader"), world.action_names.index("trade")
     seen = set()

@@ -52,3 +52,10 @@ def run_plan(env, plan, mapping, seed):
             if not info["action_effect"]:
                 return operator, info
     return None, info
+
+
+def novelty_env(tmp_path: Path, name: str, text: str, **kwargs):
+    """The pogostick env with the novelty ``text`` written to ``tmp_path/<name>.yaml``."""
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(text)
+    return make_env("pogostick", [path], **kwargs)
