@@ -143,6 +143,9 @@ class Agent:
                 continue
             if not learn and failure.kind is not FailureKind.PRECONDITION:
                 continue  # the world moved elsewhere than the KB said: replan from there (FF-Replan)
+            if failure.kind is FailureKind.PRECONDITION and self.by_chance(failure):
+                self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
+                continue  # not a gap: the action works by chance (FF-Replan replans, so do we)
             again = (failure.operator, failure.args, failure.kind, failure.before) in seen
             seen.add((failure.operator, failure.args, failure.kind, failure.before))
             if again and learn:  # what was learned from it did not hold: a loop, escalated to RL
@@ -154,6 +157,13 @@ class Agent:
             result.learned += [name for r in self.records[records:] for name in r.operators]
         result.success, result.steps = bool(session.info["is_success"]), session.steps
         return result
+
+    def by_chance(self, failure: Failure) -> bool:
+        """Whether a failure with no effect is a miss of an action seen both to work and not
+        from one state in this novelty (chance, not a gap to recover)."""
+        executor = self.store.get(failure.operator)
+        actions = executor.actions(failure.args) if executor is not None else []
+        return bool(actions) and all(a in self.models.chance for a in actions)
 
     def meet(self, info: dict[str, Any]) -> None:
         """At first contact, the env's actions are the known primitive actions, and every

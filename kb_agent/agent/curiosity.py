@@ -85,7 +85,7 @@ class Curiosity:
         with a model written before the novelty; 0: not experimented with (a lifted model
         covers new entities too; an action no operator uses since the start)."""
         focus, new = self._focus(failure), self.new()
-        modelled, lifted = self._modelled(trial, actions)
+        modelled, lifted = self.modelled(trial, actions)
 
         def rank(action: str) -> int:
             if action in focus:
@@ -122,7 +122,7 @@ class Curiosity:
                     most[action][item] = max(n, most[action].get(item, 0))
         return tried, rates, met, most
 
-    def _modelled(self, trial: KnowledgeBase, actions: list[str]) -> tuple[set[str], set[str]]:
+    def modelled(self, trial: KnowledgeBase, actions: list[str]) -> tuple[set[str], set[str]]:
         """The env actions some enabled operator of ``trial`` is carried out by, and those of
         them an operator covers by a parameter (``approach {to}``: its model ranges over
         every entity, new ones too)."""

@@ -118,14 +118,18 @@ class Inquiry:
                               experiments=experiments)
 
     def models(self, failed: str, provenance: Provenance):
-        """Rules from all evidence (actions with chance outcomes left out), and a trial KB with
+        """Rules from all evidence (for a KB action with chance outcomes, where it can work), and a trial KB with
         them and without the failed operator."""
         self.curiosity.label = provenance.novelty
         names = self.detector.names
+        # a chance outcome of an action the KB models is a miss to replan on; of one it does
+        # not (stepping, whose outcome hangs on where the agent is), there is nothing to learn
+        modelled = self.curiosity.modelled(self.kb, self.log.actions())[0]
         return self.gaps.trial(failed, provenance, min_support=1, anchored=(names.facing,),
                                cautious=self.curiosity.new() & set(self.kb.predicates),
                                held=(names.selected,), nothing=names.nothing,
-                               actions=[a for a in self.log.actions() if a not in self.log.chance])
+                               actions=[a for a in self.log.actions() if a not in self.log.chance or a in modelled],
+                               by_chance=self.log.chance & modelled)
 
     def _doubt(self, rules, trial: KnowledgeBase, session: Session, failure: Failure | None):
         """The next doubt experiment (:mod:`kb_agent.agent.doubts`) on a rule of an action

@@ -118,3 +118,36 @@ def test_the_same_failure_after_a_recovery_is_escalated(planner, monkeypatch):
     agent.enter_novelty("axe_to_break")
     agent.run_episode(make_env("pogostick", ["axe_to_break"]), seed=0)
     assert calls[:2] == [("break", False), ("break", True)]
+
+
+FLAKY = """
+name: flaky_planks
+description: Crafting planks works half the time; a miss changes nothing.
+world: pogostick
+rules:
+  change:
+    craft_plank: {chance: 0.5}
+ground_truth:
+  changed_rules: [craft_plank]
+  expected_failure: null
+  failure_kind: none
+"""
+
+
+def test_a_miss_of_an_action_that_works_by_chance_is_tried_again(planner, tmp_path):
+    """From a real env run: craft_plank now works half the time. Once the agent has seen it
+    work and miss from one state, a miss is chance, not a gap: the rules for it are learned
+    from where it worked, and the agent replans (FF-Replan), with no RL step; learning off,
+    an episode with misses still reaches the goal."""
+    path = tmp_path / "flaky_planks.yaml"
+    path.write_text(FLAKY)
+    agent = Agent.from_domain("pogostick", method="infogain", planner=planner, budget=LearningBudget(total_steps=500))
+    agent.run_episode(make_env("pogostick"), seed=0)
+    agent.enter_novelty("flaky_planks")
+    env = make_env("pogostick", [path])
+    results = [agent.run_episode(env, seed=10 + k) for k in range(3)]
+    assert all(r.success for r in results) and all(r.steps == 0 for r in agent.records)  # no RL
+    assert "craft_plank" in agent.models.chance
+    missed = [r for r in (agent.run_episode(env, seed=100 + k, learn=False) for k in range(10))
+              if any(f.reason == "no rule applies" and "craft_plank" in f.operator for f in r.failures)]
+    assert any(r.success for r in missed)

@@ -85,7 +85,7 @@ def operator_base(action: str) -> str:
 def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], bool] | None = None,
                 min_support: int = 3, actions: Iterable[str] | None = None,
                 anchored: Iterable[str] = (), cautious: Iterable[str] = (), held: Iterable[str] = (),
-                nothing: str = "") -> list[Rule]:
+                nothing: str = "", by_chance: Iterable[str] = ()) -> list[Rule]:
     """Rules for every deterministic action of the log (see the module docstring).
 
     ``explained(action, before, after)`` says whether the KB already predicts a transition;
@@ -105,15 +105,19 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
     conditions too, unless it holds ``nothing``: an action may use what is held, and the
     safe guess is that it does (a blast seen only with dynamite selected is not a blast
     with whatever is carried, as covering alone concluded from the bowl carried meanwhile);
-    it costs a plan one select."""
+    it costs a plan one select. An action in ``by_chance`` (seen to work and not from one
+    state, and modelled by the KB) is learned from where it worked only: a miss tells nothing
+    of when it works, the planner counts on the outcome it wants, and the agent replans on a
+    miss, as FF-Replan does."""
     anchored, cautious = set(anchored), set(cautious)
     held = set(held)
     rules = []
     for action in sorted(actions) if actions is not None else log.actions():
         effective = log.effective.get(action) or {}
-        if not effective or not log.deterministic(action):
+        chance = action in by_chance
+        if not effective or not (chance or log.deterministic(action)):
             continue
-        table = {**effective, **(log.ineffective.get(action) or {})}
+        table = {**effective, **({} if chance else log.ineffective.get(action) or {})}
         states, seen = list(table), list(table.values())
         unknown = [log.unknown_then(x.words, x.era) for x in seen]
         effects = _read_again([x.effect for x in seen], unknown, [x.era for x in seen])
