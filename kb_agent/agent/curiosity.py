@@ -70,8 +70,11 @@ class Curiosity:
                 # the failed operator's precondition holds: what else it needs can only be new
                 held = ranks[action] == 3 and self.kb.applicable(failure.operator, failure.args, reached)
                 probe = held and _more(key[1], most.get(action, {}))
-                if not facts or (not probe and any(facts <= other for other in before)):
-                    continue  # nothing new here, or it met these new things together already
+                if not facts and (new or ranks[action] != 2):
+                    continue  # nothing new here (where the novelty brought no new thing but an
+                    # action, that action is tried in every context it was not)
+                if facts and not probe and any(facts <= other for other in before):
+                    continue  # it met these new things together already
                 unseen = facts.difference(*before)
                 if ranks[action] == 1 and not any(f[0] != "carries" for f in unseen):
                     continue  # a known action is doubted where it faces or holds something new

@@ -133,7 +133,8 @@ def warm_worker():
     assert up_bridge.solve("", "", "warm-up", 60)[0] is PlanStatus.UNAVAILABLE
 
 
-TIMEOUT_MESSAGE = re.compile(r"no plan within the 2 s timeout \(stopped after 2\.\d\d s\)")
+# (a later search of the portfolio may time out still waiting for its new worker to start)
+TIMEOUT_MESSAGE = re.compile(r"no plan within the 2 s timeout \(stopped after 2\.\d\d s(; [^)]+)?\)")
 
 
 def test_the_timeout_bounds_ups_own_reading_and_grounding(tmp_path, warm_worker):
