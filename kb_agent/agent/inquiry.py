@@ -35,7 +35,7 @@ from kb_agent.agent.detector import Detector
 from kb_agent.agent.doubts import next_doubt
 from kb_agent.agent.executors import ScriptedExecutor, Session
 from kb_agent.agent.methods import LearningBudget
-from kb_agent.agent.monitor import Failure, FailureKind, check
+from kb_agent.agent.monitor import Failure, check
 from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
@@ -56,7 +56,6 @@ class Inquiry:
         self.planner, self.budget, self.reporter = planner, budget, reporter
         self.curiosity = Curiosity(kb, detector, store, log)
         self._doubted: set[tuple] = set()  # the doubt experiments made (see kb_agent.agent.doubts)
-        self._distrusted: set[str] = set()  # KB operators the world refused at this impasse
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
@@ -68,7 +67,6 @@ class Inquiry:
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         probed: set[tuple[str, str]] = set()  # role experiments made: (operator, new entity)
         amounts: set[tuple[str, int]] = set()  # amount experiments made: (operator, factor)
-        self._distrusted = set()
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self.models(failed, provenance)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
@@ -113,9 +111,6 @@ class Inquiry:
             return None
         rules, trial = self.models(failed, provenance)  # with what the last steps showed
         used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
-        for name in sorted(self._distrusted - {failed}):  # the novelty changed these too
-            if self.kb.operators[name].enabled:
-                self.kb.disable_operator(name, provenance)
         self.reporter.emit("event", f"{experiments} experiments and the plans they allowed took "
                            f"{session.steps - first} env steps to the goal")
         return LearningRecord(label, failed or "no plan", None, 0, 0, True, time.perf_counter() - started, [],
@@ -130,7 +125,7 @@ class Inquiry:
         # a chance outcome of an action the KB models is a miss to replan on; of one it does
         # not (stepping, whose outcome hangs on where the agent is), there is nothing to learn
         modelled = self.curiosity.modelled(self.kb, self.log.actions())[0]
-        return self.gaps.trial(failed, provenance, frozenset(self._distrusted), min_support=1, anchored=(names.facing,),
+        return self.gaps.trial(failed, provenance, min_support=1, anchored=(names.facing,),
                                cautious=self.curiosity.new() & set(self.kb.predicates),
                                held=(names.selected,), nothing=names.nothing,
                                actions=[a for a in self.log.actions() if a not in self.log.chance or a in modelled],
@@ -163,11 +158,7 @@ class Inquiry:
             before, first = session.state, len(session.transitions)
             executor.run(session, step.args)
             effect = any(t.effect for t in session.transitions[first:])
-            surprise = check(trial, step.operator, step.args, before, session.state, effect)
-            if surprise is not None and surprise.kind is FailureKind.PRECONDITION and not op.params and not (
-                    observed(op) or set(executor.actions(step.args)) & self.log.chance):
-                self._distrusted.add(step.operator)  # a KB operator the novelty changed, found on the way
-            if surprise is not None or session.done:
+            if check(trial, step.operator, step.args, before, session.state, effect) is not None or session.done:
                 break  # a surprise is evidence: the caller learns from it and plans again
         return session.steps > first_step
 

@@ -41,17 +41,12 @@ class ModelGaps:
             used |= {step.operator for step in plan.plan if observed(trial.operators[step.operator])}
         return self.adopt(rules, failed, used, provenance)
 
-    def trial(self, failed: str, provenance: Provenance, distrusted: frozenset[str] = frozenset(),
-              **learning) -> tuple[list[Rule], KnowledgeBase]:
+    def trial(self, failed: str, provenance: Provenance, **learning) -> tuple[list[Rule], KnowledgeBase]:
         """Rules from all evidence (``learning``: :func:`learn_rules`' options) and a trial copy
-        of the KB with them, without the failed operator nor the ``distrusted`` ones (KB
-        operators the world refused: what they predicted is learned afresh)."""
-        rules = learn_rules(self.log, lambda *t: self.explained(*t, failed=failed, distrusted=distrusted), **learning)
+        of the KB with them, without the failed operator."""
+        rules = learn_rules(self.log, lambda *t: self.explained(*t, failed=failed), **learning)
         trial = self.kb.snapshot()
         apply_rules(trial, rules, failed, None, provenance)
-        for name in distrusted:
-            if name in trial.operators and trial.operators[name].enabled:
-                trial.disable_operator(name, provenance)
         return rules, trial
 
     def adopt(self, rules: list[Rule], failed: str, used: set[str], provenance: Provenance) -> list[str]:
@@ -62,13 +57,12 @@ class ModelGaps:
             self.store.bind_observed(name)
         return sorted(used)
 
-    def explained(self, action: str, before: State, after: State, failed: str = "",
-                  distrusted: frozenset[str] = frozenset()) -> bool:
-        """Whether an enabled operator of the KB (not an observed one, nor the failed or a
-        distrusted one) carried out by this one action predicts the transition."""
+    def explained(self, action: str, before: State, after: State, failed: str = "") -> bool:
+        """Whether an enabled operator of the KB (not an observed one, nor the failed one)
+        carried out by this one action predicts the transition."""
         return any(self.kb.applicable(name, args, before) and self.kb.apply(name, args, before) == after
                    for name, args in self.store.carried_out_by(self.kb, action, before)
-                   if name != failed and name not in distrusted and not observed(self.kb.operators[name]))
+                   if name != failed and not observed(self.kb.operators[name]))
 
 
 def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str] | None,
