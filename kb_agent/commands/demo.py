@@ -41,6 +41,10 @@ def run(args: argparse.Namespace) -> int:
     print_summary(results)
     for r in results[1:]:
         print(f"\nknowledge added by {r.stage}:\n{r.diff}")
+    from kb_agent.experiments.knowledge_graph import draw_stages
+    from kb_agent.experiments.runner import stage_dir
+
+    draw_stages([stage_dir(run_dir, r.index, r.stage) for r in results])  # each stage's KB, for the report
     report = write_report([run_dir], run_dir / "report.html")
     print(f"\nthe KB after each stage: {run_dir / 'knowledge'}\nreport: {report}")
     return 0 if all(r.recovered for r in results) else 1

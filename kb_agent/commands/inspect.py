@@ -49,13 +49,13 @@ def run(args: argparse.Namespace) -> int:
         console.print(f"placeholder slots filled: {slots}")
         if previous is not None:
             console.print(f"changes since {previous[0]}:\n{previous[1].diff(kb)}")
-        if args.graph:
-            from kb_agent.experiments.knowledge_graph import draw_knowledge
-
-            drawn = draw_knowledge(kb, folder / "graph.png", previous[1] if previous else None, folder.name)
-            console.print(f"graph: {drawn}")
         previous = (folder.name, kb)
         console.print()
+    if args.graph:
+        from kb_agent.experiments.knowledge_graph import draw_stages
+
+        for drawn in draw_stages(folders):
+            console.print(f"graph: {drawn}")
     return 0
 
 

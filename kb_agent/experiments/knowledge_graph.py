@@ -124,4 +124,16 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
     return path
 
 
-__all__ = ["draw_knowledge", "knowledge_graph"]
+def draw_stages(folders: list[Path]) -> list[Path]:
+    """``graph.png`` in each KB folder of a run, in stage order, each against the one before."""
+    from kb_agent.pddl import read_dir
+
+    drawn, previous = [], None
+    for folder in folders:
+        kb = read_dir(folder)
+        drawn.append(draw_knowledge(kb, folder / "graph.png", previous, folder.name))
+        previous = kb
+    return drawn
+
+
+__all__ = ["draw_knowledge", "draw_stages", "knowledge_graph"]

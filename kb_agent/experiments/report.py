@@ -86,6 +86,15 @@ def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     return path
 
 
+def diagnosis_line(d: dict) -> str:
+    """A diagnosis as one sentence: what failed, how, what the world said, what was new."""
+    said = f" ({d['reason']})" if d.get("reason") else ""
+    what = (f"({' '.join([d['operator'], *d['args']])}) failed, {(d.get('kind') or '').replace('_', ' ')}{said}"
+            if d.get("operator") else "no plan")
+    unknown = "; ".join(f"new {kind}: {', '.join(names)}" for kind, names in (d.get("unknown") or {}).items() if names)
+    return f"diagnosis: {what}" + (f"; {unknown}" if unknown else "")
+
+
 def _joined(curves: list[list[tuple[int, float]]]) -> list[tuple[int, float]]:
     """A stage's learning attempts one after the other, in env steps since the first began."""
     out, offset = [], 0
@@ -171,8 +180,7 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
                 parts.append(f"<img src='{html.escape(os.path.relpath(graph, out.parent))}' style='max-width:100%'>")
             diagnoses = stage_dir(run_dir, r.index, r.stage) / "diagnoses.json"
             for d in json.loads(diagnoses.read_text()) if diagnoses.is_file() else []:
-                parts.append(f"<pre>diagnosis: ({html.escape(' '.join([d['operator'], *d['args']]))}) "
-                             f"{d['kind']}; unknown: {html.escape(json.dumps(d['unknown']))}</pre>")
+                parts.append(f"<p>{html.escape(diagnosis_line(d))}</p>")
         if results:
             final = stage_dir(run_dir, results[-1].index, results[-1].stage) / "domain.pddl"
             if final.is_file():

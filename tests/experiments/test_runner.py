@@ -106,3 +106,14 @@ def test_a_stage_whose_evaluation_falls_short_is_not_recovered(tmp_path, capsys)
     assert stage["recovered"] is False and stage["eval_success"] < 0.99
     assert stage["jump_start"] == 0.0  # the KB the stage began with fails on its maps, before any learning
     assert "not recovered" in capsys.readouterr().out
+
+
+def test_a_diagnosis_reads_as_one_sentence():
+    from kb_agent.experiments.report import diagnosis_line
+
+    d = {"operator": "break", "args": [], "kind": "precondition", "reason": "no rule applies",
+         "unknown": {"entities": ["axe"], "states": [], "actions": ["approach axe", "select axe"]}}
+    assert diagnosis_line(d) == ("diagnosis: (break) failed, precondition (no rule applies); new entities: axe; "
+                                 "new actions: approach axe, select axe")
+    assert diagnosis_line({"operator": None, "args": [], "kind": None, "unknown": {"entities": ["pine"]}}) == \
+        "diagnosis: no plan; new entities: pine"
