@@ -146,8 +146,9 @@ class Agent:
             if failure.kind is FailureKind.PRECONDITION and self.by_chance(failure):
                 self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
                 continue  # not a gap: the action works by chance (FF-Replan replans, so do we)
-            again = (failure.operator, failure.args, failure.kind, failure.before) in seen
-            seen.add((failure.operator, failure.args, failure.kind, failure.before))
+            key = (failure.operator, failure.args, failure.kind, failure.before)
+            again = key in seen
+            seen.add(key)
             if again and learn:  # what was learned from it did not hold: a loop, escalated to RL
                 self.reporter.emit("event", f"{failure.operator} failed again as before: RL takes over")
             records = len(self.records)

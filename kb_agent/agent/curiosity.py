@@ -26,7 +26,6 @@ import math
 from dataclasses import dataclass
 
 from kb_agent.agent.action_models import TransitionLog
-from kb_agent.agent.action_models.rules import after as _after
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.executors import template_match
 from kb_agent.agent.monitor import Failure
@@ -166,10 +165,9 @@ class Curiosity:
         novelty changed still says a tap is crafted at the burning table, and a setup built
         on it would be tried without end), else an enabled operator of ``trial`` carried out
         by that one action and applicable there."""
-        for table in (self.log.effective.get(action, {}), self.log.ineffective.get(action, {})):
-            seen = table.get(state)
-            if seen is not None and seen.era == self.log.era and action not in self.log.chance:
-                return _after(state, seen.effect) if seen.effect is not None else state
+        seen = self.log.outcome(action, state)
+        if seen is not None:
+            return seen
         return next((trial.apply(name, args, state) for name, args in self.store.carried_out_by(trial, action, state)
                      if trial.applicable(name, args, state)), None)
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 import time
 
 from kb_agent.agent.action_models import TransitionLog
-from kb_agent.agent.action_models.closing import ModelGaps, observed
+from kb_agent.agent.action_models.closing import ModelGaps, explains, observed
 from kb_agent.agent.amounts import next_amount
 from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
@@ -172,7 +172,6 @@ class Inquiry:
         again = self.planner.solve(trial, init=self.detector.state(episode_start))
         used = {s.operator for s in again.plan if observed(trial.operators[s.operator])} if again.solved else set()
         used |= {name for name, op in trial.operators.items() if op.enabled and observed(op) and any(
-            t.action == op.meta.action and trial.applicable(name, (), t.before) and trial.apply(name, (), t.before)
-            == t.after for t in seen)}
+            t.action == op.meta.action and explains(trial, name, (), t.before, t.after) for t in seen)}
         return self.gaps.adopt(rules, failed, used, provenance)
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import time
 
 from kb_agent.agent.action_models import ModelCheck, ModelGaps, TransitionLog
-from kb_agent.agent.action_models.closing import observed
+from kb_agent.agent.action_models.closing import explains, observed
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import Diagnosis, diagnose, diagnose_no_plan
@@ -78,8 +78,7 @@ class Recovery:
         started, provenance = time.perf_counter(), Provenance("observed", label)
         rules, trial = self.inquiry.models(failure.operator, provenance)
         used = {name for name, args in self.store.carried_out_by(trial, step.action, step.before)
-                if observed(trial.operators[name]) and trial.applicable(name, args, step.before)
-                and trial.apply(name, args, step.before) == step.after}
+                if observed(trial.operators[name]) and explains(trial, name, args, step.before, step.after)}
         if not used:
             return False
         # the operator goes only where it said something wrong (2 logs, not 1); where the world

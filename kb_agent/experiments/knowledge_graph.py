@@ -15,22 +15,13 @@ from pathlib import Path
 
 import networkx as nx
 
-from kb_agent.kb import Add, Atom, Compare, FluentRef, KnowledgeBase, Not, NumericEffect
+from kb_agent.kb import Add, Atom, FluentRef, KnowledgeBase, NumericEffect, walk
 
 
-def _named(formula, out: set[str]) -> set[str]:
+def _named(formula) -> set[str]:
     """The constants a formula names (atoms' and fluents' arguments)."""
-    if isinstance(formula, Atom | FluentRef):
-        out.update(a for a in formula.args if not a.startswith("?"))
-    elif isinstance(formula, Not):
-        _named(formula.body, out)
-    elif isinstance(formula, Compare):
-        _named(formula.left, out)
-        _named(formula.right, out)
-    else:
-        for part in getattr(formula, "parts", ()):
-            _named(part, out)
-    return out
+    return {a for node in walk(formula) if isinstance(node, Atom | FluentRef) for a in node.args
+            if not a.startswith("?")}
 
 
 def knowledge_graph(kb: KnowledgeBase, hide: tuple[str, ...] = ()) -> nx.DiGraph:
@@ -45,12 +36,12 @@ def knowledge_graph(kb: KnowledgeBase, hide: tuple[str, ...] = ()) -> nx.DiGraph
         graph.add_node(name, kind="operator", enabled=op.enabled, origin=op.provenance.origin)
         lowered = {a for e in op.effects if isinstance(e, NumericEffect) and e.op == "decrease"
                    for a in e.fluent.args}
-        for thing in _named(op.precondition, set()) - set(hide):
+        for thing in _named(op.precondition) - set(hide):
             graph.add_node(thing, kind="thing")
             graph.add_edge(thing, name, role="consumes" if thing in lowered else "needs")
         for effect in op.effects:
             if (isinstance(effect, NumericEffect) and effect.op in ("increase", "assign")) or isinstance(effect, Add):
-                for thing in _named(effect.fluent if isinstance(effect, NumericEffect) else effect.atom, set()) - set(hide):
+                for thing in _named(effect.fluent if isinstance(effect, NumericEffect) else effect.atom) - set(hide):
                     graph.add_node(thing, kind="thing")
                     graph.add_edge(name, thing, role="gives")
     return graph

@@ -132,8 +132,8 @@ class Planner:
         from kb_agent.planning import up_bridge
 
         start, limit = time.perf_counter(), self.timeout
-        first, *others = searches(self.engine)
-        for search in (first, *others):  # each search once within the timeout
+        portfolio = searches(self.engine)
+        for search in portfolio:  # each search once within the timeout
             self.engine_runs += 1
             status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, search)
             if status is not PlanStatus.TIMEOUT:
@@ -142,7 +142,7 @@ class Planner:
         while status is PlanStatus.TIMEOUT and limit < self.patience:  # then the first, with more time
             limit = min(2 * limit, self.patience)
             self.engine_runs += 1
-            status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, first)
+            status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, portfolio[0])
             self.timeouts += status is PlanStatus.TIMEOUT
         seconds = time.perf_counter() - start
         self.seconds += seconds
@@ -185,12 +185,8 @@ def shortened(kb: KnowledgeBase, init: State, plan: tuple[PlanStep, ...]) -> tup
     each step, first to last, is dropped if the rest still applies, in the KB's semantics,
     and reaches the goal). A plan the KB's semantics do not confirm is kept as it is."""
     def reaches(steps) -> bool:
-        state = init
-        for step in steps:
-            if not kb.applicable(step.operator, step.args, state):
-                return False
-            state = kb.apply(step.operator, step.args, state)
-        return holds(kb.task.goal, state, kb.universe())
+        final, failed = kb.simulate([(s.operator, s.args) for s in steps], init)
+        return failed is None and holds(kb.task.goal, final, kb.universe())
 
     steps = list(plan)
     if not reaches(steps):

@@ -21,6 +21,11 @@ def observed(op: Operator) -> bool:
     return op.provenance.origin == "observed"
 
 
+def explains(kb: KnowledgeBase, name: str, args: tuple[str, ...], before: State, after: State) -> bool:
+    """Whether operator ``name`` with ``args`` applies in ``before`` and leads to ``after``."""
+    return kb.applicable(name, args, before) and kb.apply(name, args, before) == after
+
+
 class ModelGaps:
     """The planner closes gaps with rules learned from the transition log."""
 
@@ -60,7 +65,7 @@ class ModelGaps:
     def explained(self, action: str, before: State, after: State, failed: str = "") -> bool:
         """Whether an enabled operator of the KB (not an observed one, nor the failed one)
         carried out by this one action predicts the transition."""
-        return any(self.kb.applicable(name, args, before) and self.kb.apply(name, args, before) == after
+        return any(explains(self.kb, name, args, before, after)
                    for name, args in self.store.carried_out_by(self.kb, action, before)
                    if name != failed and not observed(self.kb.operators[name]))
 

@@ -29,6 +29,13 @@ def effect_of(before: State, after: State) -> Effect | None:
     return frozenset(adds), frozenset(deletes), deltas
 
 
+def after(before: State, effect: Effect) -> State:
+    """The state an effect leads to from ``before`` (the inverse of :func:`effect_of`)."""
+    adds, deletes, deltas = effect
+    values = {ref: before.values.get(ref, 0) + d for ref, d in deltas}
+    return before.with_changes(adds, deletes, values)
+
+
 @dataclass
 class Seen:
     """What the log knows of one start state of an action: the newest outcome from it, how
@@ -112,6 +119,14 @@ class TransitionLog:
 
     def actions(self) -> list[str]:
         return sorted(self.effective)
+
+    def outcome(self, action: str, before: State) -> State | None:
+        """The state ``action`` led to from ``before`` in the current era (None: not seen
+        there, or its outcomes are chance)."""
+        seen = self.effective.get(action, {}).get(before) or self.ineffective.get(action, {}).get(before)
+        if seen is None or seen.era != self.era or action in self.chance:
+            return None
+        return before if seen.effect is None else after(before, seen.effect)
 
     def __len__(self) -> int:
         return sum(map(len, self.effective.values())) + sum(map(len, self.ineffective.values()))

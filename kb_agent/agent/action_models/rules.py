@@ -15,7 +15,7 @@ from typing import Callable, Iterable
 
 import numpy as np
 
-from kb_agent.agent.action_models.log import Effect, TransitionLog
+from kb_agent.agent.action_models.log import Effect, TransitionLog, after
 from kb_agent.kb import TRUE, Add, And, Atom, Compare, Delete, FluentRef, Not, Num, NumericEffect, Operator, Provenance, State
 
 class _Era:
@@ -204,13 +204,6 @@ def _by_anchor(states: list[State], rows: list[int], anchored: set[str]) -> list
     return [groups[k] for k in sorted(groups, key=lambda k: sorted(map(str, k)))]
 
 
-def after(before: State, effect: Effect) -> State:
-    """The state an effect leads to from ``before``."""
-    adds, deletes, deltas = effect
-    values = {ref: before.values.get(ref, 0) + d for ref, d in deltas}
-    return before.with_changes(adds, deletes, values)
-
-
 class _Features:
     """States as a matrix: one 0/1 column per atom, one column per fluent. A fluent a state
     has no value for (the KB did not know the entity then) is NaN, and no threshold holds on
@@ -290,8 +283,8 @@ def _cover(features: _Features, positive: np.ndarray, negative: np.ndarray, effe
             continue
         chosen = _prune(required, chosen, negative, everywhere)
         conditions = [c for c, _ in required + chosen]
-        conditions += [c for c in _absent(features, covered, cautious) if c not in conditions]
-        conditions += [c for c in _present(features, covered, held, nothing) if c not in conditions]
+        conditions += [c for c in _always(features, covered, cautious, "false") if c not in conditions]
+        conditions += [c for c in _always(features, covered, held, "true", nothing) if c not in conditions]
         rules.append((tuple(conditions), int(times[covered].sum())))
         uncovered &= ~covered
     return rules
@@ -326,17 +319,14 @@ def _anchored(features: _Features, rows: np.ndarray, anchored: set[str]) -> list
     return out
 
 
-def _absent(features: _Features, rows: np.ndarray, cautious: set[str]) -> list[Condition]:
-    """The atoms of ``cautious`` predicates known false in every one of ``rows``, negated."""
-    return [Condition(atom, "false") for atom in features.atoms
-            if atom.predicate in cautious and (features.x[rows, features.index[atom]] == 0.0).all()]
-
-
-def _present(features: _Features, rows: np.ndarray, held: set[str], nothing: str) -> list[Condition]:
-    """The atoms of ``held`` predicates true in every one of ``rows`` (not of ``nothing``)."""
-    return [Condition(atom, "true") for atom in features.atoms
-            if atom.predicate in held and nothing not in atom.args
-            and (features.x[rows, features.index[atom]] == 1.0).all()]
+def _always(features: _Features, rows: np.ndarray, predicates: set[str], test: str,
+            nothing: str = "") -> list[Condition]:
+    """The atoms of ``predicates`` (not of ``nothing``) known ``test`` ("true" or "false") in
+    every one of ``rows``, as conditions."""
+    value = 1.0 if test == "true" else 0.0
+    return [Condition(atom, test) for atom in features.atoms
+            if atom.predicate in predicates and not (nothing and nothing in atom.args)
+            and (features.x[rows, features.index[atom]] == value).all()]
 
 
 def _all(masks: list[np.ndarray], everywhere: np.ndarray) -> np.ndarray:
