@@ -30,8 +30,10 @@ times, put out the fire, craft) where RL would need a far longer horizon. Positi
 enabled operator of the KB already predicts are left out: only new knowledge makes rules.
 
 The package has one module per part: :mod:`.log` (the transitions, per action, with their
-eras and vocabularies), :mod:`.rules` (the covering learner) and :mod:`.closing` (rules put
-into a KB, and the planner asked whether they close a gap).
+eras and vocabularies), :mod:`.covering` (conditions, and sequential covering over a table
+of states), :mod:`.rules` (the rules of each action from the log: eras, outcomes re-read
+with the words learned since, and what covering is asked to keep) and :mod:`.closing`
+(rules put into a KB, and the planner asked whether they close a gap).
 
 >>> log = TransitionLog()
 >>> log.add("collect_water", before, after)   # doctest: +SKIP

@@ -7,50 +7,26 @@ effect and nowhere it had another, with eras and unknown words taken into accoun
 
 from __future__ import annotations
 
-import math
 import re
 from collections import Counter
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
-from typing import Callable, Iterable
 
 import numpy as np
 
+from kb_agent.agent.action_models.covering import ERA, Condition, Features, cover, implied_conditions, number
 from kb_agent.agent.action_models.log import Effect, TransitionLog, after
-from kb_agent.kb import TRUE, Add, And, Atom, Compare, Delete, FluentRef, Not, Num, NumericEffect, Operator, Provenance, State
-
-class _Era:
-    """The era feature: which novelty a transition was seen in."""
-
-    def __repr__(self) -> str:
-        return "(era)"
-
-
-ERA = _Era()
-
-
-@dataclass(frozen=True)
-class Condition:
-    """An atom that is true (or false), or a count at least (or at most) a value."""
-
-    feature: Atom | FluentRef | _Era
-    test: str  # "true", "false", ">=", "<="
-    value: float = 0
-
-    def holds_now(self, era: int) -> bool:
-        """For the era feature: whether the current era passes the test."""
-        return era >= self.value if self.test == ">=" else era <= self.value
-
-    def formula(self):
-        if self.feature is ERA:
-            raise ValueError("the era is not a fact of the KB: test it with holds_now")
-        if self.test == "true":
-            return self.feature
-        if self.test == "false":
-            return Not(self.feature)
-        return Compare(self.test, self.feature, Num(_number(self.value)))
-
-    def __str__(self) -> str:
-        return f"(era {self.test} {self.value:g})" if self.feature is ERA else str(self.formula())
+from kb_agent.kb import (
+    TRUE,
+    Add,
+    And,
+    Delete,
+    Num,
+    NumericEffect,
+    Operator,
+    Provenance,
+    State,
+)
 
 
 @dataclass(frozen=True)
@@ -65,16 +41,12 @@ class Rule:
     def operator(self, name: str, provenance: Provenance) -> Operator:
         adds, deletes, deltas = self.effect
         effects: list = [Delete(a) for a in sorted(deletes, key=str)] + [Add(a) for a in sorted(adds, key=str)]
-        effects += [NumericEffect("increase" if d > 0 else "decrease", ref, Num(_number(abs(d))))
+        effects += [NumericEffect("increase" if d > 0 else "decrease", ref, Num(number(abs(d))))
                     for ref, d in deltas]
         parts = tuple(c.formula() for c in self.conditions)
         pre = TRUE if not parts else parts[0] if len(parts) == 1 else And(parts)
         op = Operator(name, (), pre, tuple(effects), provenance=provenance)
         return op.with_meta(action=self.action, support=self.support)
-
-
-def _number(value: float) -> int | float:
-    return int(value) if float(value).is_integer() else float(value)
 
 
 def operator_base(action: str) -> str:
@@ -122,7 +94,7 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
         unknown = [log.unknown_then(x.words, x.era) for x in seen]
         effects = _read_again([x.effect for x in seen], unknown, [x.era for x in seen])
         times = np.array([x.times for x in seen], dtype=np.float64)
-        features = _Features(states, [x.era for x in seen], unknown)
+        features = Features(states, [x.era for x in seen], unknown)
         by_effect: dict[Effect, list[int]] = {}
         for i, effect in enumerate(effects):
             if effect is not None:
@@ -137,7 +109,7 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
                     continue
                 positive = np.zeros(len(states), dtype=bool)
                 positive[group] = True
-                for conditions, covered in _cover(features, positive, negative, effect, times, min_support, anchored,
+                for conditions, covered in cover(features, positive, negative, effect, times, min_support, anchored,
                                                   cautious, held, nothing):
                     if all(c.holds_now(log.era) for c in conditions if c.feature is ERA):  # else: outdated
                         rules.append(Rule(action, tuple(c for c in conditions if c.feature is not ERA), effect,
@@ -204,168 +176,4 @@ def _by_anchor(states: list[State], rows: list[int], anchored: set[str]) -> list
     return [groups[k] for k in sorted(groups, key=lambda k: sorted(map(str, k)))]
 
 
-class _Features:
-    """States as a matrix: one 0/1 column per atom, one column per fluent. A fluent a state
-    has no value for (the KB did not know the entity then) is NaN, and no threshold holds on
-    it: what was not observed cannot tell two outcomes apart, so an outcome from before a
-    novelty that only the novelty's new entities would separate from a newer one yields."""
-
-    def __init__(self, states: list[State], eras: list[int], unknown: list[frozenset[str]]):
-        self.atoms = sorted({a for s in states for a in s.atoms}, key=str)
-        self.fluents = sorted({r for s in states for r in s.values}, key=str)
-        self.columns: list[Atom | FluentRef | _Era] = [*self.atoms, *self.fluents, ERA]
-        index = {c: j for j, c in enumerate(self.columns)}
-        self.x = np.zeros((len(states), len(self.columns)), dtype=np.float64)
-        self.x[:, len(self.atoms):] = np.nan
-        self.x[:, -1] = eras
-        for i, names in enumerate(unknown):  # facts the KB had no words for when it saw the state
-            for j, atom in enumerate(self.atoms) if names else ():
-                if atom.predicate in names or names.intersection(atom.args):
-                    self.x[i, j] = np.nan
-        for i, s in enumerate(states):
-            for a in s.atoms:
-                self.x[i, index[a]] = 1.0
-            for r, v in s.values.items():
-                self.x[i, index[r]] = v
-        self.index = index
-
-    def mask(self, cond: Condition) -> np.ndarray:
-        """The states ``cond`` holds in (an unknown value passes no test)."""
-        col = self.x[:, self.index[cond.feature]]
-        if cond.test == "true":
-            return col == 1.0
-        if cond.test == "false":
-            return col == 0.0
-        return col >= cond.value if cond.test == ">=" else col <= cond.value
-
-    def candidates(self, rows: np.ndarray) -> list[tuple[Condition, np.ndarray, float]]:
-        """Every condition over the columns, with the states it holds in, and a rank to break
-        ties with: atoms first (an atom that holds before one that does not: preconditions
-        say what must be there far more often than what must not), then the era, then counts."""
-        out = []
-        for j, column in enumerate(self.columns):
-            col = self.x[:, j]
-            if isinstance(column, Atom):
-                rank = 0 if len(column.args) == 1 else 1
-                out += [(Condition(column, "true"), col == 1.0, rank),
-                        (Condition(column, "false"), col == 0.0, rank + 0.5)]
-                continue
-            at_least, at_most = (2, 2) if column is ERA else (3, 4)
-            for v in np.unique(col[rows & ~np.isnan(col)]):
-                out += [(Condition(column, ">=", v), col >= v, at_least), (Condition(column, "<=", v), col <= v, at_most)]
-        return out
-
-
-def _cover(features: _Features, positive: np.ndarray, negative: np.ndarray, effect: Effect,
-           times: np.ndarray, min_support: int, anchored: set[str] = frozenset(),
-           cautious: set[str] = frozenset(), held: set[str] = frozenset(),
-           nothing: str = "") -> list[tuple[tuple[Condition, ...], int]]:
-    """Sequential covering: rules until the positives are covered (or too few are left);
-    support counts every time a state was seen."""
-    rules = []
-    uncovered = positive.copy()
-    everywhere = np.ones(len(positive), dtype=bool)
-    while times[uncovered].sum() >= min_support:
-        required = _implied(features, effect)
-        required += [c for c in _anchored(features, uncovered, anchored) if c[0] not in dict(required)]
-        chosen: list[tuple[Condition, np.ndarray]] = []
-        holds = _all([m for _, m in required], everywhere)
-        while (holds & negative).any():
-            best = _best_condition(features, holds & uncovered, holds & negative, _touched(effect))
-            if best is None:
-                break
-            chosen.append(best)
-            holds &= best[1]
-        covered = holds & uncovered
-        if (holds & negative).any() or times[covered].sum() < min_support:
-            # what is left cannot be told apart from its counter-examples: no rule for it
-            uncovered &= ~(covered if covered.any() else uncovered)
-            continue
-        chosen = _prune(required, chosen, negative, everywhere)
-        conditions = [c for c, _ in required + chosen]
-        conditions += [c for c in _always(features, covered, cautious, "false") if c not in conditions]
-        conditions += [c for c in _always(features, covered, held, "true", nothing) if c not in conditions]
-        rules.append((tuple(conditions), int(times[covered].sum())))
-        uncovered &= ~covered
-    return rules
-
-
-def _implied(features: _Features, effect: Effect) -> list[tuple[Condition, np.ndarray]]:
-    """The conditions an effect itself implies held wherever it was seen, with where they
-    hold: a deleted atom was true, an added one false, a count that fell by d was >= d.
-    Every rule for the effect carries them (a rule without them predicts the effect where it
-    cannot happen, e.g. ``blast`` taking ore from a cell the agent does not face)."""
-    return [(cond, features.mask(cond)) for cond in implied_conditions(effect) if cond.feature in features.index]
-
-
-def implied_conditions(effect: Effect) -> list[Condition]:
-    """What an effect implies held before it: each deleted atom, the absence of each added
-    one, and at least as much of each count as fell."""
-    adds, deletes, deltas = effect
-    conditions = [Condition(a, "true") for a in sorted(deletes, key=str)]
-    conditions += [Condition(a, "false") for a in sorted(adds, key=str)]
-    return conditions + [Condition(ref, ">=", -d) for ref, d in deltas if d < 0]
-
-
-def _anchored(features: _Features, rows: np.ndarray, anchored: set[str]) -> list[tuple[Condition, np.ndarray]]:
-    """The atoms of anchored predicates (what is faced) true in every one of ``rows``: part
-    of the rule from the start, so that covering tells outcomes apart among the states that
-    face the same thing (not by what is held while facing another)."""
-    out = []
-    for atom in features.atoms:
-        if atom.predicate in anchored and (features.x[rows, features.index[atom]] == 1.0).all():
-            cond = Condition(atom, "true")
-            out.append((cond, features.mask(cond)))
-    return out
-
-
-def _always(features: _Features, rows: np.ndarray, predicates: set[str], test: str,
-            nothing: str = "") -> list[Condition]:
-    """The atoms of ``predicates`` (not of ``nothing``) known ``test`` ("true" or "false") in
-    every one of ``rows``, as conditions."""
-    value = 1.0 if test == "true" else 0.0
-    return [Condition(atom, test) for atom in features.atoms
-            if atom.predicate in predicates and not (nothing and nothing in atom.args)
-            and (features.x[rows, features.index[atom]] == value).all()]
-
-
-def _all(masks: list[np.ndarray], everywhere: np.ndarray) -> np.ndarray:
-    out = everywhere.copy()
-    for mask in masks:
-        out &= mask
-    return out
-
-
-def _prune(required, chosen, negative: np.ndarray, everywhere: np.ndarray):
-    """Drop the conditions a greedy step chose that the others made unneeded (the first
-    choices exclude much, and later ones can make them redundant): most general first."""
-    for item in list(chosen):
-        rest = [m for c, m in required + chosen if c is not item[0]]
-        if not (_all(rest, everywhere) & negative).any():
-            chosen.remove(item)
-    return chosen
-
-
-def _touched(effect: Effect) -> set:
-    """The atoms and fluents an effect changes: conditions on them win ties (an action's
-    preconditions are mostly about what it uses: the blast that takes the last dynamite
-    differs from the one before by the dynamite, not by the water carried meanwhile)."""
-    adds, deletes, deltas = effect
-    return {*adds, *deletes, *(ref for ref, _ in deltas)}
-
-
-def _best_condition(features: _Features, pos: np.ndarray, neg: np.ndarray, touched: set = frozenset()):
-    p0, n0 = pos.sum(), neg.sum()
-    if p0 == 0:
-        return None
-    base = math.log2(p0 / (p0 + n0))
-    best, best_key = None, None
-    for cond, mask, rank in features.candidates(pos):
-        p1, n1 = int((pos & mask).sum()), int((neg & mask).sum())
-        if p1 == 0 or n1 == n0:
-            continue
-        gain = p1 * (math.log2(p1 / (p1 + n1)) - base)
-        key = (round(gain, 9), -rank, cond.feature in touched)
-        if best_key is None or key > best_key:
-            best, best_key = (cond, mask), key
-    return best
+__all__ = ["ERA", "Condition", "Rule", "implied_conditions", "learn_rules", "operator_base"]
