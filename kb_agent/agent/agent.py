@@ -132,7 +132,7 @@ class Agent:
                     continue
                 break
             self.reporter.emit("plan", plan)
-            failure, start_info = self.execute(session, plan)
+            failure, start_info = self.execute(session, plan, learn)
             if failure is None:
                 continue
             result.failures.append(failure)
@@ -203,7 +203,7 @@ class Agent:
         self.models.follow(self.kb)
         return True
 
-    def execute(self, session: Session, plan: PlanResult) -> tuple[Failure | None, dict]:
+    def execute(self, session: Session, plan: PlanResult, learn: bool = True) -> tuple[Failure | None, dict]:
         """Run the plan's operators in turn; the first failure and the info it started from."""
         for step in plan.plan:
             executor = self.store.get(step.operator)
@@ -214,7 +214,8 @@ class Agent:
                 return None, start_info  # the state is not what the plan assumed: replan
             first = len(session.transitions)
             outcome = executor.run(session, step.args)
-            failure = self.monitor(step.operator, step.args, before, session, outcome, session.transitions[first:])
+            failure = self.monitor(step.operator, step.args, before, session, outcome, session.transitions[first:],
+                                   learn)
             if failure is not None:
                 return failure, start_info
             if session.done:
@@ -222,8 +223,9 @@ class Agent:
         return None, session.info
 
     def monitor(self, name: str, args: tuple[str, ...], before: State, session: Session, outcome: Outcome,
-                taken: list[Transition]) -> Failure | None:
-        """The failure of one operator's run, or None when the world did what the KB said."""
+                taken: list[Transition], learn: bool = True) -> Failure | None:
+        """The failure of one operator's run, or None when the world did what the KB said
+        (a learned executor's success is more evidence for its model only while learning)."""
         observed = session.state
         any_effect = any(t.effect for t in taken)
         reason = session.info.get("reason", "")
@@ -232,7 +234,8 @@ class Agent:
             return check(self.kb, name, args, before, observed, any_effect, reason)
         # learned: success is reaching the goal; side effects refine the model
         if outcome.completed:
-            self.recovery.refine_on_success(name, args, before, observed)
+            if learn:
+                self.recovery.refine_on_success(name, args, before, observed)
             return None
         failure = check(self.kb, learned.goal_operator, args, before, observed, any_effect, reason)
         if failure is None:  # the root's effects all hold, yet the executor's goal was not met

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 import shutil
 import subprocess
 import time
@@ -56,6 +57,16 @@ class PlanCache:
             tmp = self.directory / f"{key}.json.tmp"
             tmp.write_text(json.dumps(data))
             tmp.replace(self.directory / f"{key}.json")
+
+
+def uncommented(text: str) -> str:
+    """PDDL text as the engine reads it: without comments (an operator's meta comment, e.g.
+    its support, changes with every run that confirms it, and must not cost a new plan)."""
+    lines = (line.rstrip() for line in _COMMENT.sub("", text).splitlines())
+    return "\n".join(line for line in lines if line)
+
+
+_COMMENT = re.compile(r";[^\n]*")
 
 
 def java_problem() -> str | None:
@@ -113,7 +124,7 @@ class Planner:
         """Plan for PDDL text whose names are ``kb``'s (used to map the plan back)."""
         self.calls += 1
         engine = " | ".join((self.engine, *searches(self.engine)))  # other searches, other answers
-        key = hashlib.sha256("\0".join((engine, domain, problem)).encode()).hexdigest()
+        key = hashlib.sha256("\0".join((engine, uncommented(domain), uncommented(problem))).encode()).hexdigest()
         cached = self.cache.get(key)
         if cached is not None:
             return PlanResult(cached.status, cached.plan, cached.engine, 0.0, cached.message, cached=True)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from kb_agent.kb import Atom
-from kb_agent.pddl import read_dir
+from kb_agent.pddl import format_domain, read_dir
 from kb_agent.planning import PlanCache, Planner, PlanStatus
 from kb_agent.planning import planner as planner_module
 from tests.conftest import FIXTURES, POGOSTICK
@@ -60,6 +60,19 @@ def test_second_identical_call_starts_no_engine(pogostick_kb, monkeypatch):
     second = planner.solve(read_dir(POGOSTICK))  # an equal KB read afresh: same content, same key
     assert second.cached and second.plan == first.plan
     assert planner.engine_runs == 1 and planner.cache.hits == 1
+
+
+def test_a_changed_meta_comment_starts_no_engine(pogostick_kb, monkeypatch):
+    """An operator's meta (its support grows with every confirming run) is a comment to the
+    engine: the problem is the same, so the answer is cached."""
+    planner = Planner(timeout=30)
+    first = planner.solve(pogostick_kb)
+    name = "craft_plank"
+    pogostick_kb.operators[name] = pogostick_kb.operators[name].with_meta(support=7)
+    assert "support 7" in format_domain(pogostick_kb)
+    monkeypatch.setattr("kb_agent.planning.up_bridge.solve", lambda *a, **k: pytest.fail("engine started"))
+    again = planner.solve(pogostick_kb)
+    assert again.cached and again.plan == first.plan
 
 
 def test_disk_cache_survives_a_new_planner(pogostick_kb, tmp_path, monkeypatch):
