@@ -13,6 +13,7 @@ import os
 from pathlib import Path
 
 from kb_agent.experiments.runner import StageResult, load_results, stage_dir
+from kb_agent.experiments.stats import joined
 
 
 def print_summary(results: list[StageResult]) -> None:
@@ -58,7 +59,7 @@ def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
         for k, method in enumerate(methods):
             colour = colours[k % len(colours)]
             found = [r for results in runs.values() for r in results if r.method == method and r.stage == stage]
-            series = [_joined(r.curves) for r in found]
+            series = [joined(r.curves) for r in found]
             series = [c for c in series if c]
             if series:
                 grid = np.linspace(0, max(c[-1][0] for c in series), 200)
@@ -93,16 +94,6 @@ def diagnosis_line(d: dict) -> str:
             if d.get("operator") else "no plan")
     unknown = "; ".join(f"new {kind}: {', '.join(names)}" for kind, names in (d.get("unknown") or {}).items() if names)
     return f"diagnosis: {what}" + (f"; {unknown}" if unknown else "")
-
-
-def _joined(curves: list[list[tuple[int, float]]]) -> list[tuple[int, float]]:
-    """A stage's learning attempts one after the other, in env steps since the first began."""
-    out, offset = [], 0
-    for curve in curves:
-        if curve:
-            out += [(offset + x, y) for x, y in curve]
-            offset += curve[-1][0]
-    return out
 
 
 def _plot_steps(runs: dict[str, list[StageResult]], path: Path) -> Path | None:

@@ -11,6 +11,11 @@ before a stage (it failed, or is still running) is listed as having no record. C
 them at the budget instead would need one bound per stage, and a stage may make several
 learning attempts of the budget each, so the bound would be made up. Final evaluation,
 planner calls and wall time are over every run that reached the stage, recovered or not.
+
+The success AUC is the mean task success over a stage's first H env steps since the novelty,
+H the most any compared run (every method) spent there: the RL learner's windowed training
+success while the stage was being learned (0 where it was not learning, e.g. during
+experiments), then the stage's final evaluation. Fast recovery and safe learning both raise it.
 """
 
 from __future__ import annotations
@@ -133,6 +138,28 @@ METRICS: dict[str, tuple[Callable[[StageResult], float], str, str]] = {
 }
 
 
+def joined(curves: list[list[tuple[int, float]]]) -> list[tuple[int, float]]:
+    """A stage's learning attempts one after the other, in env steps since the first began."""
+    out, offset = [], 0
+    for curve in curves:
+        if curve:
+            out += [(offset + x, y) for x, y in curve]
+            offset += curve[-1][0]
+    return out
+
+
+def success_auc(result: StageResult, horizon: int) -> float:
+    """Mean success over env steps 0 .. ``horizon`` since the novelty (module docstring)."""
+    if horizon <= 0:
+        return float(result.eval_success)
+    grid = np.arange(horizon) + 0.5
+    curve = joined(result.curves)
+    xs = np.array([0.0] + [x for x, _ in curve])
+    ys = np.array([0.0] + [y for _, y in curve])
+    success = ys[np.searchsorted(xs, grid, side="right") - 1]  # each window's rate holds until the next
+    return float(np.where(grid < result.env_steps, success, result.eval_success).mean())
+
+
 def table(groups: list[Group], resamples: int = RESAMPLES, seed: int = 0) -> str:
     """The groups as plain text: a block per curriculum, a section per stage, lines per method."""
     lines: list[str] = []
@@ -142,17 +169,19 @@ def table(groups: list[Group], resamples: int = RESAMPLES, seed: int = 0) -> str
             block = [g for g in groups if g.title == title and g.index == index]
             lines += ["", f"stage {index}: {block[0].stage}",
                       f"  {'method':<14}{'':<24}{'n':>5}  {'median [95% CI]':<30}mean [95% CI]"]
+            horizon = max((r.env_steps for g in block for r in g.results.values()), default=0)
             for group in block:
-                lines += _method_lines(group, resamples, seed)
+                lines += _method_lines(group, resamples, seed, horizon)
         lines.append("")
     return "\n".join(lines)
 
 
-def _method_lines(group: Group, resamples: int, seed: int) -> list[str]:
+def _method_lines(group: Group, resamples: int, seed: int, horizon: int) -> list[str]:
     seeds = sorted(group.seeds)
     lines = [f"  {group.method:<14}{'recovered':<24}{f'{len(group.recovered)}/{len(seeds)}':>5}  seeds "
              + ", ".join(map(str, seeds))]
-    for name, (value, median_format, mean_format) in METRICS.items():
+    auc = (f"success AUC ({horizon:,})", (lambda r: success_auc(r, horizon), "{:.2f}", "{:.2f}"))
+    for name, (value, median_format, mean_format) in [*METRICS.items(), auc]:
         over = group.recovered if name == "env steps to recover" else list(group.results.values())
         over = [r for r in over if value(r) is not None]  # runs from before a metric existed
         marked = name + (" *" if name == "env steps to recover" and len(over) < len(seeds) else "")

@@ -18,7 +18,7 @@ import pytest
 from kb_agent.cli import main
 from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.runner import RunConfig, StageResult
-from kb_agent.experiments.stats import bootstrap_ci, collect, estimate, table
+from kb_agent.experiments.stats import bootstrap_ci, collect, estimate, success_auc, table
 from kb_agent.experiments.sweep import RunOutcome, grid, run_sweep
 from tests.conftest import ROOT
 
@@ -154,12 +154,27 @@ def test_the_bootstrap_is_seeded_and_its_interval_holds_the_median():
     assert estimate([7.0]).median_ci == (7.0, 7.0) and estimate([]) is None
 
 
+def test_the_success_auc_counts_learning_then_the_evaluation_up_to_the_horizon():
+    fields = dict(index=1, stage="s", novelties=["s"], method="m", seed=0, learning_steps=0, learning_episodes=0,
+                  recovered=True, learned=[], eval_episodes=10, wall_time=0.0, operators=1, diff="")
+    # two attempts of RL, the second from step 200: a window's rate holds from where it was measured
+    learned = StageResult(**fields, eval_success=1.0, curves=[[(100, 0.0), (200, 0.5)], [(100, 1.0)]],
+                          env_steps=300)
+    # 0.5 over steps 200-300 (first attempt's last window), then 1.0: the evaluation from 300
+    assert success_auc(learned, 400) == pytest.approx((0.5 * 100 + 1.0 * 100) / 400)
+    closed = StageResult(**fields, eval_success=1.0, curves=[], env_steps=100)  # experiments: no curve
+    assert success_auc(closed, 400) == pytest.approx(0.75) and success_auc(closed, 100) == pytest.approx(0.0)
+    failed = StageResult(**fields | {"recovered": False}, eval_success=0.2, curves=[], env_steps=400)
+    assert success_auc(failed, 400) == 0.0
+
+
 def test_bench_curriculum_prints_the_statistics(tiny_sweep, capsys):
     assert main(["bench", "curriculum", str(tiny_sweep[1])]) == 0
     out = capsys.readouterr().out
     assert "pogostick: initial -> double_logs" in out and "stage 1: double_logs" in out
     assert "  2/2  seeds 0, 1" in out
     assert re.search(r"env steps to recover +2  [\d.,]+ \[[\d.,]+, [\d.,]+\] +[\d.,]+ \[[\d.,]+, [\d.,]+\]\n", out)
+    assert re.search(r"success AUC \([\d,]+\) +2  [\d.]+ \[", out)
 
 
 def test_runs_that_did_not_recover_or_stopped_are_shown_not_dropped(tiny_sweep, tmp_path):
