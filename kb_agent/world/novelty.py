@@ -1,10 +1,11 @@
 """Novelties as data: a `novelties/<name>.yaml` file is a patch on a world plus its ground truth.
 
-A patch adds entity types (with counts), items, actions and states, changes the counts of
-existing entities, and adds, changes or removes rules by name. Added rules go before the
-rules already there, so a novelty's rule takes precedence over the base rule of the same
-action. `ground_truth` says what the novelty makes new; scoring may read it, the agent never
-does. Novelties stack: `apply_novelty` patches a world that may already carry others.
+A patch adds entity types (with counts), items, actions and states, changes the counts and
+other fields (how they move, ...) of existing entity types, and adds, changes or removes
+rules by name. Added rules go before the rules already there, so a novelty's rule takes
+precedence over the base rule of the same action. `ground_truth` says what the novelty
+makes new; scoring may read it, the agent never does. Novelties stack: `apply_novelty`
+patches a world that may already carry others.
 """
 
 from __future__ import annotations
@@ -19,6 +20,17 @@ from kb_agent.datafiles import FrozenModel, read_yaml, validate
 from kb_agent.resources import novelty_file
 from kb_agent.world.spec import EntitySpec, RoomsSpec, RuleSpec, WorldSpec, parse_world
 
+
+class EntityChange(FrozenModel):
+    """A change to an existing entity type: each field given replaces the type's own, null
+    puts back the default (``moves: null``: it stands still again). The fields of EntitySpec."""
+
+    count: int | None = Field(None, ge=0)
+    near: str | None = None
+    approachable: bool | None = None
+    moves: Literal["random_walk"] | None = None
+    glyph: str | None = Field(None, min_length=1, max_length=1)
+    color: tuple[int, int, int] | None = None
 
 
 class RuleChange(FrozenModel):
@@ -51,6 +63,7 @@ class GroundTruth(FrozenModel):
     """What the novelty makes new, for scoring a diagnosis; never shown to the agent."""
 
     new_entities: list[str] = Field(default_factory=list)
+    changed_entities: list[str] = Field(default_factory=list, description="entity types patched by entity_changes")
     new_items: list[str] = Field(default_factory=list)
     new_actions: list[str] = Field(default_factory=list)
     new_states: list[str] = Field(default_factory=list)
@@ -75,6 +88,8 @@ class Novelty(FrozenModel):
     requires: list[str] = Field(default_factory=list, description="novelties that must be applied before")
     entities: dict[str, EntitySpec] = Field(default_factory=dict, description="new entity types")
     counts: dict[str, int] = Field(default_factory=dict, description="new counts of existing entity types")
+    entity_changes: dict[str, EntityChange] = Field(default_factory=dict, description=(
+        "existing entity types -> the fields that change (e.g. {trader: {moves: random_walk}})"))
     items: list[str] = Field(default_factory=list)
     actions: list[str] = Field(default_factory=list)
     states: list[str] = Field(default_factory=list)
@@ -125,6 +140,16 @@ def _patch_names(data: dict[str, Any], novelty: Novelty, fail) -> None:
         if count < 0:
             fail(f"counts.{name}", f"expected a count >= 0, got {count}")
         data["entities"][name]["count"] = count
+    for name, change in novelty.entity_changes.items():
+        if name not in data["entities"]:
+            fail(f"entity_changes.{name}", f"unknown entity type {name!r}; expected one of {list(data['entities'])}")
+        if "count" in change.model_fields_set and name in novelty.counts:
+            fail(f"entity_changes.{name}.count", f"the count of {name!r} is also given under 'counts'; give it once")
+        if not change.model_fields_set:
+            fail(f"entity_changes.{name}", "expected at least one field to change")
+        for key in change.model_fields_set:
+            value = getattr(change, key)
+            data["entities"][name][key] = EntitySpec.model_fields[key].default if value is None else value
     for field in ("items", "actions", "states"):
         for name in getattr(novelty, field):
             if name in data[field]:

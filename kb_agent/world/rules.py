@@ -50,12 +50,15 @@ class CompiledRule:
     chance: float = 1.0  # probability it fires where it applies (the env draws)
     clear_within: int = 0  # free space all around the faced cell up to this distance (0: no test)
     within: int = 0  # the `facing` type within this Manhattan distance of the agent, not faced (0: faced)
+    beyond: int = 0  # with `within`: none of the `facing` type this close or closer (0: no test)
 
     def applies(self, state: WorldState, front: int, width: int = 0, free: int = 0) -> bool:
         """Whether this rule's condition holds with the agent facing cell `front` (``width``
         and ``free``: the map's, for a ``clear_within`` test)."""
         if self.within:
             if not _near(state, self.facing, self.within, width):
+                return False
+            if self.beyond and _near(state, self.facing, self.beyond, width):
                 return False
         elif self.facing != NO_ID and state.grid[front] != self.facing:
             return False
@@ -162,4 +165,5 @@ def compile_rule(rule: RuleSpec, entity_ids: dict[str, int], item_ids: dict[str,
         add_states=tuple((entity_ids[e], tuple(s)) for e, s in do.add_states.items()),
         remove_states=tuple((entity_ids[e], tuple(s)) for e, s in do.remove_states.items()),
         chance=rule.chance, clear_within=when.clear_within or 0, within=when.within or 0,
+        beyond=when.beyond or 0,
     )

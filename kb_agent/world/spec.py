@@ -47,6 +47,9 @@ class Condition(FrozenModel):
     within: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
         "the `facing` entity type need only be this many steps away (Manhattan), not in front: "
         "an action that works at a distance (a trade across a counter)"))
+    beyond: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
+        "with `within` only: no entity of the `facing` type stands this many steps away or "
+        "closer (Manhattan), so one must be further off, up to `within` (a trade at arm's length)"))
     clear_within: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
         "every cell within this many steps of the faced cell (king moves) is free space, the "
         "agent's own cell excepted: room to place something"))
@@ -164,6 +167,8 @@ def _check_entities(spec: WorldSpec, fail) -> None:
             fail(f"map.{role}", f"expected one of the entity types {entities}, got {name!r}")
         if spec.entities[name].count:
             fail(f"entities.{name}.count", f"the {role} entity's count is derived from the map; leave it out")
+        if spec.entities[name].moves or spec.entities[name].near:
+            fail(f"entities.{name}", f"the {role} entity stays where the map puts it; leave out moves and near")
     rooms = spec.map.rooms
     if rooms is not None and rooms.door is not None and rooms.door not in spec.entities:
         fail("map.rooms.door", f"expected one of the entity types {entities}, got {rooms.door!r}")
@@ -246,6 +251,13 @@ def _check_rule(rule: RuleSpec, where: str, spec: WorldSpec, fail) -> None:
                 rule.when.faced_has or rule.when.faced_lacks:
             fail(f"{where}.when.within", f"rule {rule.name!r} works at a distance, so it cannot test or "
                                          "change the faced cell")
+    if rule.when.beyond is not None:
+        if rule.when.within is None:
+            fail(f"{where}.when.beyond", f"rule {rule.name!r} needs nothing closer than a distance: "
+                                         "say how far it may be, under when.within")
+        elif rule.when.beyond >= rule.when.within:
+            fail(f"{where}.when.beyond", f"rule {rule.name!r} can never hold: beyond "
+                                         f"({rule.when.beyond}) must be less than within ({rule.when.within})")
     if rule.do.faced is not None and rule.when.facing is None:
         fail(f"{where}.when.facing", f"rule {rule.name!r} changes the faced cell, "
                                      "so it must say what it faces")

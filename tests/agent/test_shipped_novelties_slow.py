@@ -24,7 +24,8 @@ def _alone(name: str) -> list[str]:
 
 def _check(tmp_path, novelties: list[str], budget: int):
     config = RunConfig(eval_episodes=20, budget={"total_steps": budget})
-    results = run_curriculum(from_novelties("pogostick", novelties), config, tmp_path)
+    domain = load_novelty(novelties[-1]).world  # each novelty in the world it patches
+    results = run_curriculum(from_novelties(domain, novelties), config, tmp_path)
     assert [r.stage for r in results] == ["initial", *novelties]
     for r in results:
         read_dir(tmp_path / "knowledge" / f"{r.index:02d}_{r.stage}")  # what was written reads back

@@ -9,5 +9,5 @@ from world_helpers import WORLD_IDS, WORLDS
 
 @pytest.fixture(params=WORLDS, ids=WORLD_IDS)
 def world(request):
-    """(domain, novelty stack) of every world: each domain, and pogostick with each novelty."""
+    """(domain, novelty stack) of every world: each domain, and each novelty in its own world."""
     return request.param

@@ -21,10 +21,12 @@ def act(env, name):
 @pytest.mark.parametrize("name", NOVELTIES)
 def test_ground_truth_matches_the_patched_world(name):
     novelty = load_novelty(name)
-    domain = ROOT / "domains/pogostick"
+    domain = ROOT / "domains" / novelty.world
     base, world = build_world(domain), build_world(domain, with_requirements(name))
     truth = novelty.ground_truth
     assert truth.new_entities == [e for e in world.entities if e not in base.entities and e in novelty.entities]
+    assert set(truth.changed_entities) == set(novelty.entity_changes)
+    assert truth.new_states == novelty.states
     assert truth.new_items == novelty.items and truth.new_actions == novelty.actions
     assert set(truth.added_rules) == {r.name for r in novelty.rules.add}
     assert set(truth.changed_rules) == set(novelty.rules.change)

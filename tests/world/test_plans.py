@@ -1,12 +1,13 @@
 """The domains' PDDL plans, executed through env actions, reach the goal on every seed, and
 the first three novelties make the pogostick plan fail at the operator their ground truth
-names; each failure is recovered by the novelty's short solution."""
+names; each failure (of every novelty, in its own world) is recovered by the novelty's
+short solution."""
 
 from __future__ import annotations
 
 import pytest
 
-from world_helpers import NOVELTIES, executors, make, run_plan
+from world_helpers import NOVELTIES, TRADING_PLAN, executors, make, run_plan
 from kb_agent.world import load_novelty
 
 AIR, TREE, TABLE = {"from": "air", "to": "tree"}, "tree", "crafting_table"
@@ -45,9 +46,14 @@ BAKERY_PLAN = [
 ]
 
 
+# Each world's plan its novelties' ground truths are about.
+PLANS = {"pogostick": POGOSTICK_PLAN, "trading": TRADING_PLAN}
+
+
 @pytest.mark.parametrize("domain,plan", [("pogostick", POGOSTICK_PLAN),
                                          ("pogostick", ENHSP_POGOSTICK_PLAN),
-                                         ("bakery", BAKERY_PLAN)], ids=["hand", "enhsp", "bakery"])
+                                         ("bakery", BAKERY_PLAN), ("trading", TRADING_PLAN)],
+                         ids=["hand", "enhsp", "bakery", "trading"])
 def test_plan_reaches_goal_on_100_seeds(domain, plan):
     env, mapping = make(domain), executors(domain)
     for seed in range(100):
@@ -73,19 +79,72 @@ def step_named(env, name):
     return env.step(names.index(name))
 
 
+def open_behind(steps: int, radius: int):
+    """Whether every cell within ``radius`` king moves of the cell ``steps`` behind the agent
+    is free space (cells off the map are not)."""
+    def holds(env) -> bool:
+        state, geometry, free = env.unwrapped._state, env.unwrapped.geometry, env.unwrapped.world.free
+        back = geometry.offsets[(state.heading + 2) % 4]
+        row, col = divmod(state.agent + steps * back, geometry.width)
+        return all(0 <= r < geometry.height and 0 <= c < geometry.width and
+                   state.grid[r * geometry.width + c] == free
+                   for r in range(row - radius, row + radius + 1) for c in range(col - radius, col + radius + 1))
+    return holds
+
+
+# Solutions that need room on the map, as their notes say: where it holds at the failure
+# state, checked here, the solution works, and nowhere else.
+NEEDS_ROOM = {
+    "trade_at_arms_length": open_behind(1, 0),   # a free cell to step back into
+    "crowded_saplings": open_behind(1, 1),       # free 3x3 around the cell behind
+    "crowded_saplings_wide": open_behind(3, 2),  # free 5x5 around the cell 3 behind
+}
+# Failures by chance: the plan may also succeed, and the solution, repeated, recovers.
+BY_CHANCE = {"busy_trader", "wandering_trader"}
+# Where the plan may also succeed: two_rooms where the agent's room holds all it needs, and
+# the chance ones where the draws favour it (tests/world/test_trading.py checks how often).
+SOME_MAPS = {"two_rooms", *BY_CHANCE}
+
+
+def replay(env, solution) -> str | None:
+    """Carry out the solution's env actions up to the first without effect: it and why, or None."""
+    for action in solution:
+        info = step_named(env, action)[-1]
+        if not info["action_effect"]:
+            return f"{action} had no effect ({info['reason']})"
+    return None
+
+
+def replay_until_it_works(env, solution, tries: int = 30) -> bool:
+    """The solution again and again (the same seed, the same draws) until its last step, the
+    recovered one, has an effect; earlier steps may miss (a trader already in front)."""
+    return any([step_named(env, action)[-1]["action_effect"] for action in solution][-1] for _ in range(tries))
+
+
 @pytest.mark.parametrize("name", [n for n in NOVELTIES if load_novelty(n).ground_truth.expected_failure])
 def test_solution_recovers_from_failure_state(name):
-    """From where the plan fails, the ground truth's solution makes the failed step work."""
+    """From where the plan fails, the ground truth's solution makes the failed step work
+    (where the map has the room it needs; for a chance failure, repeated)."""
     novelty = load_novelty(name)
     stack = [*novelty.requires, name]
-    env, mapping = make("pogostick", stack), executors("pogostick")
-    for seed in range(20):
-        failed, info = run_plan(env, POGOSTICK_PLAN, mapping, seed)
-        assert failed == novelty.ground_truth.expected_failure
+    plan, mapping = PLANS[novelty.world], executors(novelty.world)
+    env, solution = make(novelty.world, stack), novelty.ground_truth.solution
+    recovered = 0
+    for seed in range(40):
+        failed, info = run_plan(env, plan, mapping, seed)
+        if failed is None and name in SOME_MAPS:
+            continue
+        assert failed == novelty.ground_truth.expected_failure, f"seed {seed}: {failed} failed"
         if name == "fire":  # get the iron first (dynamite's solution) so the blast sets the fire
             for action in load_novelty("dynamite").ground_truth.solution[:-2]:
                 info = step_named(env, action)[-1]
             assert info["states"] == {"crafting_table": ["on_fire"]}
-        for action in novelty.ground_truth.solution:
-            info = step_named(env, action)[-1]
-            assert info["action_effect"], f"seed {seed}: {action} had no effect ({info['reason']})"
+        if name in BY_CHANCE:
+            assert replay_until_it_works(env, solution), f"seed {seed}: 30 tries of the solution failed"
+            recovered += 1
+            continue
+        room = NEEDS_ROOM.get(name, lambda env: True)(env)
+        missed = replay(env, solution)
+        assert (missed is None) == room, f"seed {seed}: {missed or 'the solution worked without the room'}"
+        recovered += room
+    assert recovered >= 4  # never vacuous: the rarest, a 5x5 block free for a sapling, 5 of 40
