@@ -12,6 +12,7 @@ import json
 import os
 from pathlib import Path
 
+from kb_agent.experiments.probes import EPISODE_GIF
 from kb_agent.experiments.runner import StageResult, load_results, stage_dir
 from kb_agent.experiments.stats import joined
 
@@ -96,6 +97,70 @@ def diagnosis_line(d: dict) -> str:
     return f"diagnosis: {what}" + (f"; {unknown}" if unknown else "")
 
 
+def _curriculum_series(results: list[StageResult]) -> tuple[list[tuple[int, float]], list[tuple[int, str]]]:
+    """One run's success against env steps since its first novelty, stage after stage: the RL
+    learner's training success while a stage is learned (0 while it is not), then the stage's
+    evaluation; and where each stage began."""
+    points, starts, offset = [], [], 0
+    for r in (r for r in results if r.index > 0):
+        starts.append((offset, r.stage))
+        points += [(offset, 0.0)] + [(offset + x, y) for x, y in joined(r.curves) if x < r.env_steps]
+        offset += r.env_steps
+        points.append((offset, r.eval_success))
+    return points, starts
+
+
+def _held(points: list[tuple[int, float]], grid):
+    """A step function through ``points`` (each value held until the next) on ``grid``."""
+    import numpy as np
+
+    xs, ys = np.array([x for x, _ in points]), np.array([y for _, y in points])
+    return ys[np.clip(np.searchsorted(xs, grid, side="right") - 1, 0, None)]
+
+
+def _plot_curriculum(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
+    """The whole curriculum as one curve per method: the median over seeds of success against
+    env steps since the first novelty (each seed's curve holds its last evaluation once it is
+    done), shaded between the seeds' lowest and highest; ticks where each seed's stages began."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    methods = list(dict.fromkeys(results[0].method for results in runs.values() if results))
+    series = {m: [_curriculum_series(res) for res in runs.values() if res and res[0].method == m] for m in methods}
+    ends = [pts[-1][0] for found in series.values() for pts, _ in found if pts]
+    if not ends:
+        return None
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, ax = plt.subplots(figsize=(9.5, 3.2))
+    grid = np.unique(np.concatenate([np.linspace(0, max(ends), 400), np.geomspace(1, max(ends) + 1, 400) - 1]))
+    for k, method in enumerate(methods):
+        colour = colours[k % len(colours)]
+        found = [(pts, starts) for pts, starts in series[method] if pts]
+        ys = np.array([_held(pts, grid) for pts, _ in found])
+        ax.step(grid, np.median(ys, axis=0), where="post", color=colour, lw=1.2, label=f"{method} (n={len(found)})")
+        if len(found) > 1:
+            ax.fill_between(grid, ys.min(axis=0), ys.max(axis=0), step="post", color=colour, alpha=0.2, lw=0)
+        for _, starts in found:
+            for x, _ in starts[1:]:
+                ax.axvline(x, ymin=0, ymax=0.04, color=colour, lw=0.8)
+    first = next(starts for found in series.values() for _, starts in found if starts)
+    ax.set_title("the whole curriculum: " + " -> ".join(stage for _, stage in first), fontsize=9)
+    ax.set_xscale("symlog", linthresh=100)
+    ax.set_xlim(0, max(ends) * 1.05)
+    ax.set_ylim(-0.02, 1.05)
+    ax.axhline(0.99, color="grey", lw=0.6, ls="--")
+    ax.set_xlabel("env steps since the first novelty (ticks: where each seed's next stage began)")
+    ax.set_ylabel("success")
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def _plot_steps(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     """Env steps to recover per novelty: one column of points per method (one point per seed,
     hollow where the stage was not recovered), the median marked, on a log scale (experiments
@@ -145,11 +210,12 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
     out.parent.mkdir(parents=True, exist_ok=True)
     curves = _plot_curves(runs, out.with_name("learning_curves.png"))
     steps = _plot_steps(runs, out.with_name("steps_to_threshold.png"))
+    combined = _plot_curriculum(runs, out.with_name("curriculum_curve.png"))
     parts = ["<html><head><meta charset='utf-8'><title>kb-agent report</title>",
              "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
              "td,th{padding:2px 8px;border-bottom:1px solid #ddd}pre{background:#f6f6f6;padding:8px;"
              "overflow-x:auto}</style></head><body><h1>kb-agent report</h1>"]
-    for image in (curves, steps):
+    for image in (curves, combined, steps):
         if image:
             parts.append(f"<img src='{image.name}' style='max-width:100%'>")
     for name, results in runs.items():
@@ -166,10 +232,13 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
         run_dir = next(Path(d) for d in run_dirs if Path(d).name == name)
         for r in results:
             parts.append(f"<h4>{r.index:02d} {html.escape(r.stage)}</h4><pre>{html.escape(r.diff)}</pre>")
-            graph = stage_dir(run_dir, r.index, r.stage) / "graph.png"  # kb-agent inspect RUN_DIR --graph
-            if graph.is_file():
-                parts.append(f"<img src='{html.escape(os.path.relpath(graph, out.parent))}' style='max-width:100%'>")
-            diagnoses = stage_dir(run_dir, r.index, r.stage) / "diagnoses.json"
+            folder = stage_dir(run_dir, r.index, r.stage)
+            for image, style in (("graph.png", "max-width:100%"), (EPISODE_GIF, "width:360px")):
+                path = folder / image  # graph.png: kb-agent inspect RUN_DIR --graph; the GIF: the run
+                if path.is_file():
+                    parts.append(f"<img src='{html.escape(os.path.relpath(path, out.parent))}' style='{style}' "
+                                 f"alt='{image}'>")
+            diagnoses = folder / "diagnoses.json"
             for d in json.loads(diagnoses.read_text()) if diagnoses.is_file() else []:
                 parts.append(f"<p>{html.escape(diagnosis_line(d))}</p>")
         if results:

@@ -29,6 +29,7 @@ from kb_agent.agent.methods import DEFAULT_METHOD
 from kb_agent.errors import KBAgentError, SourceError
 from kb_agent.files import append_record, read_json, read_records, write_text
 from kb_agent.experiments.curriculum import Curriculum
+from kb_agent.experiments.probes import EPISODE_GIF, film_episode, measure_forgetting, probe_success
 from kb_agent.pddl import write
 
 
@@ -128,26 +129,19 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
             continue
         novelties = curriculum.novelties_at(index)
         began = stage_dir(run_dir, index - 1, results[-1].stage) if results else domain
-        jump = jump_start(began, make_env(domain, novelties, max_steps=config.max_steps), index, config, planner)
+        jump = probe_success(began, make_env(domain, novelties, max_steps=config.max_steps), index, config, planner)
         env = make_env(domain, novelties, max_steps=config.max_steps)
         result = run_stage(agent, env, index, stage.label, novelties, stage.episodes, config, reporter)
         result.jump_start = jump
         out = stage_dir(run_dir, index, stage.label)
         save_knowledge(agent, out, domain, previous=results[-1] if results else None, result=result)
+        film_episode(out, domain, novelties, index, config, planner, out / EPISODE_GIF)
         results.append(result)
         append_record(run_dir / "metrics.jsonl", asdict(result))
+    if len(results) > 1:
+        last = results[-1]
+        measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, planner)
     return results
-
-
-def jump_start(began: Path, env, index: int, config: RunConfig, planner) -> float:
-    """The success rate, learning off, of a fresh agent loaded from the KB folder a stage
-    began with, on the stage's evaluation maps: what the agent carries into the novelty.
-    Nothing it sees reaches the agent that learns (another agent, another env)."""
-    probe = agent_class(config.method).from_domain(began, method=config.method, budget=config.learning_budget(),
-                                                   planner=planner, seed=config.seed, max_steps=config.max_steps)
-    wins = sum(probe.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k), learn=False).success
-               for k in range(config.eval_episodes))
-    return wins / config.eval_episodes
 
 
 def check_run(curriculum: Curriculum, config: RunConfig) -> None:

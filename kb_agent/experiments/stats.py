@@ -16,6 +16,9 @@ The success AUC is the mean task success over a stage's first H env steps since 
 H the most any compared run (every method) spent there: the RL learner's windowed training
 success while the stage was being learned (0 where it was not learning, e.g. during
 experiments), then the stage's final evaluation. Fast recovery and safe learning both raise it.
+
+"After the curriculum" is forgetting: the success, learning off, of the KB the whole
+curriculum ended with, in that earlier stage's world (:mod:`kb_agent.experiments.probes`).
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ import numpy as np
 
 from kb_agent.errors import KBAgentError
 from kb_agent.experiments.curriculum import Curriculum
+from kb_agent.experiments.probes import read_forgetting
 from kb_agent.experiments.runner import StageResult, load_results
 from kb_agent.files import read_json
 
@@ -76,6 +80,8 @@ class Group:
     method: str
     seeds: list[int] = field(default_factory=list)  # every run of the method, whether it got here or not
     results: dict[int, StageResult] = field(default_factory=dict)  # by seed, of the runs that did
+    # by seed: success in this stage's world of the KB the whole curriculum ended with
+    after_curriculum: dict[int, float] = field(default_factory=dict)
 
     @property
     def recovered(self) -> list[StageResult]:
@@ -113,11 +119,14 @@ def collect(roots: Iterable[str | Path]) -> list[Group]:
         method, seed = config.pop("method"), config.pop("seed")
         title = _title(curriculum, config)
         results = {(r.index, r.stage): r for r in load_results(run_dir)}
+        forgetting = read_forgetting(run_dir) or {}
         for index, stage in enumerate(curriculum.stages):
             group = groups.setdefault((title, index, method), Group(title, index, stage.label, method))
             group.seeds.append(seed)
             if (index, stage.label) in results:
                 group.results[seed] = results[(index, stage.label)]
+            if f"{index:02d}_{stage.label}" in forgetting:
+                group.after_curriculum[seed] = forgetting[f"{index:02d}_{stage.label}"]
     return list(groups.values())
 
 
@@ -192,6 +201,11 @@ def _method_lines(group: Group, resamples: int, seed: int, horizon: int) -> list
         median = f"{median_format.format(found.median)} [{', '.join(map(median_format.format, found.median_ci))}]"
         mean = f"{mean_format.format(found.mean)} [{', '.join(map(mean_format.format, found.mean_ci))}]"
         lines.append(f"  {'':<14}{marked:<24}{found.n:>5}  {median:<28}  {mean}")
+    if group.after_curriculum:
+        found = estimate(group.after_curriculum.values(), resamples, seed)
+        lines.append(f"  {'':<14}{'after the curriculum':<24}{found.n:>5}  {found.median:.2f} "
+                     f"[{found.median_ci[0]:.2f}, {found.median_ci[1]:.2f}]{'':<14}  {found.mean:.2f} "
+                     f"[{found.mean_ci[0]:.2f}, {found.mean_ci[1]:.2f}]")
     if group.unrecovered:
         spent = "; ".join(f"seed {seed}: {r.env_steps:,} env steps, eval {r.eval_success:.2f}"
                           for seed, r in sorted(group.unrecovered.items()))

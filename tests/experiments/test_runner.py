@@ -27,10 +27,18 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     lines = (tmp_path / "metrics.jsonl").read_text().splitlines()
     assert [json.loads(line)["stage"] for line in lines] == ["initial", "double_logs"]
     knowledge = tmp_path / "knowledge" / "01_double_logs"
-    assert {p.name for p in knowledge.iterdir()} >= {"domain.pddl", "problem.pddl", "agent.yaml", "diff.txt"}
+    assert {p.name for p in knowledge.iterdir()} >= {"domain.pddl", "problem.pddl", "agent.yaml", "diff.txt",
+                                                     "episode.gif"}
+    from PIL import Image
+
+    with Image.open(knowledge / "episode.gif") as film:  # the map after each step (PIL merges equal frames)
+        assert film.n_frames >= 5 and film.size == (12 * 8 * 3, 12 * 8 * 3)
     report = write_report([tmp_path], tmp_path / "report.html")
-    assert "knowledge growth" in report.read_text()
+    assert "knowledge growth" in report.read_text() and "01_double_logs/episode.gif" in report.read_text()
     assert (tmp_path / "learning_curves.png").is_file()  # the evaluation is marked, with no RL curve to draw
+    assert (tmp_path / "curriculum_curve.png").is_file()
+    # forgetting: the final KB (two logs a tree) back in the world before the novelty
+    assert json.loads((tmp_path / "forgetting.json").read_text()) == {"00_initial": 1.0}
 
 
 def test_an_interrupted_run_resumes_where_it_stopped(tmp_path, monkeypatch):

@@ -175,6 +175,11 @@ def test_bench_curriculum_prints_the_statistics(tiny_sweep, capsys):
     assert "  2/2  seeds 0, 1" in out
     assert re.search(r"env steps to recover +2  [\d.,]+ \[[\d.,]+, [\d.,]+\] +[\d.,]+ \[[\d.,]+, [\d.,]+\]\n", out)
     assert re.search(r"success AUC \([\d,]+\) +2  [\d.]+ \[", out)
+    # forgetting: the final KB back in the world before the novelty, measured once per run
+    initial, last = out.split("stage 1: double_logs")
+    assert re.search(r"after the curriculum +2  [01]\.\d\d \[", initial) and "after the curriculum" not in last
+    forgetting = json.loads((tiny_sweep[1] / "tiny-infogain-s0" / "forgetting.json").read_text())
+    assert list(forgetting) == ["00_initial"] and 0.0 <= forgetting["00_initial"] <= 1.0
 
 
 def test_runs_that_did_not_recover_or_stopped_are_shown_not_dropped(tiny_sweep, tmp_path):

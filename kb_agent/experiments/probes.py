@@ -1,0 +1,98 @@
+"""Probes: a fresh agent loaded from a KB folder a run wrote, evaluated with learning off in
+some stage's world. Nothing a probe sees reaches the agent that learns (another agent,
+another env), so probing changes no run.
+
+- jump-start: the KB a stage began with, on that stage's evaluation maps (what the agent
+  carries into the novelty);
+- forgetting: the KB at the end of the curriculum, on each earlier stage's evaluation maps
+  (whether what it learned since still fits the worlds it has left);
+- an episode's film: the KB a stage ended with, on that stage's first evaluation map, drawn
+  step by step as a GIF for the report.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import gymnasium as gym
+
+from kb_agent import seeds
+from kb_agent.agent import agent_class
+from kb_agent.files import read_json, write_text
+
+if TYPE_CHECKING:
+    from kb_agent.experiments.curriculum import Curriculum
+    from kb_agent.experiments.runner import RunConfig
+
+FORGETTING = "forgetting.json"
+
+
+def probe_success(kb_dir: Path, env, index: int, config: RunConfig, planner) -> float:
+    """The success rate, learning off, of a fresh agent loaded from ``kb_dir`` on the
+    evaluation maps of stage ``index``."""
+    probe = agent_class(config.method).from_domain(kb_dir, method=config.method, budget=config.learning_budget(),
+                                                   planner=planner, seed=config.seed, max_steps=config.max_steps)
+    wins = sum(probe.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k), learn=False).success
+               for k in range(config.eval_episodes))
+    return wins / config.eval_episodes
+
+
+EPISODE_GIF = "episode.gif"
+
+
+class _Filmed(gym.Wrapper):
+    """Keeps a frame of the map after the reset and after every step."""
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        self.frames: list = []
+
+    def reset(self, **kwargs):
+        out = self.env.reset(**kwargs)
+        self.frames = [self.env.render()]
+        return out
+
+    def step(self, action):
+        out = self.env.step(action)
+        self.frames.append(self.env.render())
+        return out
+
+
+def film_episode(kb_dir: Path, domain: Path, novelties: list[str], index: int, config: RunConfig,
+                 planner, path: Path) -> bool:
+    """The KB of ``kb_dir`` on stage ``index``'s first evaluation map, learning off, saved as a
+    GIF at ``path``; whether the episode reached the goal."""
+    from kb_agent.world import make_env
+    from kb_agent.world.render import save_episode
+
+    env = _Filmed(make_env(domain, novelties, render_mode="rgb_array", max_steps=config.max_steps))
+    probe = agent_class(config.method).from_domain(kb_dir, method=config.method, budget=config.learning_budget(),
+                                                   planner=planner, seed=config.seed, max_steps=config.max_steps)
+    success = probe.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, 0), learn=False).success
+    save_episode(env.frames, path, fps=6, scale=3)
+    return success
+
+
+def measure_forgetting(run_dir: Path, final_dir: Path, curriculum: Curriculum, config: RunConfig,
+                       planner) -> dict[str, float]:
+    """Success in each earlier stage's world of the KB the curriculum ended with, kept in the
+    run directory (measured once: a resumed run reads it back)."""
+    from kb_agent.world import make_env
+
+    path = run_dir / FORGETTING
+    if path.is_file():
+        return read_json(path)
+    domain = curriculum.domain_dir()
+    rates = {f"{index:02d}_{stage.label}": probe_success(
+                 final_dir, make_env(domain, curriculum.novelties_at(index), max_steps=config.max_steps),
+                 index, config, planner)
+             for index, stage in enumerate(curriculum.stages[:-1])}
+    write_text(path, json.dumps(rates, indent=2) + "\n")
+    return rates
+
+
+def read_forgetting(run_dir: Path) -> dict[str, float] | None:
+    path = run_dir / FORGETTING
+    return read_json(path) if path.is_file() else None
