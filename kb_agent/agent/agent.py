@@ -35,6 +35,7 @@ from kb_agent.pddl import read_dir
 from kb_agent.planning import Planner, PlanResult
 
 REPLANS = 12  # plans per episode before the agent gives the episode up
+RETRIES = 2  # more tries of a step that did nothing where its action once did otherwise
 
 
 @dataclass
@@ -117,6 +118,7 @@ class Agent:
         episode_start = session.info  # a gap closed by models must be closed from here too
         result = EpisodeResult(False, 0)
         seen: set[tuple] = set()  # the failures recovered from in this episode
+        misses: dict[tuple, int] = {}  # learning off: how often each failure came
         for _ in range(REPLANS):
             if session.info["is_success"] or session.done:
                 break
@@ -146,9 +148,15 @@ class Agent:
             if failure.kind is FailureKind.PRECONDITION and self.by_chance(failure):
                 self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
                 continue  # not a gap: the action works by chance (FF-Replan replans, so do we)
+            if learn and failure.kind is FailureKind.PRECONDITION and self.retried(session, failure):
+                self.reporter.emit("event", f"{failure.operator} worked when tried again: it works by chance")
+                continue
             key = (failure.operator, failure.args, failure.kind, failure.before)
             again = key in seen
             seen.add(key)
+            misses[key] = misses.get(key, 0) + 1
+            if not learn and misses[key] <= RETRIES:
+                continue  # replanned from here: a world that moves may allow next time what it refused
             if again and learn:  # what was learned from it did not hold: a loop, escalated to RL
                 self.reporter.emit("event", f"{failure.operator} failed again as before: RL takes over")
             records = len(self.records)
@@ -158,6 +166,27 @@ class Agent:
             result.learned += [name for r in self.records[records:] for name in r.operators]
         result.success, result.steps = bool(session.info["is_success"]), session.steps
         return result
+
+    def retried(self, session: Session, failure: Failure) -> bool:
+        """A scripted step that did nothing where its action once did otherwise from the same
+        state is tried again, up to RETRIES times, before anything is learned: a surprise is
+        repeated before it is believed. True when the world did it after all (the transition
+        log then holds two outcomes from one state in this novelty: chance)."""
+        executor = self.store.get(failure.operator)
+        if not self.method.experiments or not self.budget.action_models or executor is None or \
+                self.store.learned(failure.operator) is not None:
+            return False
+        actions = executor.actions(failure.args)
+        if len(actions) != 1 or not self.models.conflicts.get(actions[0]):
+            return False
+        for _ in range(RETRIES):
+            if session.done or session.state != failure.before:
+                return False
+            taken = len(session.transitions)
+            executor.run(session, failure.args)
+            if any(t.effect for t in session.transitions[taken:]):
+                return True
+        return False
 
     def by_chance(self, failure: Failure) -> bool:
         """Whether a failure with no effect is a miss of an action seen both to work and not

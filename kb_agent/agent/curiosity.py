@@ -51,6 +51,7 @@ class Curiosity:
     def __init__(self, kb: KnowledgeBase, detector: Detector, store: ExecutorStore, log: TransitionLog):
         self.kb, self.detector, self.store, self.log = kb, detector, store, log
         self.label = ""  # the novelty the agent is in (set at each impasse)
+        self.stale: set[tuple] = set()  # (action, context) tried only in words the KB has outgrown
 
     def choose(self, trial: KnowledgeBase, state: State, info: dict, failure: Failure | None) -> Experiment | None:
         """The experiment of largest expected information gain per step (None: nothing untried)."""
@@ -69,9 +70,10 @@ class Curiosity:
                 # the failed operator's precondition holds: what else it needs can only be new
                 held = ranks[action] == 3 and self.kb.applicable(failure.operator, failure.args, reached)
                 probe = held and _more(key[1], most.get(action, {}))
-                if not facts and (new or ranks[action] != 2):
+                if not facts and (new or ranks[action] != 2) and (action, key) not in self.stale:
                     continue  # nothing new here (where the novelty brought no new thing but an
-                    # action, that action is tried in every context it was not)
+                    # action, that action is tried in every context it was not; so is one
+                    # tried here only before the KB had the name of what it did)
                 if facts and not probe and any(facts <= other for other in before):
                     continue  # it met these new things together already
                 unseen = facts.difference(*before)
@@ -110,18 +112,26 @@ class Curiosity:
         """Since the novelty: the (action, context) pairs tried, each action's effect rate, the
         sets of facts about new things each action was tried with, and the most of each item
         it was tried carrying."""
-        tried, rates, met, most = set(), {}, {}, {}
+        tried, stale, rates, met, most = set(), set(), {}, {}, {}
         for action in actions:
             effective = [s for s, seen in self.log.effective.get(action, {}).items() if seen.era == self.log.era]
             idle = [s for s, seen in self.log.ineffective.get(action, {}).items() if seen.era == self.log.era]
             contexts = [self.context(s) for s in effective + idle]
-            tried |= {(action, key) for key in contexts}
+            # a context described before the KB learned a name it holds (the trader's
+            # greeted state) was not told apart from one without it: not tried yet
+            table = {**self.log.effective.get(action, {}), **self.log.ineffective.get(action, {})}
+            current = []
+            for s in effective + idle:
+                outgrown = self.log.unknown_then(table[s].words, table[s].era)
+                (stale if outgrown else tried).add((action, self.context(s)))
+                current += [] if outgrown else [s]
             rates[action] = (len(effective) + 1) / (len(effective) + len(idle) + 2)
-            met[action] = list({frozenset(self._new_facts(s, new, marked)) for s in effective + idle})
+            met[action] = list({frozenset(self._new_facts(s, new, marked)) for s in current})
             most[action] = {}
             for _, carried in contexts:
                 for item, n in carried:
                     most[action][item] = max(n, most[action].get(item, 0))
+        self.stale = stale - tried
         return tried, rates, met, most
 
     def modelled(self, trial: KnowledgeBase, actions: list[str]) -> tuple[set[str], set[str]]:

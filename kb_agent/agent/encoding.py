@@ -120,7 +120,13 @@ class Layout:
 
     def goal(self, start: State, expected: State) -> Goal:
         """The goal of reaching ``expected`` from ``start``: every goal feature the change
-        touches, as at-least (it grew), at-most (it shrank) or equal (a fact turned over)."""
+        touches, as at-least (it grew), at-most (it shrank) or equal (a fact turned over).
+
+        What shrinks is what the change costs, not what it is for: where something grows or
+        a fact turns over, counts that shrink are left free. As absolute bounds (at most 3
+        sticks, from the 7 held at the failure) they would make the goal unreachable from
+        any state holding more, which exploration makes all the time (craft sticks on the
+        way, then the pogo stick: still 7 after it), and no hindsight goal would teach it."""
         before, after = self.feature_values(start), self.feature_values(expected)
         at_least = np.zeros_like(after)
         at_most = np.zeros_like(after)
@@ -131,6 +137,10 @@ class Layout:
                 (at_least if after[i] > before[i] else at_most)[i] = 1.0
             else:
                 at_least[i] = at_most[i] = 1.0
+        gains = at_least.astype(bool)
+        if gains.any():
+            costs = at_most.astype(bool) & ~gains
+            at_most[costs] = 0.0
         return Goal(after, at_least, at_most)
 
     def action_mask(self, action_names: list[str]) -> np.ndarray:

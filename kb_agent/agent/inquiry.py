@@ -32,6 +32,7 @@ from kb_agent.agent.action_models.closing import ModelGaps, explains, observed
 from kb_agent.agent.amounts import next_amount
 from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
+from kb_agent.agent.diagnosis import diagnose
 from kb_agent.agent.doubts import next_doubt
 from kb_agent.agent.executors import ScriptedExecutor, Session
 from kb_agent.agent.methods import LearningBudget
@@ -105,6 +106,7 @@ class Inquiry:
             experiments += 1
             planned = (planned[0], planned[1], planned[2] + 1)
             self._run(trial, experiment, session)
+            self._meet(session, label, episode_start)
         if not session.info["is_success"]:
             self.reporter.emit("event", f"experiments: {experiments} in {session.steps - first} env steps left "
                                "the gap open")
@@ -116,6 +118,15 @@ class Inquiry:
         return LearningRecord(label, failed or "no plan", None, 0, 0, True, time.perf_counter() - started, [],
                               operators=used, evaluation=float("nan"), closed_by="experiments",
                               experiments=experiments)
+
+    def _meet(self, session: Session, label: str, episode_start: dict) -> None:
+        """What an experiment showed that the KB has no name for (a state never seen before,
+        e.g. the trader greeted after one interaction) joins it, as at a diagnosis, so the
+        contexts that follow tell it apart and the rules can test it."""
+        unknowns = self.detector.unknowns(session.info)
+        if unknowns.entities or unknowns.states:
+            diagnose(self.kb, self.detector, None, session.info, label, episode_start)
+            self.log.follow(self.kb)
 
     def models(self, failed: str, provenance: Provenance):
         """Rules from all evidence (for a KB action with chance outcomes, where it can work), and a trial KB with

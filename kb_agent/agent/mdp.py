@@ -4,7 +4,8 @@ Episodes reset the world to new seeded maps with a failure state's inventory, se
 item, faced entity, entity counts and entity states (as far as the world allows); when an
 executor failed from several states, each episode draws one of them (with its own goal). The goal
 is the failed operator's expected effects; the reward is the relaxed HER reward (0 when the
-goal holds, -1 otherwise). Observations, goals and actions use the KB's placeholder
+goal holds, -1 otherwise). An action that did nothing is masked until the state changes, so
+an episode never spends itself repeating a no-op. Observations, goals and actions use the KB's placeholder
 layout, so their sizes are fixed across novelties.
 """
 
@@ -18,6 +19,7 @@ import numpy as np
 
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout, compute_reward
+from kb_agent.agent.executors import DeadEnds
 
 
 @dataclass(frozen=True)
@@ -80,6 +82,7 @@ class ExecutorMDP(gym.Env):
         self.action_space = gym.spaces.Discrete(layout.n_actions)
         self._steps = 0
         self._world_actions: dict[str, int] = {}
+        self._dead_ends = DeadEnds()
 
     def compute_reward(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
         return compute_reward(achieved_goal, desired_goal, info)
@@ -92,7 +95,7 @@ class ExecutorMDP(gym.Env):
         achieved = self.goal.achieved(values, self._start_values if self.hindsight_subgoals else None)
         desired = self.goal.vector()
         success = bool(compute_reward(achieved, desired) == 0.0)
-        mask = self.layout.action_mask(info["action_names"])
+        mask = self._dead_ends.mask(state, self.layout.action_mask(info["action_names"]))
         return ({"observation": self.layout.observation(obs, info, values), "achieved_goal": achieved,
                  "desired_goal": desired},
                 {"is_success": success, "action_mask": mask, "world": info, "state": state})
@@ -103,6 +106,7 @@ class ExecutorMDP(gym.Env):
             self._rng = np.random.default_rng(seed)
         self._steps = 0
         self._start_values = None
+        self._dead_ends = DeadEnds()
         world_seed = int(self._rng.integers(2**31 - 1))
         start, self.goal = self._draw_start()
         obs, info = self.world.reset(seed=world_seed, options=start.options() if start else None)
@@ -137,6 +141,8 @@ class ExecutorMDP(gym.Env):
             raise ValueError(f"action slot {action} ({name!r}) is not available in this world (masked)")
         obs, _, world_done, world_cut, info = self.world.step(self._world_actions[name])
         self._steps += 1
+        if not info["action_effect"]:  # masked while the state stays the same: no loop on a no-op
+            self._dead_ends.add(self._state, int(action))
         if self.return_share and info["action_effect"]:
             self._remember(info)
         encoded, out = self._encode(obs, info)

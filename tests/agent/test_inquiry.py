@@ -151,3 +151,35 @@ def test_a_miss_of_an_action_that_works_by_chance_is_tried_again(planner, tmp_pa
     missed = [r for r in (agent.run_episode(env, seed=100 + k, learn=False) for k in range(10))
               if any(f.reason == "no rule applies" and "craft_plank" in f.operator for f in r.failures)]
     assert any(r.success for r in missed)
+
+
+def test_a_step_that_missed_where_it_once_worked_is_tried_again_before_learning(planner):
+    """From a real env run: the busy trader trades half the time. The first miss of `trade`
+    (from the very state where it always worked) is repeated before anything is learned; the
+    repeat works on some try, so the miss is chance: no RL step, and the agent replans."""
+    agent = Agent.from_domain("trading", method="infogain", planner=planner, budget=LearningBudget(total_steps=500))
+    assert agent.run_episode(make_env("trading"), seed=0).success
+    agent.enter_novelty("busy_trader")
+    env = make_env("trading", ["busy_trader"])
+    results = [agent.run_episode(env, seed=20 + k) for k in range(4)]
+    assert all(r.success for r in results) and all(r.steps == 0 for r in agent.records)  # no RL
+    assert "trade" in agent.models.chance
+    missed = [r for r in (agent.run_episode(env, seed=200 + k, learn=False) for k in range(8))
+              if any(f.operator == "trade" for f in r.failures)]
+    assert missed and all(r.success for r in missed)
+
+
+def test_a_state_an_experiment_shows_joins_the_kb_and_what_it_changed_is_tried_again(planner):
+    """From a real env run (NovelGym's mi_cantplan): no trees, and the trader gives logs on
+    every second interaction. The first `interact` shows a state no one had a name for (the
+    trader greeted): it joins the KB at once, the contexts before it count as untried, and
+    both rules are found, by experiments alone; learning off, the agent plans with them."""
+    agent = Agent.from_domain("trading", method="infogain", planner=planner, budget=LearningBudget(total_steps=300))
+    agent.run_episode(make_env("trading"), seed=0)
+    agent.enter_novelty("trader_logs_no_trees")
+    env = make_env("trading", ["trader_logs_no_trees"])
+    assert all(agent.run_episode(env, seed=10 + k).success for k in range(3))
+    assert "greeted" in agent.kb.predicates and all(r.steps == 0 for r in agent.records)  # no RL
+    interact = [op for op in agent.kb.enabled_operators() if op.meta.action == "interact"]
+    assert len(interact) == 2  # greet, then trade logs
+    assert all(agent.run_episode(env, seed=300 + k, learn=False).success for k in range(5))

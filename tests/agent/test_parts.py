@@ -81,6 +81,49 @@ def test_hindsight_goals_cover_the_sub_goals_reached(pogostick_kb):
     assert compute_reward(achieved, achieved) == 0.0  # relabelled with itself: reached
 
 
+def test_what_an_operator_costs_is_left_free_in_its_goal(pogostick_kb):
+    """craft_pogo_stick from 7 sticks: the goal is the pogo stick, not "at most 3 sticks",
+    which a state holding more (sticks crafted on the way) could never reach."""
+    kb = pogostick_kb
+    layout = Layout(kb)
+    ref = lambda item: FluentRef("inventory", (item,))  # noqa: E731
+    start = kb.apply("approach", ("air", "crafting_table"), kb.task.init).with_changes(
+        values={ref("stick"): 7, ref("plank"): 4, ref("rubber"): 1})
+    goal = layout.goal(start, kb.apply("craft_pogo_stick", (), start))
+    index = {f.entity: i for i, f in enumerate(layout.features) if f and f.symbol == "inventory"}
+    assert goal.at_least[index["pogo_stick"]] == 1.0
+    assert not goal.at_most.any()  # sticks, planks and rubber spent are free
+    richer = kb.apply("craft_pogo_stick", (), start.with_changes(values={ref("stick"): 11}))
+    assert goal.reached(layout.feature_values(richer))
+    # an operator that only spends keeps its costs: they are all it does
+    spend = kb.apply("craft_stick", (), start)
+    assert layout.goal(start, spend).at_least[index["stick"]] == 1.0
+    only_costs = start.with_changes(values={ref("plank"): 2})
+    assert layout.goal(start, only_costs).at_most[index["plank"]] == 1.0
+
+
+def test_mdp_masks_an_action_that_did_nothing_until_the_state_changes(pogostick_kb):
+    kb = pogostick_kb
+    env = make_env(POGOSTICK)
+    obs, info = env.reset(seed=0, options={"facing": "tree"})
+    detector = Detector(kb)
+    for action in info["action_names"]:
+        kb.add_action(action, "initial")
+    state = detector.state(info)
+    layout = Layout(kb)
+    goal = layout.goal(state, kb.apply("craft_plank", (), state.with_changes(
+        values={FluentRef("inventory", ("tree_log",)): 1})))
+    mdp = ExecutorMDP(env, layout, detector, [(StartState.from_info(info), goal)], max_steps=20, seed=1)
+    obs, info = mdp.reset(seed=2)
+    craft = layout.actions.index("craft_plank")
+    assert info["action_mask"][craft]
+    _, _, _, _, info = mdp.step(craft)  # no log yet: nothing happens
+    assert not info["world"]["action_effect"] and not info["action_mask"][craft]
+    _, _, _, _, info = mdp.step(layout.actions.index("break"))  # a log: the state changed
+    assert info["action_mask"][craft]
+    assert mdp.reset(seed=3)[1]["action_mask"][craft]  # a new episode forgets
+
+
 def test_mdp_resets_to_the_failure_state_and_rewards_the_goal(pogostick_kb):
     kb = pogostick_kb
     env = make_env(POGOSTICK)
