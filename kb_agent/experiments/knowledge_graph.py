@@ -47,11 +47,12 @@ def knowledge_graph(kb: KnowledgeBase, hide: tuple[str, ...] = ()) -> nx.DiGraph
     return graph
 
 
-def _layers(graph: nx.DiGraph) -> dict[str, int]:
-    """Each node's distance from the things nothing gives (what the world holds), for a
-    left-to-right drawing from raw things to the goal."""
-    sources = [n for n, d in graph.nodes(data=True) if d["kind"] == "thing" and not any(
-        graph.nodes[p].get("enabled", False) for p in graph.predecessors(n))] or list(graph)[:1]
+def _layers(graph: nx.DiGraph, held: set[str] = frozenset()) -> dict[str, int]:
+    """Each node's distance from what the world holds at the start (``held``) and the things
+    nothing gives, for a left-to-right drawing from raw things to the goal (a cycle, trees
+    felled for saplings that grow trees, starts where the world has some)."""
+    sources = [n for n, d in graph.nodes(data=True) if d["kind"] == "thing" and (n in held or not any(
+        graph.nodes[p].get("enabled", False) for p in graph.predecessors(n)))] or list(graph)[:1]
     depth = nx.multi_source_dijkstra_path_length(graph, sources) if sources else {}
     last = max(depth.values(), default=0) + 1
     return {n: depth.get(n, last) for n in graph}
@@ -75,7 +76,10 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
     graph.remove_nodes_from([n for n, d in list(graph.nodes(data=True))
                              if d["kind"] == "operator" and not d["enabled"] and n not in gone])
     graph.remove_nodes_from([n for n in list(graph) if graph.degree(n) == 0])
-    for node, layer in _layers(graph).items():
+    init = kb.task.init
+    held = {a for ref, value in init.values.items() if value for a in ref.args} | {a for atom in init.atoms
+                                                                                  for a in atom.args}
+    for node, layer in _layers(graph, held - set(hide)).items():
         graph.nodes[node]["layer"] = layer
     pos = nx.multipartite_layout(graph, subset_key="layer", align="vertical", scale=1.0)
     fig, ax = plt.subplots(figsize=(max(8, 1.8 * (1 + max(nx.get_node_attributes(graph, "layer").values(),
