@@ -124,23 +124,27 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     if done:
         reporter.emit("message", f"resuming {run_dir}: {len(done)} stage(s) done, from {start_dir}")
     results = list(done)
+    # probes (jump-start, the GIF, forgetting) evaluate a fixed KB: a problem that timed out
+    # once is not waited out again in each of their episodes
+    probes = Planner(timeout=config.planner_timeout, patience=config.planner_timeout, cache=planner.cache,
+                     retry_timeouts=False)
     for index, stage in enumerate(curriculum.stages):
         if index < len(done):
             continue
         novelties = curriculum.novelties_at(index)
         began = stage_dir(run_dir, index - 1, results[-1].stage) if results else domain
-        jump = probe_success(began, make_env(domain, novelties, max_steps=config.max_steps), index, config, planner)
+        jump = probe_success(began, make_env(domain, novelties, max_steps=config.max_steps), index, config, probes)
         env = make_env(domain, novelties, max_steps=config.max_steps)
         result = run_stage(agent, env, index, stage.label, novelties, stage.episodes, config, reporter)
         result.jump_start = jump
         out = stage_dir(run_dir, index, stage.label)
         save_knowledge(agent, out, domain, previous=results[-1] if results else None, result=result)
-        film_episode(out, domain, novelties, index, config, planner, out / EPISODE_GIF)
+        film_episode(out, domain, novelties, index, config, probes, out / EPISODE_GIF)
         results.append(result)
         append_record(run_dir / "metrics.jsonl", asdict(result))
     if len(results) > 1:
         last = results[-1]
-        measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, planner)
+        measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, probes)
     return results
 
 

@@ -100,7 +100,7 @@ class Planner:
     """
 
     def __init__(self, engine: str = "enhsp", timeout: float = 10.0, cache: PlanCache | None = None,
-                 patience: float | None = None):
+                 patience: float | None = None, retry_timeouts: bool = True):
         if timeout <= 0:
             raise ValueError("the planner timeout must be positive")
         self.engine, self.timeout = engine, float(timeout)
@@ -110,6 +110,11 @@ class Planner:
         self.engine_runs = self.timeouts = 0  # calls to the engine; of them, calls that timed out
         self.seconds = 0.0  # wall time spent in engine calls
         self._java_checked: str | None | bool = False
+        # False: a problem that timed out times out again without a run (a probe's hundred
+        # episodes must not each wait out a problem no plan comes for); kept apart from the
+        # cache, which holds answers only
+        self.retry_timeouts = retry_timeouts
+        self._timed_out: set[str] = set()
 
     def solve(self, kb: KnowledgeBase, init: State | None = None) -> PlanResult:
         """A plan for the KB's task, from ``init`` when given (the KB is not changed). A metric
@@ -128,7 +133,11 @@ class Planner:
         cached = self.cache.get(key)
         if cached is not None:
             return PlanResult(cached.status, cached.plan, cached.engine, 0.0, cached.message, cached=True)
+        if key in self._timed_out:
+            return PlanResult(PlanStatus.TIMEOUT, (), self.engine, 0.0, "timed out before on this problem", cached=True)
         result = self._run(domain, problem, kb)
+        if result.status is PlanStatus.TIMEOUT and not self.retry_timeouts:
+            self._timed_out.add(key)
         if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
             self.cache.put(key, result)
         return result

@@ -98,3 +98,23 @@ def test_user_domains_plan_and_validate(name):
     result = Planner(timeout=30).solve(kb)
     assert result.solved, result.message
     assert kb.validate_plan(result.as_pairs())
+
+
+def test_a_probe_planner_does_not_wait_out_a_timeout_twice(pogostick_kb, monkeypatch):
+    """A probe evaluates a fixed KB over many episodes: a problem that timed out once times
+    out again at once (the run's own planner, retry_timeouts=True, tries again)."""
+    calls = []
+
+    def slow(*args, **kwargs):
+        calls.append(args)
+        return PlanStatus.TIMEOUT, [], "no plan within the timeout"
+
+    monkeypatch.setattr(planner_module, "java_problem", lambda: None)
+    monkeypatch.setattr("kb_agent.planning.up_bridge.solve", slow)
+    probe = Planner(timeout=1, retry_timeouts=False)
+    first, again = probe.solve(pogostick_kb), probe.solve(pogostick_kb)
+    assert first.status is again.status is PlanStatus.TIMEOUT and again.cached
+    runs = len(calls)
+    assert runs == probe.engine_runs and runs >= 1  # the portfolio's searches, once
+    Planner(timeout=1).solve(pogostick_kb)
+    assert len(calls) == 2 * runs  # the run's planner is not told
