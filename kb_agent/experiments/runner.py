@@ -125,8 +125,9 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
         reporter.emit("message", f"resuming {run_dir}: {len(done)} stage(s) done, from {start_dir}")
     results = list(done)
     # probes (jump-start, the GIF, forgetting) evaluate a fixed KB: a problem that timed out
-    # once is not waited out again in each of their episodes
-    probes = Planner(timeout=config.planner_timeout, patience=config.planner_timeout, cache=planner.cache,
+    # (with the run's patience, so a busy machine changes no answer) is not waited out again
+    # in each of their episodes
+    probes = Planner(timeout=config.planner_timeout, patience=config.planner_patience, cache=planner.cache,
                      retry_timeouts=False)
     for index, stage in enumerate(curriculum.stages):
         if index < len(done):
