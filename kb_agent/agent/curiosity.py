@@ -121,9 +121,9 @@ class Curiosity:
             # greeted state) was not told apart from one without it: not tried yet
             table = {**self.log.effective.get(action, {}), **self.log.ineffective.get(action, {})}
             current = []
-            for s in effective + idle:
+            for s, key in zip(effective + idle, contexts):
                 outgrown = self.log.unknown_then(table[s].words, table[s].era)
-                (stale if outgrown else tried).add((action, self.context(s)))
+                (stale if outgrown else tried).add((action, key))
                 current += [] if outgrown else [s]
             rates[action] = (len(effective) + 1) / (len(effective) + len(idle) + 2)
             met[action] = list({frozenset(self._new_facts(s, new, marked)) for s in current})

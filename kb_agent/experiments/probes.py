@@ -32,11 +32,16 @@ FORGETTING = "forgetting.json"
 def probe_success(kb_dir: Path, env, index: int, config: RunConfig, planner) -> float:
     """The success rate, learning off, of a fresh agent loaded from ``kb_dir`` on the
     evaluation maps of stage ``index``."""
-    probe = agent_class(config.method).from_domain(kb_dir, method=config.method, budget=config.learning_budget(),
-                                                   planner=planner, seed=config.seed, max_steps=config.max_steps)
+    probe = _probe(kb_dir, config, planner)
     wins = sum(probe.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k), learn=False).success
                for k in range(config.eval_episodes))
     return wins / config.eval_episodes
+
+
+def _probe(kb_dir: Path, config: RunConfig, planner):
+    """A fresh agent of the run's method and settings, loaded from ``kb_dir``."""
+    return agent_class(config.method).from_domain(kb_dir, method=config.method, budget=config.learning_budget(),
+                                                  planner=planner, seed=config.seed, max_steps=config.max_steps)
 
 
 EPISODE_GIF = "episode.gif"
@@ -68,9 +73,7 @@ def film_episode(kb_dir: Path, domain: Path, novelties: list[str], index: int, c
     from kb_agent.world.render import save_episode
 
     env = _Filmed(make_env(domain, novelties, render_mode="rgb_array", max_steps=config.max_steps))
-    probe = agent_class(config.method).from_domain(kb_dir, method=config.method, budget=config.learning_budget(),
-                                                   planner=planner, seed=config.seed, max_steps=config.max_steps)
-    success = probe.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, 0), learn=False).success
+    success = _probe(kb_dir, config, planner).run_episode(env, seed=seeds.evaluation_episode(config.seed, index, 0), learn=False).success
     save_episode(env.frames, path, fps=6, scale=3)
     return success
 
