@@ -33,8 +33,7 @@ class HERAgent(Agent):
         goal = task_goal(layout, self.kb, session.state)
         if learn and self._task_label != self.label:  # a new novelty: adapt the one policy to it
             self._task_label = self.label
-            weights = exploration_weights(layout, self.kb, self.budget.exploration_boost,
-                                          used=self.store.used_actions())
+            weights = exploration_weights(layout, self.kb, self.budget.exploration_boost)
             learner, result, _ = self.trainer.train(self.label, len(self.records), layout, [(None, goal)], env,
                                                     self.store.last_learner, self.method.transfer, weights)
             self.records.append(LearningRecord(self.label, "task", None, result.steps, result.episodes,

@@ -68,7 +68,7 @@ class LearningBudget:
     # (beyond the paper); RL stops as soon as a plan with them exists. False: the paper's way
     action_models: bool = True
     experiment_steps: int = 1_500  # env steps an impasse may spend on experiments before RL takes over
-    model_check_first: int = 2_000  # env steps of RL before the first plan check on new evidence
+    model_check_first: int = 1_000  # env steps of RL before the first plan check on new evidence
     model_check_every: int = 20_000  # env steps between plan checks, besides new evidence
     evidence_episodes: int = 30  # greedy episodes that test a learned executor and give its evidence
     overrides: dict[str, Any] = field(default_factory=dict)  # any other DQNConfig / HERConfig field
@@ -98,8 +98,8 @@ def _number(value) -> bool:
 
 # The executors' learner settings, the same for every method (each may be overridden through
 # LearningBudget.overrides); the rest are DQNConfig's / HERConfig's defaults.
-EXECUTOR_SETTINGS: dict[str, Any] = dict(exploration_steps=2_000, learning_starts=1000,
-                                         target_update_interval=1000, exploration_final_eps=0.02,
+EXECUTOR_SETTINGS: dict[str, Any] = dict(exploration_steps=2_000, learning_starts=200, train_freq=1,
+                                         target_update_interval=100, exploration_final_eps=0.02,
                                          hidden_sizes=(128, 128))
 
 

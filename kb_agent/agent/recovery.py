@@ -139,7 +139,7 @@ class Recovery:
         check = (ModelCheck(self.gaps, name, states, observed, self.budget.model_check_first,
                             self.budget.model_check_every) if self.budget.action_models else None)
         weights = exploration_weights(layout, self.kb, self.budget.exploration_boost,
-                                      focus(self.kb, self.store, failure), self.store.used_actions())
+                                      focus(self.kb, self.store, failure))
         learner, result, mdp = self.trainer.train(label, len(self.records), layout, tasks, env, previous,
                                                   transfer=refine or self.method.transfer, weights=weights,
                                                   stop=check)

@@ -95,20 +95,21 @@ def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: in
 
 
 def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
-                        focus: set[str] = frozenset(), used: set[str] = frozenset()) -> np.ndarray:
+                        focus: set[str] = frozenset()) -> np.ndarray:
     """Knowledge-guided exploration: random actions favour what the diagnosis marked as new
     (actions in filled slots, actions that name a new entity) and what the failed operator
-    itself involves (``focus``: its own actions, and actions on the entities it tests), and
-    disfavour known actions that no operator of the KB uses (``used`` lists those that are)."""
+    itself involves (``focus``: its own actions, and actions on the entities it tests).
+
+    Known actions that no operator uses keep their weight: those are the moves (forward,
+    left, right), which no operator names because ``approach`` hides them, and which are
+    what a novelty about *where* the agent stands needs (trade from 2 steps away, plant
+    where there is room). Disfavoured, they were 1 random action in 28 there, and a
+    4-step solution was found in 17 of 160 episodes."""
     new = new_entities(kb)
     weights = np.ones(layout.n_actions, dtype=np.float64)
     for i, action in enumerate(layout.actions):
-        if action is None:
-            continue
-        if is_new_action(kb, action, new) or action in focus:
+        if action is not None and (is_new_action(kb, action, new) or action in focus):
             weights[i] = boost
-        elif used and action not in used:
-            weights[i] = 1.0 / boost
     return weights
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Iterator
 
 from kb_agent.agent.executors import (
-    Executor, LearnedExecutor, ScriptedExecutor, groundings, scripted_executors, template_match,
+    Executor, LearnedExecutor, ScriptedExecutor, groundings, scripted_executors,
 )
 from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.errors import KBAgentError
@@ -85,11 +85,6 @@ class ExecutorStore:
             executor = self.executors.get(name)
             if executor is not None and len(executor.template) == 1:
                 yield from ((name, args) for args in groundings(op, executor.template[0], action, context))
-
-    def used_actions(self) -> set[str]:
-        """Env actions the KB's operators are carried out with (templates filled every way)."""
-        return {a for executor in self.executors.values() for template in executor.template
-                for a in self.kb.actions if template_match(template, a) is not None}
 
     # --- on disk -----------------------------------------------------------------------
 

@@ -20,6 +20,7 @@ Arguments of the superseded operator are lifted back to its parameters.
 from __future__ import annotations
 
 import json
+from collections import Counter
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -119,6 +120,8 @@ def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...
         *(end.atoms for _, end in evidence.runs))
     adds = true_after & frozenset.union(*(end.atoms - start.atoms for start, end in evidence.runs))
     deletes = false_after & frozenset.union(*(start.atoms - end.atoms for start, end in evidence.runs))
+    if not superseded.params:  # runs of other groundings are not told apart (see _likely_values)
+        adds |= _likely_values(evidence, deletes, adds)
     effects: list = [Delete(lift_atom(a)) for a in sorted(deletes, key=str)]
     effects += [Add(lift_atom(a)) for a in sorted(adds, key=str)]
     for ref, delta in _constant_deltas(evidence).items():
@@ -127,6 +130,34 @@ def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...
     pre = And(tuple(precondition)) if len(precondition) != 1 else precondition[0]
     op = Operator(name, superseded.params, pre, tuple(effects), provenance=provenance)
     return op.with_meta(supersedes=superseded.name, support=len(evidence.runs))
+
+
+def _likely_values(evidence: Evidence, deletes: frozenset[Atom], adds: frozenset[Atom]) -> set[Atom]:
+    """The likeliest end value of each one-valued predicate the effects would leave with none.
+
+    A unary predicate true of exactly one thing in every state seen (``facing``, ``holding``)
+    is one-valued. Where the runs deleted its start value but ended on different values (a
+    trade from 2 steps away ends facing air, a wall or a tree), SAM's rule keeps the delete
+    and no add, and the planner's model is left facing nothing: no ``approach (facing ?from)``
+    applies after it, and a plan that needs one is searched for until the planner gives up.
+    The value seen most often at the end is added instead (ties: the first by name), as
+    FF-Replan plans with the likely outcome. A learned operator succeeds when its executor's
+    goal holds, whatever it ends facing, and the next step that does not apply replans.
+
+    Only for an operator without parameters: the evidence does not say which arguments each
+    run had, so the ends of ``approach tree`` and ``approach crafting_table`` runs would look
+    like varied outcomes of one (a known gap: such an operator loses ``(facing ?to)``)."""
+    states = [state for run in evidence.runs for state in run]
+    likely: set[Atom] = set()
+    for predicate in sorted({a.predicate for a in states[0].atoms if len(a.args) == 1}):
+        values = [[a for a in state.atoms if a.predicate == predicate] for state in states]
+        one_valued = all(len(v) == 1 and len(v[0].args) == 1 for v in values)
+        if not one_valued or not any(a.predicate == predicate for a in deletes) or any(
+                a.predicate == predicate for a in adds):
+            continue
+        ends = Counter(v[0] for v in values[1::2])  # states alternate start, end
+        likely.add(min(ends, key=lambda atom: (-ends[atom], str(atom))))
+    return likely
 
 
 def _constant_deltas(evidence: Evidence) -> dict[FluentRef, int | float]:

@@ -13,7 +13,7 @@ from kb_agent.agent.encoding import Layout, compute_reward, squash
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import FailureKind, check
 from kb_agent.agent.writeback import Evidence, learn_operator
-from kb_agent.kb import Add, Atom, Entity, FluentRef, NumericEffect, Num, OperatorMeta
+from kb_agent.kb import Add, Atom, Delete, Entity, FluentRef, NumericEffect, Num, OperatorMeta
 from kb_agent.errors import KBAgentError
 from kb_agent.world import make_env
 from tests.conftest import POGOSTICK
@@ -163,6 +163,24 @@ def test_write_back_follows_sam(pogostick_kb):
     assert NumericEffect("increase", FluentRef("inventory", ("tree_log",)), Num(1)) in op.effects
     assert op.meta == OperatorMeta(supersedes="break", support=2)
     kb.add_operator(op)  # the KB accepts it: every symbol is known
+
+
+def test_a_one_valued_fact_left_open_by_the_runs_takes_its_likeliest_end_value(pogostick_kb):
+    """Runs that end facing different things (a trade from 2 steps away) still leave the
+    model facing something, or no approach could follow it in a plan."""
+    kb = pogostick_kb
+    start = at_tree(kb)
+    facing = lambda name: start.with_changes(add=[Atom("facing", (name,))],  # noqa: E731
+                                             delete=[Atom("facing", ("tree",))])
+    evidence = Evidence([(start, facing("wall")), (start, facing("air")), (start, facing("air"))])
+    op = learn_operator(kb, kb.operators["break"], (), evidence, "learned_break_1", "learned:x")
+    assert Delete(Atom("facing", ("tree",))) in op.effects
+    assert Add(Atom("facing", ("air",))) in op.effects and Add(Atom("facing", ("wall",))) not in op.effects
+    # holding never changed, and a run ending on one value keeps SAM's add as it was
+    assert not any(isinstance(e, Add) and e.atom.predicate == "holding" for e in op.effects)
+    evidence = Evidence([(start, facing("wall"))])
+    op = learn_operator(kb, kb.operators["break"], (), evidence, "learned_break_1", "learned:x")
+    assert [e for e in op.effects if isinstance(e, Add)] == [Add(Atom("facing", ("wall",)))]
 
 
 def test_evidence_survives_saving(pogostick_kb, tmp_path):
