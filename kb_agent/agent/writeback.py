@@ -19,6 +19,7 @@ Arguments of the superseded operator are lifted back to its parameters.
 
 from __future__ import annotations
 
+import itertools
 import json
 from collections import Counter
 from dataclasses import dataclass, field, replace
@@ -98,41 +99,80 @@ def _lift(name: str, lifting: dict[str, str]) -> str:
     return lifting.get(name, name)
 
 
+@dataclass(frozen=True)
+class _Run:
+    """One successful run with its arguments lifted back to the operator's parameters."""
+
+    start: frozenset[Atom]
+    end: frozenset[Atom]
+    deltas: dict[FluentRef, int | float]  # fluents that changed, by how much
+
+
+def _lifted_runs(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...], evidence: Evidence) -> list[_Run]:
+    """Each run lifted with the arguments it was run with: the failure's ``args`` where the
+    superseded operator's effects fit the run, else the first grounding whose effects do.
+    A learned ``approach`` refined from a run toward the crafting table, after runs toward a
+    tree, lifts both ends to ``(facing ?to)``; lifted by one grounding, the two ends
+    differed and SAM's rule dropped the add."""
+    runs = []
+    for start, end in evidence.runs:
+        fitting = _fitting_args(kb, superseded, args, start, end)
+        lifting = {arg: param for param, arg in zip(superseded.param_names, fitting)}
+        lift_atoms = lambda atoms: frozenset(Atom(a.predicate, tuple(_lift(x, lifting) for x in a.args))  # noqa: E731
+                                             for a in atoms)
+        deltas = {FluentRef(r.fluent, tuple(_lift(x, lifting) for x in r.args)): end.values[r] - start.values[r]
+                  for r in end.values if r in start.values and end.values[r] != start.values[r]}
+        runs.append(_Run(lift_atoms(start.atoms), lift_atoms(end.atoms), deltas))
+    return runs
+
+
+def _fitting_args(kb: KnowledgeBase, op: Operator, args: tuple[str, ...], start: State, end: State) -> tuple[str, ...]:
+    if not op.params or _fits(kb, op, args, start, end):
+        return args
+    universe = kb.universe()
+    for candidate in itertools.product(sorted(kb.entities), repeat=len(op.params)):
+        if _fits(kb, op, candidate, start, end, universe):
+            return candidate
+    return args
+
+
+def _fits(kb: KnowledgeBase, op: Operator, args: tuple[str, ...], start: State, end: State, universe=None) -> bool:
+    """Whether every fact ``op``'s effects change under ``args`` came out so in the run."""
+    predicted = op.apply(tuple(args), start, universe if universe is not None else kb.universe())
+    changed = predicted.atoms ^ start.atoms
+    return bool(changed) and all((atom in end.atoms) == (atom in predicted.atoms) for atom in changed)
+
+
 def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...], evidence: Evidence,
                    name: str, provenance: Provenance) -> Operator:
     """The operator model of an executor from its successful runs (see the module docstring)."""
     if not evidence.runs:
         raise ValueError("an operator cannot be learned from no successful run")
-    lifting = {arg: param for param, arg in zip(superseded.param_names, args)}
-    lift_atom = lambda a: Atom(a.predicate, tuple(_lift(x, lifting) for x in a.args))  # noqa: E731
-    lift_ref = lambda r: FluentRef(r.fluent, tuple(_lift(x, lifting) for x in r.args))  # noqa: E731
+    runs = _lifted_runs(kb, superseded, args, evidence)
     precondition = list(conjuncts(superseded.precondition))
     tested = {n.predicate for n in walk(superseded.precondition) if isinstance(n, Atom)}
-    always_true = frozenset.intersection(*(start.atoms for start, _ in evidence.runs))
+    always_true = frozenset.intersection(*(run.start for run in runs))
     for atom in sorted(always_true, key=str):
-        lifted = lift_atom(atom)
-        if atom.predicate in tested and lifted not in precondition:
-            precondition.append(lifted)
+        if atom.predicate in tested and atom not in precondition:
+            precondition.append(atom)
     # SAM's rule: an add effect is true after every run (and was added by some run); a delete
     # effect is false after every run (and was deleted by some run)
-    true_after = frozenset.intersection(*(end.atoms for _, end in evidence.runs))
-    false_after = frozenset.union(*(start.atoms for start, _ in evidence.runs)) - frozenset.union(
-        *(end.atoms for _, end in evidence.runs))
-    adds = true_after & frozenset.union(*(end.atoms - start.atoms for start, end in evidence.runs))
-    deletes = false_after & frozenset.union(*(start.atoms - end.atoms for start, end in evidence.runs))
-    if not superseded.params:  # runs of other groundings are not told apart (see _likely_values)
-        adds |= _likely_values(evidence, deletes, adds)
-    effects: list = [Delete(lift_atom(a)) for a in sorted(deletes, key=str)]
-    effects += [Add(lift_atom(a)) for a in sorted(adds, key=str)]
-    for ref, delta in _constant_deltas(evidence).items():
+    true_after = frozenset.intersection(*(run.end for run in runs))
+    false_after = frozenset.union(*(run.start for run in runs)) - frozenset.union(*(run.end for run in runs))
+    adds = true_after & frozenset.union(*(run.end - run.start for run in runs))
+    deletes = false_after & frozenset.union(*(run.start - run.end for run in runs))
+    adds |= _likely_values(runs, deletes, adds)
+    effects: list = [Delete(a) for a in sorted(deletes, key=str)]
+    effects += [Add(a) for a in sorted(adds, key=str)]
+    for ref, delta in _constant_deltas(runs).items():
         op = "increase" if delta > 0 else "decrease"
-        effects.append(NumericEffect(op, lift_ref(ref), Num(abs(delta))))
+        effects.append(NumericEffect(op, ref, Num(abs(delta))))
     pre = And(tuple(precondition)) if len(precondition) != 1 else precondition[0]
     op = Operator(name, superseded.params, pre, tuple(effects), provenance=provenance)
     return op.with_meta(supersedes=superseded.name, support=len(evidence.runs))
 
 
-def _likely_values(evidence: Evidence, deletes: frozenset[Atom], adds: frozenset[Atom]) -> set[Atom]:
+def _likely_values(runs: list[_Run], deletes: frozenset[Atom], adds: frozenset[Atom]) -> set[Atom]:
     """The likeliest end value of each one-valued predicate the effects would leave with none.
 
     A unary predicate true of exactly one thing in every state seen (``facing``, ``holding``)
@@ -142,15 +182,11 @@ def _likely_values(evidence: Evidence, deletes: frozenset[Atom], adds: frozenset
     applies after it, and a plan that needs one is searched for until the planner gives up.
     The value seen most often at the end is added instead (ties: the first by name), as
     FF-Replan plans with the likely outcome. A learned operator succeeds when its executor's
-    goal holds, whatever it ends facing, and the next step that does not apply replans.
-
-    Only for an operator without parameters: the evidence does not say which arguments each
-    run had, so the ends of ``approach tree`` and ``approach crafting_table`` runs would look
-    like varied outcomes of one (a known gap: such an operator loses ``(facing ?to)``)."""
-    states = [state for run in evidence.runs for state in run]
+    goal holds, whatever it ends facing, and the next step that does not apply replans."""
+    states = [atoms for run in runs for atoms in (run.start, run.end)]
     likely: set[Atom] = set()
-    for predicate in sorted({a.predicate for a in states[0].atoms if len(a.args) == 1}):
-        values = [[a for a in state.atoms if a.predicate == predicate] for state in states]
+    for predicate in sorted({a.predicate for a in states[0] if len(a.args) == 1}):
+        values = [[a for a in atoms if a.predicate == predicate] for atoms in states]
         one_valued = all(len(v) == 1 and len(v[0].args) == 1 for v in values)
         if not one_valued or not any(a.predicate == predicate for a in deletes) or any(
                 a.predicate == predicate for a in adds):
@@ -160,11 +196,9 @@ def _likely_values(evidence: Evidence, deletes: frozenset[Atom], adds: frozenset
     return likely
 
 
-def _constant_deltas(evidence: Evidence) -> dict[FluentRef, int | float]:
+def _constant_deltas(runs: list[_Run]) -> dict[FluentRef, int | float]:
     """Fluents that changed by the same non-zero amount in every run."""
     deltas: dict[FluentRef, int | float] | None = None
-    for start, end in evidence.runs:
-        run = {ref: end.values[ref] - start.values[ref] for ref in end.values
-               if ref in start.values and end.values[ref] != start.values[ref]}
-        deltas = run if deltas is None else {r: d for r, d in deltas.items() if run.get(r) == d}
+    for run in runs:
+        deltas = dict(run.deltas) if deltas is None else {r: d for r, d in deltas.items() if run.deltas.get(r) == d}
     return dict(sorted((deltas or {}).items(), key=lambda item: str(item[0])))

@@ -183,6 +183,19 @@ def test_a_one_valued_fact_left_open_by_the_runs_takes_its_likeliest_end_value(p
     assert [e for e in op.effects if isinstance(e, Add)] == [Add(Atom("facing", ("wall",)))]
 
 
+def test_runs_of_other_groundings_are_lifted_with_their_own_arguments(pogostick_kb):
+    """A learned approach trained toward a tree, then refined from a run toward the table,
+    still ends facing ?to: each run is lifted with the arguments whose effects it shows."""
+    kb = pogostick_kb
+    init = kb.task.init
+    to_tree = kb.apply("approach", ("air", "tree"), init)
+    to_table = kb.apply("approach", ("tree", "crafting_table"), to_tree)
+    evidence = Evidence([(init, to_tree), (to_tree, to_table)])
+    op = learn_operator(kb, kb.operators["approach"], ("air", "tree"), evidence, "learned_approach_1", "learned:x")
+    assert Add(Atom("facing", ("?to",))) in op.effects and Delete(Atom("facing", ("?from",))) in op.effects
+    assert not any(isinstance(e, Add) and e.atom.args != ("?to",) for e in op.effects)
+
+
 def test_evidence_survives_saving(pogostick_kb, tmp_path):
     before = at_tree(pogostick_kb)
     evidence = Evidence([(before, pogostick_kb.apply("break", (), before))])

@@ -236,7 +236,8 @@ def test_each_outcome_exits_with_its_status(command, status, monkeypatch, capsys
 @pytest.mark.parametrize("case, argv, timeout, code, line", [
     ("solved", [str(POGOSTICK)], "30", 0, r"plan length \d+, planning time .*"),
     ("unsolvable", LOCKED, "30", 1, r"unsolvable: the planner found no plan: the goal cannot be reached"),
-    ("timeout", ticks(10), "1.5", 3, r"timeout: no plan within the 1\.5 s timeout \(stopped after 1\.\d\d s\)"),
+    # a loaded machine may stop it before the search, and says at which stage
+    ("timeout", ticks(10), "1.5", 3, r"timeout: no plan within the 1\.5 s timeout \(stopped after 1\.\d\d s(; [a-z ]+)?\)"),
     ("unavailable", ["--engine", "nope", str(POGOSTICK)], "30", 4, r"unavailable: no planning engine 'nope' .*"),
     ("error", NEGATED_FORALL, "30", 6, r"error: enhsp failed: java\.lang\.RuntimeException: .*"),
 ])
