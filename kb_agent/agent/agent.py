@@ -18,7 +18,7 @@ from typing import Any
 from kb_agent.agent.action_models import ModelGaps, TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
-from kb_agent.agent.executors import Outcome, Session, Transition, template_match
+from kb_agent.agent.executors import Outcome, Session, Transition, groundings, template_match
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
@@ -148,7 +148,7 @@ class Agent:
             if failure.kind is FailureKind.PRECONDITION and self.by_chance(failure):
                 self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
                 continue  # not a gap: the action works by chance (FF-Replan replans, so do we)
-            if learn and failure.kind is FailureKind.PRECONDITION and self.retried(session, failure):
+            if learn and self.retried(session, failure):
                 self.reporter.emit("event", f"{failure.operator} worked when tried again: it works by chance")
                 continue
             key = (failure.operator, failure.args, failure.kind, failure.before)
@@ -168,10 +168,12 @@ class Agent:
         return result
 
     def retried(self, session: Session, failure: Failure) -> bool:
-        """A scripted step that did nothing where its action once did otherwise from the same
-        state is tried again, up to RETRIES times, before anything is learned: a surprise is
-        repeated before it is believed. True when the world did it after all (the transition
-        log then holds two outcomes from one state in this novelty: chance)."""
+        """A scripted step that did nothing, or not what it said, where its action once did
+        otherwise from the same state is tried again, up to RETRIES times, before anything
+        is learned: a surprise is repeated before it is believed. True when the world did it
+        after all (the transition log then holds two outcomes from one state in this
+        novelty: chance). A trader that walked off as it was approached is approached again
+        from where the agent stands."""
         executor = self.store.get(failure.operator)
         if not self.method.experiments or not self.budget.action_models or executor is None or \
                 self.store.learned(failure.operator) is not None:
@@ -179,12 +181,21 @@ class Agent:
         actions = executor.actions(failure.args)
         if len(actions) != 1 or not self.models.conflicts.get(actions[0]):
             return False
+        op, template = self.kb.operators[failure.operator], executor.template[0]
         for _ in range(RETRIES):
-            if session.done or session.state != failure.before:
+            before = session.state
+            if session.done or (failure.kind is FailureKind.PRECONDITION and before != failure.before):
+                return False
+            # the same env action, its other arguments read from here (approach from air now)
+            candidates = [failure.args, *groundings(op, template, actions[0], sorted(self.kb.entities))]
+            args = next((a for a in candidates if executor.can_start(a, before)), None)
+            if args is None:
                 return False
             taken = len(session.transitions)
-            executor.run(session, failure.args)
-            if any(t.effect for t in session.transitions[taken:]):
+            executor.run(session, args)
+            effect = any(t.effect for t in session.transitions[taken:])
+            if effect and (failure.kind is FailureKind.PRECONDITION or
+                           check(self.kb, failure.operator, args, before, session.state, effect) is None):
                 return True
         return False
 

@@ -6,6 +6,7 @@ import pytest
 
 from kb_agent.agent import Agent, LearningBudget
 from kb_agent.agent.reachability import unreachable
+from kb_agent.agent.monitor import FailureKind
 from kb_agent.pddl import format_operator, read_dir
 from kb_agent.world import make_env
 
@@ -167,6 +168,19 @@ def test_a_step_that_missed_where_it_once_worked_is_tried_again_before_learning(
     missed = [r for r in (agent.run_episode(env, seed=200 + k, learn=False) for k in range(8))
               if any(f.operator == "trade" for f in r.failures)]
     assert missed and all(r.success for r in missed)
+
+
+def test_a_target_that_walked_off_is_approached_again_before_anything_is_learned(planner):
+    """NovelGym's moving_traders: the trader walks at random, and is often gone by the step
+    after `approach trader`. That approach once faced it from the same state, so it is tried
+    again from where the agent stands (approach from air now), and nothing is learned by RL."""
+    agent = Agent.from_domain("trading", method="infogain", planner=planner, budget=LearningBudget(total_steps=500))
+    assert agent.run_episode(make_env("trading"), seed=0).success
+    agent.enter_novelty("wandering_trader")
+    env = make_env("trading", ["wandering_trader"])
+    results = [agent.run_episode(env, seed=20 + k) for k in range(4)]
+    assert any((f.operator, f.kind) == ("approach", FailureKind.MISSING_EFFECT) for r in results for f in r.failures)
+    assert all(r.success for r in results) and all(r.steps == 0 for r in agent.records)  # no RL
 
 
 def test_a_state_an_experiment_shows_joins_the_kb_and_what_it_changed_is_tried_again(planner):
