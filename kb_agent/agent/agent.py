@@ -181,13 +181,13 @@ class Agent:
         actions = executor.actions(failure.args)
         if len(actions) != 1 or not self.models.conflicts.get(actions[0]):
             return False
+        # the same env action, its other arguments read from where the agent is (approach from air now)
         op, template = self.kb.operators[failure.operator], executor.template[0]
+        candidates = [failure.args, *groundings(op, template, actions[0], sorted(self.kb.entities))]
         for _ in range(RETRIES):
             before = session.state
             if session.done or (failure.kind is FailureKind.PRECONDITION and before != failure.before):
                 return False
-            # the same env action, its other arguments read from here (approach from air now)
-            candidates = [failure.args, *groundings(op, template, actions[0], sorted(self.kb.entities))]
             args = next((a for a in candidates if executor.can_start(a, before)), None)
             if args is None:
                 return False

@@ -14,7 +14,6 @@ from kb_agent import seeds
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.executors import DeadEnds
 from kb_agent.agent.mdp import ExecutorMDP
 from kb_agent.agent.methods import LearningBudget, Method, make_learner
 from kb_agent.agent.monitor import Failure
@@ -79,13 +78,10 @@ def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: in
     for k in range(episodes):
         obs, info = mdp.reset(seed=seeds.evidence_episode(seed, k))
         start = info["state"]
-        done, dead_ends = False, DeadEnds()
-        while not done:
-            state = info["state"]
-            action = learner.act(obs, action_mask=dead_ends.mask(state, info["action_mask"]), greedy=True)
+        done = False
+        while not done:  # the MDP's mask already holds back what did nothing in this state
+            action = learner.act(obs, action_mask=info["action_mask"], greedy=True)
             obs, _, terminated, truncated, info = mdp.step(action)
-            if not info["world"]["action_effect"]:
-                dead_ends.add(state, action)
             done = terminated or truncated
         if info["is_success"]:
             successes += 1

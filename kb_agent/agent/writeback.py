@@ -114,9 +114,9 @@ def _lifted_runs(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...],
     A learned ``approach`` refined from a run toward the crafting table, after runs toward a
     tree, lifts both ends to ``(facing ?to)``; lifted by one grounding, the two ends
     differed and SAM's rule dropped the add."""
-    runs = []
+    runs, universe = [], kb.universe() if superseded.params else None
     for start, end in evidence.runs:
-        fitting = _fitting_args(kb, superseded, args, start, end)
+        fitting = _fitting_args(kb, superseded, args, start, end, universe)
         lifting = {arg: param for param, arg in zip(superseded.param_names, fitting)}
         lift_atoms = lambda atoms: frozenset(Atom(a.predicate, tuple(_lift(x, lifting) for x in a.args))  # noqa: E731
                                              for a in atoms)
@@ -126,19 +126,18 @@ def _lifted_runs(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...],
     return runs
 
 
-def _fitting_args(kb: KnowledgeBase, op: Operator, args: tuple[str, ...], start: State, end: State) -> tuple[str, ...]:
-    if not op.params or _fits(kb, op, args, start, end):
+def _fitting_args(kb: KnowledgeBase, op: Operator, args: tuple[str, ...], start: State, end: State,
+                  universe) -> tuple[str, ...]:
+    if not op.params or _fits(op, args, start, end, universe):
         return args
-    universe = kb.universe()
-    for candidate in itertools.product(sorted(kb.entities), repeat=len(op.params)):
-        if _fits(kb, op, candidate, start, end, universe):
-            return candidate
-    return args
+    return next((candidate for candidate in itertools.product(sorted(kb.entities), repeat=len(op.params))
+                 if _fits(op, candidate, start, end, universe)), args)
 
 
-def _fits(kb: KnowledgeBase, op: Operator, args: tuple[str, ...], start: State, end: State, universe=None) -> bool:
-    """Whether every fact ``op``'s effects change under ``args`` came out so in the run."""
-    predicted = op.apply(tuple(args), start, universe if universe is not None else kb.universe())
+def _fits(op: Operator, args: tuple[str, ...], start: State, end: State, universe) -> bool:
+    """Whether every fact ``op``'s effects change under ``args`` came out so in the run (the
+    atom half of ``monitor.achieved``: arguments name entities, so atoms tell them apart)."""
+    predicted = op.apply(tuple(args), start, universe)
     changed = predicted.atoms ^ start.atoms
     return bool(changed) and all((atom in end.atoms) == (atom in predicted.atoms) for atom in changed)
 
