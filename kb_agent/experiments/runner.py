@@ -42,7 +42,9 @@ class RunConfig:
     eval_episodes: int = 100
     budget: dict[str, Any] = field(default_factory=dict)  # LearningBudget fields
     planner_timeout: float = 10.0  # wall-clock seconds of a first engine call ...
-    planner_patience: float = 300.0  # ... doubled on a timeout up to this: load never changes a plan
+    # ... doubled on a timeout up to this, so load never changes a plan; a problem that does not
+    # solve costs the whole ladder once (3 x 10 + 20 + 40 + 60 s), at 300 s it was 10 minutes
+    planner_patience: float = 60.0
     max_steps: int = 400  # env steps per task episode
 
     def __post_init__(self) -> None:
@@ -117,16 +119,17 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     done = _finished(run_dir, curriculum, reporter)
     domain = curriculum.domain_dir()
     planner = Planner(timeout=config.planner_timeout, patience=config.planner_patience,
-                      cache=PlanCache(plan_cache or run_dir / "plan_cache"))
+                      cache=PlanCache(plan_cache or run_dir / "plan_cache"), retry_timeouts=False)
     start_dir = stage_dir(run_dir, len(done) - 1, done[-1].stage) if done else domain
     agent = agent_class(config.method).from_domain(start_dir, method=config.method, budget=config.learning_budget(),
                               planner=planner, seed=config.seed, reporter=reporter, max_steps=config.max_steps)
     if done:
         reporter.emit("message", f"resuming {run_dir}: {len(done)} stage(s) done, from {start_dir}")
     results = list(done)
-    # probes (jump-start, the GIF, forgetting) evaluate a fixed KB: a problem that timed out
-    # (with the run's patience, so a busy machine changes no answer) is not waited out again
-    # in each of their episodes
+    # probes (jump-start, the GIF, forgetting) plan apart, so they add nothing to a stage's
+    # planner counts. Neither planner waits out a timed-out problem twice: it timed out at the
+    # run's patience, which a busy machine does not change, so a second wait ends the same way
+    # (an evaluation's episodes met the same unsolvable problem each, 10 minutes apiece)
     probes = Planner(timeout=config.planner_timeout, patience=config.planner_patience, cache=planner.cache,
                      retry_timeouts=False)
     for index, stage in enumerate(curriculum.stages):

@@ -100,9 +100,10 @@ def test_user_domains_plan_and_validate(name):
     assert kb.validate_plan(result.as_pairs())
 
 
-def test_a_probe_planner_does_not_wait_out_a_timeout_twice(pogostick_kb, monkeypatch):
-    """A probe evaluates a fixed KB over many episodes: a problem that timed out once times
-    out again at once (the run's own planner, retry_timeouts=True, tries again)."""
+def test_a_planner_told_so_does_not_wait_out_a_timeout_twice(pogostick_kb, monkeypatch):
+    """A run's planner and its probes (retry_timeouts=False) meet the same KB over many
+    episodes: a problem that timed out once times out again at once (a planner left at the
+    default, retry_timeouts=True, tries again)."""
     calls = []
 
     def slow(*args, **kwargs):
@@ -117,4 +118,4 @@ def test_a_probe_planner_does_not_wait_out_a_timeout_twice(pogostick_kb, monkeyp
     runs = len(calls)
     assert runs == probe.engine_runs and runs >= 1  # the portfolio's searches, once
     Planner(timeout=1).solve(pogostick_kb)
-    assert len(calls) == 2 * runs  # the run's planner is not told
+    assert len(calls) == 2 * runs  # a planner not told tries again
