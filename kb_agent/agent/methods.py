@@ -103,6 +103,14 @@ EXECUTOR_SETTINGS: dict[str, Any] = dict(exploration_steps=2_000, learning_start
                                          hidden_sizes=(128, 128))
 
 
+# HER's own settings for the executors. One hindsight goal per real one (k = 1; HER's paper
+# and HERConfig use 4): an executor's hindsight goals are everything an episode changed, so
+# with k = 4 the one goal that matters (the pogo stick) was a fifth of each batch, and on
+# dynamite's MDP 20k steps learned nothing (seed 0; k = 2: nothing on seeds 1 and 2); with
+# k = 1 the greedy policy reached 1.00 on 2 of seeds 0-2.
+HER_SETTINGS: dict[str, Any] = dict(n_sampled_goal=1)
+
+
 def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim: int, n_actions: int,
                  seed: int, previous: Learner | None = None) -> Learner:
     """A fresh learner for ``method``; with transfer, initialised from ``previous``'s weights."""
@@ -112,7 +120,7 @@ def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim:
                   success_window=budget.success_window, seed=seed, **EXECUTOR_SETTINGS)
     common.update(budget.overrides)
     if method.learner == "her":
-        learner = HER(HERConfig(**common), obs_dim=obs_dim, goal_dim=goal_dim, n_actions=n_actions)
+        learner = HER(HERConfig(**(HER_SETTINGS | common)), obs_dim=obs_dim, goal_dim=goal_dim, n_actions=n_actions)
     else:  # the paper's DQN baseline sees the observation only: one executor, one goal
         learner = DQN(DQNConfig(**common), obs_dim=obs_dim, n_actions=n_actions)
     if method.transfer and previous is not None and type(previous) is type(learner):
@@ -120,5 +128,5 @@ def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim:
     return learner
 
 
-__all__ = ["DEFAULT_METHOD", "EXECUTOR_SETTINGS", "LearningBudget", "METHODS", "Method", "get_method",
+__all__ = ["DEFAULT_METHOD", "EXECUTOR_SETTINGS", "HER_SETTINGS", "LearningBudget", "METHODS", "Method", "get_method",
            "make_learner"]

@@ -113,10 +113,14 @@ class HERConfig(DQNConfig):
     goal_selection_strategy: str = "future"
     """Where relabelled goals come from: "future" (a goal achieved later in the same episode,
     the paper's best) or "final" (the goal achieved at the episode's end)."""
+    n_step: int = 1
+    """Transitions of the same episode one target sums before it bootstraps (1: plain HER)."""
 
     def _check(self) -> None:
         super()._check()
         if self.n_sampled_goal < 0:
             self._fail("n_sampled_goal", ">= 0")
+        if self.n_step < 1:
+            self._fail("n_step", ">= 1")
         if self.goal_selection_strategy not in GOAL_SELECTION_STRATEGIES:
             self._fail("goal_selection_strategy", "one of " + ", ".join(GOAL_SELECTION_STRATEGIES))

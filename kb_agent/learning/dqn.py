@@ -206,7 +206,8 @@ class DQN:
                 next_q = next_target.gather(1, best).squeeze(1)
             else:
                 next_q = next_target.masked_fill(~next_masks, -torch.inf).max(dim=1).values
-            target = rewards + cfg.gamma * (1.0 - terminated) * next_q
+            discounts = cfg.gamma if batch.discounts is None else torch.from_numpy(batch.discounts).to(self.device)
+            target = rewards + discounts * (1.0 - terminated) * next_q
         loss = F.smooth_l1_loss(q, target)
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()

@@ -43,7 +43,8 @@ class HER(DQN):
     def _make_buffer(self) -> HindsightReplayBuffer:
         cfg = self.config
         return HindsightReplayBuffer(cfg.buffer_size, self.obs_dim, self.goal_dim, self.n_actions,
-                                     cfg.n_sampled_goal, cfg.goal_selection_strategy, self.rng)
+                                     cfg.n_sampled_goal, cfg.goal_selection_strategy, self.rng,
+                                     n_step=cfg.n_step, gamma=cfg.gamma)
 
     def _begin(self, env: gym.Env) -> None:
         compute_reward = getattr(env.unwrapped, "compute_reward", None)

@@ -25,6 +25,9 @@ class Batch:
     next_inputs: np.ndarray  # (B, input_dim) float32
     terminated: np.ndarray   # (B,) float32: 1.0 where s' ends the episode (no bootstrap)
     next_masks: np.ndarray   # (B, n_actions) bool: the actions allowed in s'
+    # (B,) float32: the discount of the bootstrap from s', gamma ** (steps the return spans);
+    # None: one step, the learner's gamma
+    discounts: np.ndarray | None = None
 
 
 class ReplayBuffer:
@@ -68,8 +71,10 @@ class HindsightReplayBuffer:
     """
 
     def __init__(self, capacity: int, obs_dim: int, goal_dim: int, n_actions: int,
-                 n_sampled_goal: int, strategy: str, rng: np.random.Generator):
+                 n_sampled_goal: int, strategy: str, rng: np.random.Generator, n_step: int = 1,
+                 gamma: float = 0.99):
         self.capacity, self.rng, self.strategy = capacity, rng, strategy
+        self.n_step, self.gamma = n_step, gamma
         self.relabel_share = n_sampled_goal / (n_sampled_goal + 1)
         self.compute_reward: RewardFn | None = None
         self.observations = np.zeros((capacity, obs_dim), np.float32)
@@ -121,6 +126,37 @@ class HindsightReplayBuffer:
             rewards[relabel] = new_rewards
             # Reaching the relabelled goal ends that goal's episode, as reaching the real one does.
             terminated[relabel] = new_rewards == 0.0
+        last, discounts = idx, None
+        if self.n_step > 1:
+            rewards, terminated, last, discounts = self._n_step(idx, goals, relabel, rewards, terminated)
         inputs = np.concatenate([self.observations[idx], goals], axis=1)
-        next_inputs = np.concatenate([self.next_observations[idx], goals], axis=1)
-        return Batch(inputs, self.actions[idx], rewards, next_inputs, terminated, self.next_masks[idx])
+        next_inputs = np.concatenate([self.next_observations[last], goals], axis=1)
+        return Batch(inputs, self.actions[idx], rewards, next_inputs, terminated, self.next_masks[last], discounts)
+
+    def _n_step(self, idx: np.ndarray, goals: np.ndarray, relabel: np.ndarray, rewards: np.ndarray,
+                terminated: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Returns over up to ``n_step`` transitions of the same episode under each sampled
+        goal: the discounted rewards until the goal is reached, the episode ends or n steps
+        pass, and the slot whose next state the target bootstraps from (with gamma ** steps).
+        A sparse reward's chain (7 steps from the table to the blast and back) is learned n
+        times faster; the bias of n-step returns on exploratory data is what n-step HER
+        (Yang et al. 2021) accepts for that speed."""
+        relabelled = np.zeros(len(idx), bool)
+        relabelled[relabel] = True
+        total, done = rewards.astype(np.float32), terminated.astype(bool)
+        last, discounts = idx.copy(), np.full(len(idx), self.gamma, np.float32)
+        remaining = self.remaining[idx]
+        for j in range(1, self.n_step):
+            slot = (idx + j) % self.capacity
+            going = ~done & (j < remaining)
+            if not going.any():
+                break
+            achieved = self.next_achieved_goals[slot[going]]
+            fresh = np.asarray(self.compute_reward(achieved, goals[going], {}), np.float32).reshape(-1)
+            reward = np.where(relabelled[going], fresh, self.rewards[slot[going]])
+            ends = np.where(relabelled[going], fresh == 0.0, self.terminated[slot[going]] > 0.5)
+            total[going] += discounts[going] * reward
+            last[going] = slot[going]
+            discounts[going] *= self.gamma
+            done[going] = ends
+        return total, done.astype(np.float32), last, discounts

@@ -67,6 +67,29 @@ def test_relabelled_goals_and_rewards(strategy):
     assert (batch.rewards == 0.0).any() and (batch.terminated == 1.0).any()
 
 
+def test_n_step_returns_sum_within_the_episode_until_the_goal():
+    """With n_step 3, a target sums up to 3 rewards of the same episode under its goal, stops
+    where that goal is reached (terminated, no bootstrap) or the episode ends, and bootstraps
+    from the state it stopped at with gamma ** steps."""
+    gamma, n = 0.9, 3
+    buf = HindsightReplayBuffer(100, GOAL_DIM, GOAL_DIM, 2, 1, "future", np.random.default_rng(0),
+                                n_step=n, gamma=gamma)
+    buf.compute_reward = compute_reward
+    buf.add_episode(episode(5, 0.0))  # the state after step t achieves t: goal g is reached at step g
+    batch = buf.sample(2000)
+    kinds = set()
+    for row in range(2000):
+        step, goal = batch.inputs[row, 0] + 1, batch.inputs[row, GOAL_DIM]
+        reached = goal != -99.0 and goal - step < n
+        steps = int(goal - step + 1) if reached else int(min(n, 5 - step))
+        assert batch.next_inputs[row, 0] == step + steps - 1  # the state it bootstraps from
+        assert batch.rewards[row] == pytest.approx(-sum(gamma ** j for j in range(steps - reached)))
+        assert batch.terminated[row] == float(reached)
+        assert batch.discounts[row] == pytest.approx(gamma ** steps)
+        kinds.add((goal == -99.0, bool(reached), steps))
+    assert {(True, False, 3), (True, False, 1), (False, True, 1), (False, True, 3), (False, False, 3)} <= kinds
+
+
 def test_ring_overwrite_keeps_future_goals_inside_their_episode():
     buf = buffer(capacity=12)
     episodes = [(float(100 * i), length) for i, length in enumerate([5, 4, 6, 3, 5])]
