@@ -161,6 +161,7 @@ def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...
     adds = true_after & frozenset.union(*(run.end - run.start for run in runs))
     deletes = false_after & frozenset.union(*(run.start - run.end for run in runs))
     adds |= _likely_values(runs, deletes, adds)
+    deletes = _not_undoing(deletes, adds, set(superseded.param_names))
     effects: list = [Delete(a) for a in sorted(deletes, key=str)]
     effects += [Add(a) for a in sorted(adds, key=str)]
     for ref, delta in _constant_deltas(runs).items():
@@ -169,6 +170,20 @@ def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...
     pre = And(tuple(precondition)) if len(precondition) != 1 else precondition[0]
     op = Operator(name, superseded.params, pre, tuple(effects), provenance=provenance)
     return op.with_meta(supersedes=superseded.name, support=len(evidence.runs))
+
+
+def _not_undoing(deletes: frozenset[Atom], adds: frozenset[Atom], params: set[str]) -> frozenset[Atom]:
+    """The deletes without the ground ones a lifted add can make true: under the grounding
+    where they meet, the delete would undo the operator's own add, and the runs never saw it
+    (had one, the atom would have been true after it). Every run of a learned ``approach`` toward a
+    tree ended not facing the crafting table; with ``(not (facing crafting_table))`` beside
+    ``(facing ?to)``, ENHSP found no way to face the table, and every plan needing one was
+    searched for until the planner gave up (the fence, seed 0)."""
+    def undoes(delete: Atom, add: Atom) -> bool:
+        return (delete.predicate == add.predicate and len(delete.args) == len(add.args)
+                and not any(x in params for x in delete.args) and any(x in params for x in add.args)
+                and all(d == a or a in params for d, a in zip(delete.args, add.args)))
+    return frozenset(d for d in deletes if not any(undoes(d, a) for a in adds))
 
 
 def _likely_values(runs: list[_Run], deletes: frozenset[Atom], adds: frozenset[Atom]) -> set[Atom]:

@@ -196,6 +196,23 @@ def test_runs_of_other_groundings_are_lifted_with_their_own_arguments(pogostick_
     assert not any(isinstance(e, Add) and e.atom.args != ("?to",) for e in op.effects)
 
 
+def test_a_ground_delete_never_undoes_the_lifted_add(pogostick_kb):
+    """Runs of approach toward a tree, one from facing the crafting table, lifted with the
+    failure's arguments (air, tree): the crafting table was faced at a start and never at an
+    end, yet the model must not say (not (facing crafting_table)) beside (facing ?to), or no
+    plan could ever face the table (the fence, seed 0)."""
+    kb = pogostick_kb
+    init = kb.task.init
+    facing = lambda state, name: state.with_changes(  # noqa: E731
+        add=[Atom("facing", (name,))], delete=[a for a in state.atoms if a.predicate == "facing"])
+    at_air, at_table = facing(init, "air"), facing(init, "crafting_table")
+    evidence = Evidence([(at_air, facing(at_air, "tree")), (at_table, facing(at_table, "tree"))])
+    op = learn_operator(kb, kb.operators["approach"], ("air", "tree"), evidence, "learned_approach_1", "learned:x")
+    assert Add(Atom("facing", ("?to",))) in op.effects
+    assert Delete(Atom("facing", ("crafting_table",))) not in op.effects
+    assert kb.operators["approach"].param_names == ("?from", "?to")
+
+
 def test_evidence_survives_saving(pogostick_kb, tmp_path):
     before = at_tree(pogostick_kb)
     evidence = Evidence([(before, pogostick_kb.apply("break", (), before))])
