@@ -12,9 +12,8 @@ from kb_agent.commands.bench import score as bench
 from kb_agent.errors import KBAgentError
 from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.runner import RunConfig, run_curriculum
-from kb_agent.experiments.scoring import (
-    env_action, learned_literals, not_revised, rule_truth, score, score_run, stage_operators,
-)
+from kb_agent.experiments.literals import learned_literals, rule_truth
+from kb_agent.experiments.scoring import env_action, not_revised, score, score_run, stage_operators
 from kb_agent.kb import (
     Add, And, Atom, Compare, Delete, FluentRef, Not, Num, NumericEffect, Operator, OperatorMeta, Provenance,
 )
