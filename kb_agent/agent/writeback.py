@@ -175,10 +175,10 @@ def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...
 def _not_undoing(deletes: frozenset[Atom], adds: frozenset[Atom], params: set[str]) -> frozenset[Atom]:
     """The deletes without the ground ones a lifted add can make true: under the grounding
     where they meet, the delete would undo the operator's own add, and the runs never saw it
-    (had one, the atom would have been true after it). Every run of a learned ``approach`` toward a
-    tree ended not facing the crafting table; with ``(not (facing crafting_table))`` beside
-    ``(facing ?to)``, ENHSP found no way to face the table, and every plan needing one was
-    searched for until the planner gave up (the fence, seed 0)."""
+    (had one, the atom would have been true after it). Every run of a learned ``approach``
+    toward a tree ended not facing the crafting table; with ``(not (facing crafting_table))``
+    beside ``(facing ?to)``, ENHSP found no way to face the table, and every plan needing one
+    was searched for until the planner gave up (the fence, seed 0)."""
     def undoes(delete: Atom, add: Atom) -> bool:
         return (delete.predicate == add.predicate and len(delete.args) == len(add.args)
                 and not any(x in params for x in delete.args) and any(x in params for x in add.args)

@@ -112,7 +112,8 @@ class HindsightReplayBuffer:
         idx = self.rng.integers(0, self.size, batch_size)
         goals = self.desired_goals[idx]
         rewards, terminated = self.rewards[idx], self.terminated[idx]
-        relabel = np.flatnonzero(self.rng.random(batch_size) < self.relabel_share)
+        relabelled = self.rng.random(batch_size) < self.relabel_share
+        relabel = np.flatnonzero(relabelled)
         if relabel.size:
             remaining = self.remaining[idx[relabel]]
             if self.strategy == "future":
@@ -128,12 +129,12 @@ class HindsightReplayBuffer:
             terminated[relabel] = new_rewards == 0.0
         last, discounts = idx, None
         if self.n_step > 1:
-            rewards, terminated, last, discounts = self._n_step(idx, goals, relabel, rewards, terminated)
+            rewards, terminated, last, discounts = self._n_step(idx, goals, relabelled, rewards, terminated)
         inputs = np.concatenate([self.observations[idx], goals], axis=1)
         next_inputs = np.concatenate([self.next_observations[last], goals], axis=1)
         return Batch(inputs, self.actions[idx], rewards, next_inputs, terminated, self.next_masks[last], discounts)
 
-    def _n_step(self, idx: np.ndarray, goals: np.ndarray, relabel: np.ndarray, rewards: np.ndarray,
+    def _n_step(self, idx: np.ndarray, goals: np.ndarray, relabelled: np.ndarray, rewards: np.ndarray,
                 terminated: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Returns over up to ``n_step`` transitions of the same episode under each sampled
         goal: the discounted rewards until the goal is reached, the episode ends or n steps
@@ -141,8 +142,6 @@ class HindsightReplayBuffer:
         A sparse reward's chain (7 steps from the table to the blast and back) is learned n
         times faster; the bias of n-step returns on exploratory data is what n-step HER
         (Yang et al. 2021) accepts for that speed."""
-        relabelled = np.zeros(len(idx), bool)
-        relabelled[relabel] = True
         total, done = rewards.astype(np.float32), terminated.astype(bool)
         last, discounts = idx.copy(), np.full(len(idx), self.gamma, np.float32)
         remaining = self.remaining[idx]

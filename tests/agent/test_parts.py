@@ -202,6 +202,7 @@ def test_a_ground_delete_never_undoes_the_lifted_add(pogostick_kb):
     end, yet the model must not say (not (facing crafting_table)) beside (facing ?to), or no
     plan could ever face the table (the fence, seed 0)."""
     kb = pogostick_kb
+    assert kb.operators["approach"].param_names == ("?from", "?to")
     init = kb.task.init
     facing = lambda state, name: state.with_changes(  # noqa: E731
         add=[Atom("facing", (name,))], delete=[a for a in state.atoms if a.predicate == "facing"])
@@ -210,7 +211,6 @@ def test_a_ground_delete_never_undoes_the_lifted_add(pogostick_kb):
     op = learn_operator(kb, kb.operators["approach"], ("air", "tree"), evidence, "learned_approach_1", "learned:x")
     assert Add(Atom("facing", ("?to",))) in op.effects
     assert Delete(Atom("facing", ("crafting_table",))) not in op.effects
-    assert kb.operators["approach"].param_names == ("?from", "?to")
 
 
 def test_evidence_survives_saving(pogostick_kb, tmp_path):
