@@ -16,10 +16,13 @@ import subprocess
 import time
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
+from typing import Callable
 
 from kb_agent.kb import KnowledgeBase, State, holds
 from kb_agent.pddl import format_domain, format_problem, metric_functions
 from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
+from kb_agent.planning import up_bridge
+from kb_agent.planning.projection import held_static
 from kb_agent.planning.up_bridge import searches
 
 JAVA_ENGINES = ("enhsp", "enhsp-opt", "enhsp-any")
@@ -115,50 +118,84 @@ class Planner:
         # cache, which holds answers only
         self.retry_timeouts = retry_timeouts
         self._timed_out: set[str] = set()
+        self._projecting: set[str] = set()  # domains whose projection answered where they timed out
 
     def solve(self, kb: KnowledgeBase, init: State | None = None) -> PlanResult:
         """A plan for the KB's task, from ``init`` when given (the KB is not changed). A metric
         UP cannot take is left out of the problem text, and the result warns that it was."""
         warning = metric_warning(kb)
-        result = self.solve_text(format_domain(kb), format_problem(kb, init, metric=warning is None), kb)
+        start = kb.task.init if init is None else init
+        domain, problem = format_domain(kb), format_problem(kb, init, metric=warning is None)
+        projection = held_static(kb)
+        alternative = None if projection is None else (lambda: self._projected(*projection, problem, kb, start))
+        result = self.solve_text(domain, problem, kb, alternative)
         if result.solved:
-            result = replace(result, plan=shortened(kb, kb.task.init if init is None else init, result.plan))
-        return result if warning is None else replace(result, warnings=(warning,))
+            result = replace(result, plan=shortened(kb, start, result.plan))
+        return result if warning is None else replace(result, warnings=(warning, *result.warnings))
 
-    def solve_text(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
-        """Plan for PDDL text whose names are ``kb``'s (used to map the plan back)."""
+    def _projected(self, projected: KnowledgeBase, static: frozenset[str], problem: str, kb: KnowledgeBase,
+                   start: State) -> PlanResult | None:
+        """A plan of the projection with ``static`` held unchanged (see ``projection``) when
+        the full model confirms it, else None; one search, within the timeout."""
+        self.engine_runs += 1
+        began = time.perf_counter()
+        status, steps, _ = up_bridge.solve(format_domain(projected), problem, self.engine, self.timeout,
+                                           searches(self.engine)[0])
+        self.seconds += time.perf_counter() - began
+        self.timeouts += status is PlanStatus.TIMEOUT
+        plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
+        final, failed = kb.simulate([(s.operator, s.args) for s in plan], start)
+        if status is not PlanStatus.SOLVED or failed is not None or not holds(kb.task.goal, final, kb.universe()):
+            return None
+        note = f"planned with {', '.join(sorted(static))} held static, the full model confirming the plan"
+        return PlanResult(status, plan, self.engine, time.perf_counter() - began, warnings=(note,))
+
+    def solve_text(self, domain: str, problem: str, kb: KnowledgeBase,
+                   alternative: Callable[[], PlanResult | None] | None = None) -> PlanResult:
+        """Plan for PDDL text whose names are ``kb``'s (used to map the plan back).
+
+        ``alternative`` is asked when the first search times out, and first of all for a
+        domain where it answered so before; its plan, when it gives one, is the answer."""
         self.calls += 1
         engine = " | ".join((self.engine, *searches(self.engine)))  # other searches, other answers
         key = hashlib.sha256("\0".join((engine, uncommented(domain), uncommented(problem))).encode()).hexdigest()
         cached = self.cache.get(key)
         if cached is not None:
-            return PlanResult(cached.status, cached.plan, cached.engine, 0.0, cached.message, cached=True)
+            return replace(cached, seconds=0.0, cached=True)
         if key in self._timed_out:
             return PlanResult(PlanStatus.TIMEOUT, (), self.engine, 0.0, "timed out before on this problem", cached=True)
-        result = self._run(domain, problem, kb)
+        result = self._run(domain, problem, kb, alternative)
         if result.status is PlanStatus.TIMEOUT and not self.retry_timeouts:
             self._timed_out.add(key)
         if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
             self.cache.put(key, result)
         return result
 
-    def _run(self, domain: str, problem: str, kb: KnowledgeBase) -> PlanResult:
+    def _run(self, domain: str, problem: str, kb: KnowledgeBase,
+             alternative: Callable[[], PlanResult | None] | None = None) -> PlanResult:
         """Ask the engine (after the one Java check), within ``self.timeout`` s of wall clock."""
         if self.engine in JAVA_ENGINES:
             if self._java_checked is False:
                 self._java_checked = java_problem()
             if self._java_checked:
                 return PlanResult(PlanStatus.UNAVAILABLE, engine=self.engine, message=self._java_checked)
-        from kb_agent.planning import up_bridge
-
         start, limit = time.perf_counter(), self.timeout
+        domain_key = hashlib.sha256(uncommented(domain).encode()).hexdigest()
+        if alternative is not None and domain_key in self._projecting:
+            found = alternative()
+            if found is not None:
+                return found
         portfolio = searches(self.engine)
-        for search in portfolio:  # each search once within the timeout
+        for i, search in enumerate(portfolio):  # each search once within the timeout
             self.engine_runs += 1
             status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, search)
             if status is not PlanStatus.TIMEOUT:
                 break
             self.timeouts += 1
+            found = alternative() if i == 0 and alternative is not None else None
+            if found is not None:
+                self._projecting.add(domain_key)
+                return replace(found, seconds=time.perf_counter() - start)
         while status is PlanStatus.TIMEOUT and limit < self.patience:  # then the first, with more time
             limit = min(2 * limit, self.patience)
             self.engine_runs += 1
