@@ -46,7 +46,8 @@ class PlanCache:
             if path.is_file():
                 data = json.loads(path.read_text())
                 result = PlanResult(PlanStatus(data["status"]), tuple(PlanStep(s["operator"], tuple(s["args"]))
-                                    for s in data["plan"]), data["engine"], data["seconds"], data["message"])
+                                    for s in data["plan"]), data["engine"], data["seconds"], data["message"],
+                                    warnings=tuple(data.get("warnings", ())))
                 self.memory[key] = result
         if result is not None:
             self.hits += 1
@@ -96,7 +97,9 @@ class Planner:
     is run again with twice the limit, until it answers or the limit reaches ``patience``:
     what the agent learns then does not depend on how busy the machine was (a problem the
     engine solves in 2 s is solved, on a loaded machine too), and only a problem hard at
-    ``patience`` seconds is reported as a timeout.
+    ``patience`` seconds is reported as a timeout. When the first search times out, the KB
+    is planned once more with the counts that only gate actions held static (``projection``),
+    and that plan is the answer if the full model confirms it.
 
     >>> planner = Planner(engine="enhsp", timeout=10)  # doctest: +SKIP
     >>> result = planner.solve(kb)                      # doctest: +SKIP
@@ -126,17 +129,19 @@ class Planner:
         warning = metric_warning(kb)
         start = kb.task.init if init is None else init
         domain, problem = format_domain(kb), format_problem(kb, init, metric=warning is None)
-        projection = held_static(kb)
-        alternative = None if projection is None else (lambda: self._projected(*projection, problem, kb, start))
-        result = self.solve_text(domain, problem, kb, alternative)
+        result = self.solve_text(domain, problem, kb, lambda: self._projected(kb, problem, start))
         if result.solved:
             result = replace(result, plan=shortened(kb, start, result.plan))
         return result if warning is None else replace(result, warnings=(warning, *result.warnings))
 
-    def _projected(self, projected: KnowledgeBase, static: frozenset[str], problem: str, kb: KnowledgeBase,
-                   start: State) -> PlanResult | None:
-        """A plan of the projection with ``static`` held unchanged (see ``projection``) when
-        the full model confirms it, else None; one search, within the timeout."""
+    def _projected(self, kb: KnowledgeBase, problem: str, start: State) -> PlanResult | None:
+        """A plan of the KB with the counts that only gate actions held static (see
+        ``projection``) when the full model confirms it, else None; one search, within the
+        timeout."""
+        projection = held_static(kb)
+        if projection is None:
+            return None
+        projected, static = projection
         self.engine_runs += 1
         began = time.perf_counter()
         status, steps, _ = up_bridge.solve(format_domain(projected), problem, self.engine, self.timeout,
