@@ -61,7 +61,8 @@ class Agent:
             raise KBAgentError(f"method {method!r} is for {'an Agent' if self.method.planning else 'a HERAgent'}; "
                                "kb_agent.agent.agent_class(method) gives the class of a method")
         self.budget = budget or LearningBudget()
-        self.planner = planner or Planner(timeout=10.0)
+        # an agent meets the same problem over many episodes: one it timed out on is not waited out again
+        self.planner = planner or Planner(timeout=10.0, retry_timeouts=False)
         self.seed, self.max_steps = seed, max_steps
         self.reporter = reporter or QuietReporter()
         self.detector = Detector(kb, spec.detector)
