@@ -115,6 +115,10 @@ class HERConfig(DQNConfig):
     the paper's best) or "final" (the goal achieved at the episode's end)."""
     n_step: int = 1
     """Transitions of the same episode one target sums before it bootstraps (1: plain HER)."""
+    success_share: float = 0.0
+    """Share of each batch drawn from episodes that reached their real goal, with that goal
+    (0: uniform). A chain found 13 times in 500 episodes is a few hundred of 20,000 stored
+    transitions; drawn uniformly, the greedy policy never learned it."""
 
     def _check(self) -> None:
         super()._check()
@@ -122,5 +126,7 @@ class HERConfig(DQNConfig):
             self._fail("n_sampled_goal", ">= 0")
         if self.n_step < 1:
             self._fail("n_step", ">= 1")
+        if not 0.0 <= self.success_share < 1.0:
+            self._fail("success_share", "in [0, 1)")
         if self.goal_selection_strategy not in GOAL_SELECTION_STRATEGIES:
             self._fail("goal_selection_strategy", "one of " + ", ".join(GOAL_SELECTION_STRATEGIES))

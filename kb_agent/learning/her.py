@@ -44,7 +44,7 @@ class HER(DQN):
         cfg = self.config
         return HindsightReplayBuffer(cfg.buffer_size, self.obs_dim, self.goal_dim, self.n_actions,
                                      cfg.n_sampled_goal, cfg.goal_selection_strategy, self.rng,
-                                     n_step=cfg.n_step, gamma=cfg.gamma)
+                                     n_step=cfg.n_step, gamma=cfg.gamma, success_share=cfg.success_share)
 
     def _begin(self, env: gym.Env) -> None:
         compute_reward = getattr(env.unwrapped, "compute_reward", None)

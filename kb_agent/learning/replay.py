@@ -72,9 +72,9 @@ class HindsightReplayBuffer:
 
     def __init__(self, capacity: int, obs_dim: int, goal_dim: int, n_actions: int,
                  n_sampled_goal: int, strategy: str, rng: np.random.Generator, n_step: int = 1,
-                 gamma: float = 0.99):
+                 gamma: float = 0.99, success_share: float = 0.0):
         self.capacity, self.rng, self.strategy = capacity, rng, strategy
-        self.n_step, self.gamma = n_step, gamma
+        self.n_step, self.gamma, self.success_share = n_step, gamma, success_share
         self.relabel_share = n_sampled_goal / (n_sampled_goal + 1)
         self.compute_reward: RewardFn | None = None
         self.observations = np.zeros((capacity, obs_dim), np.float32)
@@ -86,6 +86,7 @@ class HindsightReplayBuffer:
         self.terminated = np.zeros(capacity, np.float32)
         self.next_masks = np.ones((capacity, n_actions), bool)
         self.remaining = np.zeros(capacity, np.int64)
+        self.succeeded = np.zeros(capacity, bool)  # the slot's episode reached its real goal
         self.pos = self.size = 0
 
     def __len__(self) -> int:
@@ -102,17 +103,25 @@ class HindsightReplayBuffer:
         for name, values in episode.items():
             getattr(self, name)[slots] = values
         self.remaining[slots] = np.arange(length, 0, -1)
+        self.succeeded[slots] = bool(episode["terminated"][-1]) and float(episode["rewards"][-1]) == 0.0
         self.pos = int((self.pos + length) % self.capacity)
         self.size = min(self.size + length, self.capacity)
 
     def sample(self, batch_size: int) -> Batch:
-        """Uniform transitions, a share k/(k+1) of them with a hindsight goal and its reward."""
+        """Uniform transitions, a share k/(k+1) of them with a hindsight goal and its reward;
+        with ``success_share``, that share of the batch first, from successful episodes."""
         if self.compute_reward is None:
             raise RuntimeError("HindsightReplayBuffer.compute_reward is not set")  # a bug, not user input
         idx = self.rng.integers(0, self.size, batch_size)
+        kept = np.zeros(batch_size, bool)  # drawn from a success, with its real goal
+        if self.success_share > 0:
+            successes = np.flatnonzero(self.succeeded[:self.size])
+            if successes.size:
+                kept = self.rng.random(batch_size) < self.success_share
+                idx[kept] = self.rng.choice(successes, int(kept.sum()))
         goals = self.desired_goals[idx]
         rewards, terminated = self.rewards[idx], self.terminated[idx]
-        relabelled = self.rng.random(batch_size) < self.relabel_share
+        relabelled = (self.rng.random(batch_size) < self.relabel_share) & ~kept
         relabel = np.flatnonzero(relabelled)
         if relabel.size:
             remaining = self.remaining[idx[relabel]]

@@ -119,6 +119,8 @@ def test_config_is_validated():
         DQNConfig(gamma=1.5)
     with pytest.raises(KBAgentError, match="goal_selection_strategy"):
         HERConfig(goal_selection_strategy="episode")
+    with pytest.raises(KBAgentError, match=r"success_share must be in \[0, 1\)"):
+        HERConfig(success_share=1.0)
     with pytest.raises(KBAgentError, match="needs a HERConfig"):
         HER(DQNConfig(), obs_dim=2, goal_dim=2, n_actions=2)
 
