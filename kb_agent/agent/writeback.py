@@ -106,6 +106,8 @@ class _Run:
     start: frozenset[Atom]
     end: frozenset[Atom]
     deltas: dict[FluentRef, int | float]  # fluents that changed, by how much
+    ground: dict[FluentRef, int | float]  # the same, not lifted
+    binding: dict[str, str]  # parameter -> the entity it stood for
 
 
 def _lifted_runs(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...], evidence: Evidence) -> list[_Run]:
@@ -120,9 +122,11 @@ def _lifted_runs(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...],
         lifting = {arg: param for param, arg in zip(superseded.param_names, fitting)}
         lift_atoms = lambda atoms: frozenset(Atom(a.predicate, tuple(_lift(x, lifting) for x in a.args))  # noqa: E731
                                              for a in atoms)
-        deltas = {FluentRef(r.fluent, tuple(_lift(x, lifting) for x in r.args)): end.values[r] - start.values[r]
+        ground = {r: end.values[r] - start.values[r]
                   for r in end.values if r in start.values and end.values[r] != start.values[r]}
-        runs.append(_Run(lift_atoms(start.atoms), lift_atoms(end.atoms), deltas))
+        deltas = {FluentRef(r.fluent, tuple(_lift(x, lifting) for x in r.args)): d for r, d in ground.items()}
+        binding = dict(zip(superseded.param_names, fitting))
+        runs.append(_Run(lift_atoms(start.atoms), lift_atoms(end.atoms), deltas, ground, binding))
     return runs
 
 
@@ -135,8 +139,12 @@ def _fitting_args(kb: KnowledgeBase, op: Operator, args: tuple[str, ...], start:
 
 
 def _fits(op: Operator, args: tuple[str, ...], start: State, end: State, universe) -> bool:
-    """Whether every fact ``op``'s effects change under ``args`` came out so in the run (the
-    atom half of ``monitor.achieved``: arguments name entities, so atoms tell them apart)."""
+    """Whether ``op`` applied under ``args`` at the run's start and every fact its effects
+    change came out so (the atom half of ``monitor.achieved``: arguments name entities, so
+    atoms tell them apart). A run toward a tree that started facing the crafting table is
+    no run of ``approach (air, tree)``: nothing there faced air to be deleted."""
+    if not op.applicable(tuple(args), start, universe):
+        return False
     predicted = op.apply(tuple(args), start, universe)
     changed = predicted.atoms ^ start.atoms
     return bool(changed) and all((atom in end.atoms) == (atom in predicted.atoms) for atom in changed)
@@ -211,8 +219,20 @@ def _likely_values(runs: list[_Run], deletes: frozenset[Atom], adds: frozenset[A
 
 
 def _constant_deltas(runs: list[_Run]) -> dict[FluentRef, int | float]:
-    """Fluents that changed by the same non-zero amount in every run."""
-    deltas: dict[FluentRef, int | float] | None = None
-    for run in runs:
-        deltas = dict(run.deltas) if deltas is None else {r: d for r, d in deltas.items() if run.deltas.get(r) == d}
-    return dict(sorted((deltas or {}).items(), key=lambda item: str(item[0])))
+    """Fluents that changed by the same non-zero amount in every run, lifted where the runs
+    agree so, else as the ground fluent they agree on. Runs of a learned ``approach`` that
+    each broke a fence gain an air cell: ``(world ?from)`` in the runs that started facing
+    air, ``(world air)`` in one that started facing the crafting table; every one of them
+    gained ``(world air)``, and only that is true of them all."""
+    lifted, ground = _common([run.deltas for run in runs]), _common([run.ground for run in runs])
+    covered = {lift.bind(run.binding) for lift in lifted for run in runs}  # what the lifted ones say of a run
+    lifted |= {ref: delta for ref, delta in ground.items() if ref not in covered}
+    return dict(sorted(lifted.items(), key=lambda item: str(item[0])))
+
+
+def _common(changes: list[dict[FluentRef, int | float]]) -> dict[FluentRef, int | float]:
+    common = dict(changes[0])
+    for change in changes[1:]:
+        common = {r: d for r, d in common.items() if change.get(r) == d}
+    return common
+

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -13,7 +14,7 @@ from kb_agent.agent.encoding import Layout, compute_reward, squash
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import FailureKind, check
 from kb_agent.agent.writeback import Evidence, learn_operator
-from kb_agent.kb import Add, Atom, Delete, Entity, FluentRef, NumericEffect, Num, OperatorMeta
+from kb_agent.kb import Add, Atom, Delete, Entity, FluentRef, NumericEffect, Num, OperatorMeta, State
 from kb_agent.errors import KBAgentError
 from kb_agent.world import make_env
 from tests.conftest import POGOSTICK
@@ -212,6 +213,32 @@ def test_a_ground_delete_never_undoes_the_lifted_add(pogostick_kb):
     assert Add(Atom("facing", ("?to",))) in op.effects
     assert Delete(Atom("facing", ("crafting_table",))) not in op.effects
 
+
+
+def test_each_run_lifts_by_the_grounding_it_was_a_run_of(pogostick_kb):
+    """Runs of approach toward a tree that each broke a fence on the way: from facing air they
+    are runs of (air, tree), from facing the crafting table of (crafting_table, tree) (nothing
+    faced air there to be deleted). Every run gained an air cell; (world ?from) grew only in
+    the runs from air, so the model says (world air), not (world ?from)."""
+    kb, init = pogostick_kb, pogostick_kb.task.init
+    air, fence = FluentRef("world", ("air",)), FluentRef("world", ("fence",))
+    kb.add_entity(Entity("fence", "physobj"))
+    init = replace(init, values=dict(init.values) | {fence: 3})
+
+    def approach(start: State, to: str) -> State:
+        end = start.with_changes(add=[Atom("facing", (to,))], delete=[a for a in start.atoms if a.predicate == "facing"])
+        return replace(end, values=dict(start.values) | {air: start.values[air] + 1, fence: start.values[fence] - 1})
+
+    at_air, at_table = (init.with_changes(add=[Atom("facing", (name,))],
+                                          delete=[a for a in init.atoms if a.predicate == "facing"])
+                        for name in ("air", "crafting_table"))
+    runs = [(at_air, approach(at_air, "tree")), (at_table, approach(at_table, "tree"))]
+    op = learn_operator(kb, kb.operators["approach"], ("air", "tree"), Evidence(runs), "learned_approach_1", "x")
+    assert Delete(Atom("facing", ("?from",))) in op.effects and Add(Atom("facing", ("?to",))) in op.effects
+    numeric = {e for e in op.effects if isinstance(e, NumericEffect)}
+    assert numeric == {NumericEffect("increase", air, Num(1)), NumericEffect("decrease", fence, Num(1))}
+    only_from_air = learn_operator(kb, kb.operators["approach"], ("air", "tree"), Evidence(runs[:1]), "a", "x")
+    assert NumericEffect("increase", FluentRef("world", ("?from",)), Num(1)) in only_from_air.effects
 
 def test_evidence_survives_saving(pogostick_kb, tmp_path):
     before = at_tree(pogostick_kb)
