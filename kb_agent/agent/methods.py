@@ -107,8 +107,11 @@ EXECUTOR_SETTINGS: dict[str, Any] = dict(exploration_steps=2_000, learning_start
 # and HERConfig use 4): an executor's hindsight goals are everything an episode changed, so
 # with k = 4 the one goal that matters (the pogo stick) was a fifth of each batch, and on
 # dynamite's MDP 20k steps learned nothing (seed 0; k = 2: nothing on seeds 1 and 2); with
-# k = 1 the greedy policy reached 1.00 on 2 of seeds 0-2.
-HER_SETTINGS: dict[str, Any] = dict(n_sampled_goal=1)
+# k = 1 the greedy policy reached 1.00 on 2 of seeds 0-2. Half of each batch replays the
+# episodes that reached the real goal (success_share): on the same MDP, seeds 0-2 reached the
+# stop rule at 8.6k, 4.5k and 4.5k steps, greedy 1.00 on all three (a quarter: 11.5k, 6.5k,
+# 4.0k; none: 15.9k, not reached, not reached, and seed 2 had found the chain 13 times).
+HER_SETTINGS: dict[str, Any] = dict(n_sampled_goal=1, success_share=0.5)
 
 
 def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim: int, n_actions: int,
