@@ -23,6 +23,10 @@ class DQNConfig:
     """Discount factor; with the relaxed 0/-1 reward, Q values lie in [-1/(1-gamma), 0]."""
     buffer_size: int = 100_000
     """Transitions the replay buffer keeps; the oldest are overwritten first."""
+    success_share: float = 0.0
+    """Share of each batch drawn from the episodes that reached their goal (in HER, with that
+    goal) rather than uniformly (0). A chain found 13 times in 500 episodes is a few hundred
+    of 20,000 stored transitions; drawn uniformly, the greedy policy never learned it."""
     batch_size: int = 128
     """Transitions per gradient step."""
     learning_starts: int = 500
@@ -86,6 +90,8 @@ class DQNConfig:
                 self._fail(name, "in [0, 1]")
         if not 0.0 < self.tau <= 1.0:
             self._fail("tau", "in (0, 1]")
+        if not 0.0 <= self.success_share < 1.0:
+            self._fail("success_share", "in [0, 1)")
         for name in ("learning_starts", "num_threads", "exploration_steps"):
             if getattr(self, name) < 0:
                 self._fail(name, ">= 0")
@@ -115,10 +121,6 @@ class HERConfig(DQNConfig):
     the paper's best) or "final" (the goal achieved at the episode's end)."""
     n_step: int = 1
     """Transitions of the same episode one target sums before it bootstraps (1: plain HER)."""
-    success_share: float = 0.0
-    """Share of each batch drawn from episodes that reached their real goal, with that goal
-    (0: uniform). A chain found 13 times in 500 episodes is a few hundred of 20,000 stored
-    transitions; drawn uniformly, the greedy policy never learned it."""
 
     def _check(self) -> None:
         super()._check()
@@ -126,7 +128,5 @@ class HERConfig(DQNConfig):
             self._fail("n_sampled_goal", ">= 0")
         if self.n_step < 1:
             self._fail("n_step", ">= 1")
-        if not 0.0 <= self.success_share < 1.0:
-            self._fail("success_share", "in [0, 1)")
         if self.goal_selection_strategy not in GOAL_SELECTION_STRATEGIES:
             self._fail("goal_selection_strategy", "one of " + ", ".join(GOAL_SELECTION_STRATEGIES))

@@ -227,10 +227,12 @@ class DQN:
     # -- what HER overrides: the buffer and what is stored ------------------------------------
 
     def _make_buffer(self) -> ReplayBuffer:
-        return ReplayBuffer(self.config.buffer_size, self.input_dim, self.n_actions, self.rng)
+        return ReplayBuffer(self.config.buffer_size, self.input_dim, self.n_actions, self.rng,
+                            success_share=self.config.success_share)
 
     def _begin(self, env: gym.Env) -> None:
         """Hook called at the start of `learn`, once the env has been checked."""
+        self.buffer.episode_start = self.buffer.pos  # an episode cut short by the last call is no episode
 
     def _store(self, obs: Mapping, action: int, reward: float, next_obs: Mapping, terminated: bool,
                info: Mapping) -> None:
@@ -239,6 +241,7 @@ class DQN:
 
     def _end_episode(self) -> None:
         """Hook called when an episode ends (terminated or truncated)."""
+        self.buffer.end_episode()
 
     def _sample(self) -> Batch:
         return self.buffer.sample(self.config.batch_size)

@@ -33,15 +33,17 @@ class Batch:
 class ReplayBuffer:
     """A fixed-size ring of transitions in preallocated numpy arrays, sampled uniformly."""
 
-    def __init__(self, capacity: int, input_dim: int, n_actions: int, rng: np.random.Generator):
-        self.capacity, self.rng = capacity, rng
+    def __init__(self, capacity: int, input_dim: int, n_actions: int, rng: np.random.Generator,
+                 success_share: float = 0.0):
+        self.capacity, self.rng, self.success_share = capacity, rng, success_share
         self.inputs = np.zeros((capacity, input_dim), np.float32)
         self.next_inputs = np.zeros((capacity, input_dim), np.float32)
         self.actions = np.zeros(capacity, np.int64)
         self.rewards = np.zeros(capacity, np.float32)
         self.terminated = np.zeros(capacity, np.float32)
         self.next_masks = np.ones((capacity, n_actions), bool)
-        self.pos = self.size = 0
+        self.succeeded = np.zeros(capacity, bool)  # the slot's episode reached its goal
+        self.pos = self.size = self.episode_start = 0
 
     def __len__(self) -> int:
         return self.size
@@ -51,12 +53,21 @@ class ReplayBuffer:
         i = self.pos
         self.inputs[i], self.next_inputs[i] = x, next_x
         self.actions[i], self.rewards[i], self.terminated[i] = action, reward, terminated
-        self.next_masks[i] = True if next_mask is None else next_mask
+        self.next_masks[i], self.succeeded[i] = (True if next_mask is None else next_mask), False
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
+    def end_episode(self) -> None:
+        """The transitions added since the last call are one episode: a success if it ended
+        terminated (the goal reached)."""
+        length = (self.pos - self.episode_start) % self.capacity
+        if length and self.terminated[(self.pos - 1) % self.capacity]:
+            self.succeeded[(self.episode_start + np.arange(length)) % self.capacity] = True
+        self.episode_start = self.pos
+
     def sample(self, batch_size: int) -> Batch:
         idx = self.rng.integers(0, self.size, batch_size)
+        _successes_first(self, idx)
         return Batch(self.inputs[idx], self.actions[idx], self.rewards[idx], self.next_inputs[idx],
                      self.terminated[idx], self.next_masks[idx])
 
@@ -113,12 +124,7 @@ class HindsightReplayBuffer:
         if self.compute_reward is None:
             raise RuntimeError("HindsightReplayBuffer.compute_reward is not set")  # a bug, not user input
         idx = self.rng.integers(0, self.size, batch_size)
-        kept = np.zeros(batch_size, bool)  # drawn from a success, with its real goal
-        if self.success_share > 0:
-            successes = np.flatnonzero(self.succeeded[:self.size])
-            if successes.size:
-                kept = self.rng.random(batch_size) < self.success_share
-                idx[kept] = self.rng.choice(successes, int(kept.sum()))
+        kept = _successes_first(self, idx)  # drawn from a success, with its real goal
         goals = self.desired_goals[idx]
         rewards, terminated = self.rewards[idx], self.terminated[idx]
         relabelled = (self.rng.random(batch_size) < self.relabel_share) & ~kept
@@ -168,3 +174,15 @@ class HindsightReplayBuffer:
             discounts[going] *= self.gamma
             done[going] = ends
         return total, done.astype(np.float32), last, discounts
+
+
+def _successes_first(buffer: ReplayBuffer | HindsightReplayBuffer, idx: np.ndarray) -> np.ndarray:
+    """Redraw a ``success_share`` of the rows of ``idx`` (in place) from the slots of
+    successful episodes, when there are any; the mask of the rows redrawn."""
+    kept = np.zeros(len(idx), bool)
+    if buffer.success_share > 0:
+        successes = np.flatnonzero(buffer.succeeded[:buffer.size])
+        if successes.size:
+            kept = buffer.rng.random(len(idx)) < buffer.success_share
+            idx[kept] = buffer.rng.choice(successes, int(kept.sum()))
+    return kept

@@ -148,3 +148,22 @@ def test_practice_episodes_do_not_count_toward_the_stop_rule():
     result = learner.learn(_OneStepEnv())
     # half the episodes fail, but they are practice: the counted ones all succeed
     assert result.reached and result.episodes == 200
+
+
+def test_a_success_share_of_the_batch_comes_from_episodes_that_reached_the_goal():
+    """DQN's buffer knows an episode by its end: of 5 episodes of 10 steps, one ended at the
+    goal; with success_share 0.5, half the batch and a fifth of the rest replay it. An
+    episode whose slots the ring reuses is gone from the successes with them."""
+    from kb_agent.learning.replay import ReplayBuffer
+
+    buf = ReplayBuffer(50, 1, 2, np.random.default_rng(0), success_share=0.5)
+    for e in range(5):
+        for t in range(10):
+            buf.add(np.array([10.0 * e + t]), 0, -1.0, np.array([10.0 * e + t + 1]), e == 2 and t == 9, None)
+        buf.end_episode()
+    won = lambda batch: (batch.inputs[:, 0] >= 20) & (batch.inputs[:, 0] < 30)  # noqa: E731
+    assert won(buf.sample(4000)).mean() == pytest.approx(0.5 + 0.5 * 0.2, abs=0.03)
+    for t in range(30):  # a long failure overwrites the success
+        buf.add(np.array([100.0 + t]), 0, -1.0, np.array([101.0 + t]), False, None)
+    buf.end_episode()
+    assert not won(buf.sample(1000)).any() and not buf.succeeded.any()
