@@ -112,7 +112,8 @@ class _Run:
 
 def _lifted_runs(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...], evidence: Evidence) -> list[_Run]:
     """Each run lifted with the arguments it was run with: the failure's ``args`` where the
-    superseded operator's effects fit the run, else the first grounding whose effects do.
+    superseded operator applied at the run's start and its effects fit the run, else the
+    first grounding that did so.
     A learned ``approach`` refined from a run toward the crafting table, after runs toward a
     tree, lifts both ends to ``(facing ?to)``; lifted by one grounding, the two ends
     differed and SAM's rule dropped the add."""
@@ -223,7 +224,9 @@ def _constant_deltas(runs: list[_Run]) -> dict[FluentRef, int | float]:
     agree so, else as the ground fluent they agree on. Runs of a learned ``approach`` that
     each broke a fence gain an air cell: ``(world ?from)`` in the runs that started facing
     air, ``(world air)`` in one that started facing the crafting table; every one of them
-    gained ``(world air)``, and only that is true of them all."""
+    gained ``(world air)``, and only that is true of them all. (A lifted and a ground change
+    can both be kept, and a grounding that binds the one to the other then adds both: the
+    runs never saw that grounding.)"""
     lifted, ground = _common([run.deltas for run in runs]), _common([run.ground for run in runs])
     covered = {lift.bind(run.binding) for lift in lifted for run in runs}  # what the lifted ones say of a run
     lifted |= {ref: delta for ref, delta in ground.items() if ref not in covered}
@@ -235,4 +238,3 @@ def _common(changes: list[dict[FluentRef, int | float]]) -> dict[FluentRef, int 
     for change in changes[1:]:
         common = {r: d for r, d in common.items() if change.get(r) == d}
     return common
-

@@ -161,9 +161,9 @@ class DQN:
     def _finish_episode(self, result: LearnResult, window: SuccessWindow, info: Mapping, length: int,
                         callback: Callback | None) -> bool:
         """Record an ended episode and report it; True when learning should stop."""
-        self._end_episode()
-        self.num_episodes += 1
         success = bool(info.get("is_success", False))
+        self._end_episode(success)
+        self.num_episodes += 1
         # practice episodes (e.g. started from a state reached before) do not count toward
         # the stop rule, which is about the task as posed: info["counts_for_success"] = False
         if info.get("counts_for_success", True):
@@ -232,16 +232,16 @@ class DQN:
 
     def _begin(self, env: gym.Env) -> None:
         """Hook called at the start of `learn`, once the env has been checked."""
-        self.buffer.episode_start = self.buffer.pos  # an episode cut short by the last call is no episode
+        self.buffer.episode_length = 0  # an episode cut short by the last call is no episode
 
     def _store(self, obs: Mapping, action: int, reward: float, next_obs: Mapping, terminated: bool,
                info: Mapping) -> None:
         self.buffer.add(self._input(obs), action, reward, self._input(next_obs), terminated,
                         info.get("action_mask"))
 
-    def _end_episode(self) -> None:
-        """Hook called when an episode ends (terminated or truncated)."""
-        self.buffer.end_episode()
+    def _end_episode(self, success: bool) -> None:
+        """Hook called when an episode ends (terminated or truncated; ``info["is_success"]``)."""
+        self.buffer.end_episode(success)
 
     def _sample(self) -> Batch:
         return self.buffer.sample(self.config.batch_size)

@@ -68,8 +68,8 @@ class HER(DQN):
         mask = info.get("action_mask")
         episode["next_masks"].append(np.ones(self.n_actions, bool) if mask is None else np.array(mask, bool))
 
-    def _end_episode(self) -> None:
-        self.buffer.add_episode({name: np.asarray(values) for name, values in self._episode.items()})
+    def _end_episode(self, success: bool) -> None:
+        self.buffer.add_episode({name: np.asarray(values) for name, values in self._episode.items()}, success)
         self._episode = self._empty_episode()
 
     @staticmethod

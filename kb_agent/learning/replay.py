@@ -43,7 +43,7 @@ class ReplayBuffer:
         self.terminated = np.zeros(capacity, np.float32)
         self.next_masks = np.ones((capacity, n_actions), bool)
         self.succeeded = np.zeros(capacity, bool)  # the slot's episode reached its goal
-        self.pos = self.size = self.episode_start = 0
+        self.pos = self.size = self.episode_length = 0
 
     def __len__(self) -> int:
         return self.size
@@ -56,14 +56,16 @@ class ReplayBuffer:
         self.next_masks[i], self.succeeded[i] = (True if next_mask is None else next_mask), False
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
+        self.episode_length += 1
 
-    def end_episode(self) -> None:
-        """The transitions added since the last call are one episode: a success if it ended
-        terminated (the goal reached)."""
-        length = (self.pos - self.episode_start) % self.capacity
-        if length and self.terminated[(self.pos - 1) % self.capacity]:
-            self.succeeded[(self.episode_start + np.arange(length)) % self.capacity] = True
-        self.episode_start = self.pos
+    def end_episode(self, success: bool) -> None:
+        """The transitions added since the last call (or ``start_episode``) are one episode,
+        which reached its goal or not; the slots of a success are marked (as many as the ring
+        still holds)."""
+        length = min(self.episode_length, self.capacity)
+        if success and length:
+            self.succeeded[(self.pos - 1 - np.arange(length)) % self.capacity] = True
+        self.episode_length = 0
 
     def sample(self, batch_size: int) -> Batch:
         idx = self.rng.integers(0, self.size, batch_size)
@@ -103,8 +105,9 @@ class HindsightReplayBuffer:
     def __len__(self) -> int:
         return self.size
 
-    def add_episode(self, episode: dict[str, np.ndarray]) -> None:
-        """Store a finished episode: arrays named like this buffer's fields, time first."""
+    def add_episode(self, episode: dict[str, np.ndarray], success: bool = False) -> None:
+        """Store a finished episode: arrays named like this buffer's fields, time first, and
+        whether it reached its real goal."""
         length = len(episode["actions"])
         if length == 0:
             return
@@ -114,7 +117,7 @@ class HindsightReplayBuffer:
         for name, values in episode.items():
             getattr(self, name)[slots] = values
         self.remaining[slots] = np.arange(length, 0, -1)
-        self.succeeded[slots] = bool(episode["terminated"][-1]) and float(episode["rewards"][-1]) == 0.0
+        self.succeeded[slots] = success
         self.pos = int((self.pos + length) % self.capacity)
         self.size = min(self.size + length, self.capacity)
 

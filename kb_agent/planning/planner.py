@@ -20,9 +20,9 @@ from typing import Callable
 
 from kb_agent.kb import KnowledgeBase, State, holds
 from kb_agent.pddl import format_domain, format_problem, metric_functions
-from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 from kb_agent.planning import up_bridge
 from kb_agent.planning.projection import held_static
+from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 from kb_agent.planning.up_bridge import searches
 
 JAVA_ENGINES = ("enhsp", "enhsp-opt", "enhsp-any")
@@ -97,9 +97,10 @@ class Planner:
     is run again with twice the limit, until it answers or the limit reaches ``patience``:
     what the agent learns then does not depend on how busy the machine was (a problem the
     engine solves in 2 s is solved, on a loaded machine too), and only a problem hard at
-    ``patience`` seconds is reported as a timeout. When the first search times out, the KB
-    is planned once more with the counts that only gate actions held static (``projection``),
-    and that plan is the answer if the full model confirms it.
+    ``patience`` seconds is reported as a timeout. Before that, the KB is planned once more
+    with the counts that only gate actions held static (``projection``), and that plan is the
+    answer if the full model confirms it; the projection is planned first from then on for
+    the same domain. Not for an optimal engine: its plan of the projection need not be optimal.
 
     >>> planner = Planner(engine="enhsp", timeout=10)  # doctest: +SKIP
     >>> result = planner.solve(kb)                      # doctest: +SKIP
@@ -129,7 +130,10 @@ class Planner:
         warning = metric_warning(kb)
         start = kb.task.init if init is None else init
         domain, problem = format_domain(kb), format_problem(kb, init, metric=warning is None)
-        result = self.solve_text(domain, problem, kb, lambda: self._projected(kb, problem, start))
+        # an optimal engine's answer on the projection need not be optimal on the model
+        projecting = not self.engine.endswith("-opt")
+        alternative = (lambda: self._projected(kb, problem, start)) if projecting else None
+        result = self.solve_text(domain, problem, kb, alternative)
         if result.solved:
             result = replace(result, plan=shortened(kb, start, result.plan))
         return result if warning is None else replace(result, warnings=(warning, *result.warnings))
@@ -143,24 +147,22 @@ class Planner:
             return None
         projected, static = projection
         self.engine_runs += 1
-        began = time.perf_counter()
         status, steps, _ = up_bridge.solve(format_domain(projected), problem, self.engine, self.timeout,
                                            searches(self.engine)[0])
-        self.seconds += time.perf_counter() - began
         self.timeouts += status is PlanStatus.TIMEOUT
         plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
         final, failed = kb.simulate([(s.operator, s.args) for s in plan], start)
         if status is not PlanStatus.SOLVED or failed is not None or not holds(kb.task.goal, final, kb.universe()):
             return None
         note = f"planned with {', '.join(sorted(static))} held static, the full model confirming the plan"
-        return PlanResult(status, plan, self.engine, time.perf_counter() - began, warnings=(note,))
+        return PlanResult(status, plan, self.engine, warnings=(note,))
 
     def solve_text(self, domain: str, problem: str, kb: KnowledgeBase,
                    alternative: Callable[[], PlanResult | None] | None = None) -> PlanResult:
         """Plan for PDDL text whose names are ``kb``'s (used to map the plan back).
 
-        ``alternative`` is asked when the first search times out, and first of all for a
-        domain where it answered so before; its plan, when it gives one, is the answer."""
+        ``alternative`` is asked when the engine timed out at the patience, and first of all
+        for a domain where it answered so before; its plan, when it gives one, is the answer."""
         self.calls += 1
         engine = " | ".join((self.engine, *searches(self.engine)))  # other searches, other answers
         key = hashlib.sha256("\0".join((engine, uncommented(domain), uncommented(problem))).encode()).hexdigest()
@@ -184,32 +186,40 @@ class Planner:
                 self._java_checked = java_problem()
             if self._java_checked:
                 return PlanResult(PlanStatus.UNAVAILABLE, engine=self.engine, message=self._java_checked)
-        start, limit = time.perf_counter(), self.timeout
+        start = time.perf_counter()
+        result = self._search(domain, problem, kb, alternative)
+        seconds = time.perf_counter() - start
+        self.seconds += seconds
+        return replace(result, seconds=seconds)
+
+    def _search(self, domain: str, problem: str, kb: KnowledgeBase,
+                alternative: Callable[[], PlanResult | None] | None) -> PlanResult:
+        """The portfolio, then the patience, then ``alternative`` (first of all where it
+        answered for this domain before; it is asked once either way)."""
         domain_key = hashlib.sha256(uncommented(domain).encode()).hexdigest()
-        if alternative is not None and domain_key in self._projecting:
-            found = alternative()
-            if found is not None:
-                return found
-        portfolio = searches(self.engine)
-        for i, search in enumerate(portfolio):  # each search once within the timeout
+        asked = alternative is not None and domain_key in self._projecting
+        found = alternative() if asked else None
+        if found is not None:
+            return found
+        limit, portfolio = self.timeout, searches(self.engine)
+        for search in portfolio:  # each search once within the timeout
             self.engine_runs += 1
             status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, search)
             if status is not PlanStatus.TIMEOUT:
                 break
             self.timeouts += 1
-            found = alternative() if i == 0 and alternative is not None else None
-            if found is not None:
-                self._projecting.add(domain_key)
-                return replace(found, seconds=time.perf_counter() - start)
         while status is PlanStatus.TIMEOUT and limit < self.patience:  # then the first, with more time
             limit = min(2 * limit, self.patience)
             self.engine_runs += 1
             status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, portfolio[0])
             self.timeouts += status is PlanStatus.TIMEOUT
-        seconds = time.perf_counter() - start
-        self.seconds += seconds
+        if status is PlanStatus.TIMEOUT and alternative is not None and not asked:
+            found = alternative()
+            if found is not None:
+                self._projecting.add(domain_key)
+                return found
         plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
-        return PlanResult(status, plan, self.engine, seconds, message)
+        return PlanResult(status, plan, self.engine, 0.0, message)
 
 
 def metric_warning(kb: KnowledgeBase) -> str | None:

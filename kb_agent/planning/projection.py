@@ -97,5 +97,7 @@ def _without(effects: tuple, static: frozenset[str]) -> tuple:
             continue
         if isinstance(effect, (When, ForallEffect)):
             effect = replace(effect, effects=_without(effect.effects, static))
+            if not effect.effects:
+                continue
         kept.append(effect)
     return tuple(kept)

@@ -214,7 +214,6 @@ def test_a_ground_delete_never_undoes_the_lifted_add(pogostick_kb):
     assert Delete(Atom("facing", ("crafting_table",))) not in op.effects
 
 
-
 def test_each_run_lifts_by_the_grounding_it_was_a_run_of(pogostick_kb):
     """Runs of approach toward a tree that each broke a fence on the way: from facing air they
     are runs of (air, tree), from facing the crafting table of (crafting_table, tree) (nothing
@@ -226,7 +225,8 @@ def test_each_run_lifts_by_the_grounding_it_was_a_run_of(pogostick_kb):
     init = replace(init, values=dict(init.values) | {fence: 3})
 
     def approach(start: State, to: str) -> State:
-        end = start.with_changes(add=[Atom("facing", (to,))], delete=[a for a in start.atoms if a.predicate == "facing"])
+        facing = [a for a in start.atoms if a.predicate == "facing"]
+        end = start.with_changes(add=[Atom("facing", (to,))], delete=facing)
         return replace(end, values=dict(start.values) | {air: start.values[air] + 1, fence: start.values[fence] - 1})
 
     at_air, at_table = (init.with_changes(add=[Atom("facing", (name,))],
@@ -239,6 +239,7 @@ def test_each_run_lifts_by_the_grounding_it_was_a_run_of(pogostick_kb):
     assert numeric == {NumericEffect("increase", air, Num(1)), NumericEffect("decrease", fence, Num(1))}
     only_from_air = learn_operator(kb, kb.operators["approach"], ("air", "tree"), Evidence(runs[:1]), "a", "x")
     assert NumericEffect("increase", FluentRef("world", ("?from",)), Num(1)) in only_from_air.effects
+
 
 def test_evidence_survives_saving(pogostick_kb, tmp_path):
     before = at_tree(pogostick_kb)

@@ -160,10 +160,10 @@ def test_a_success_share_of_the_batch_comes_from_episodes_that_reached_the_goal(
     for e in range(5):
         for t in range(10):
             buf.add(np.array([10.0 * e + t]), 0, -1.0, np.array([10.0 * e + t + 1]), e == 2 and t == 9, None)
-        buf.end_episode()
+        buf.end_episode(success=e == 2)
     won = lambda batch: (batch.inputs[:, 0] >= 20) & (batch.inputs[:, 0] < 30)  # noqa: E731
     assert won(buf.sample(4000)).mean() == pytest.approx(0.5 + 0.5 * 0.2, abs=0.03)
     for t in range(30):  # a long failure overwrites the success
         buf.add(np.array([100.0 + t]), 0, -1.0, np.array([101.0 + t]), False, None)
-    buf.end_episode()
+    buf.end_episode(success=False)
     assert not won(buf.sample(1000)).any() and not buf.succeeded.any()

@@ -90,7 +90,6 @@ def test_n_step_returns_sum_within_the_episode_until_the_goal():
     assert {(True, False, 3), (True, False, 1), (False, True, 1), (False, True, 3), (False, False, 3)} <= kinds
 
 
-
 def test_a_success_share_of_the_batch_comes_from_successes_with_their_real_goal():
     """Of 300 stored steps, 4 are of the one episode that reached its real goal: with
     success_share 0.25, a quarter of the batch replays them with that goal; without it,
@@ -102,14 +101,15 @@ def test_a_success_share_of_the_batch_comes_from_successes_with_their_real_goal(
         buf.add_episode(episode(8, 100.0 * (i + 1)))
     won = episode(4, 0.0) | {"rewards": np.array([-1, -1, -1, 0], np.float32),
                               "terminated": np.array([0, 0, 0, 1], np.float32)}
-    buf.add_episode(won)
+    buf.add_episode(won, success=True)
     batch = buf.sample(4000)
     from_success = batch.inputs[:, 0] < 4  # the won episode's observations are -1 .. 2
     assert from_success.mean() == pytest.approx(0.25 + 0.75 * 4 / 300, abs=0.03)
     real_goal = batch.inputs[:, GOAL_DIM] == -99.0
     assert real_goal[from_success].mean() > 0.95  # relabelled only when drawn uniformly (1 in 150)
-    last = from_success & (batch.inputs[:, 0] == 2)
-    assert (batch.rewards[last] == 0).all() and (batch.terminated[last] == 1).all()
+    last = from_success & real_goal & (batch.inputs[:, 0] == 2)
+    assert last.any() and (batch.rewards[last] == 0).all() and (batch.terminated[last] == 1).all()
+
 
 def test_ring_overwrite_keeps_future_goals_inside_their_episode():
     buf = buffer(capacity=12)

@@ -46,7 +46,8 @@ def test_only_a_dropped_metric_is_left_out_of_the_problem_text(metric, sent, mon
     kb = read_dir(IPC / "total_time_metric")
     kb.set_task(replace(kb.task, metric=metric))
     texts = []
-    monkeypatch.setattr(Planner, "solve_text", lambda self, d, p, k, alternative=None: texts.append(p) or PlanResult(PlanStatus.ERROR))
+    monkeypatch.setattr(Planner, "solve_text",
+                        lambda self, d, p, k, alternative=None: texts.append(p) or PlanResult(PlanStatus.ERROR))
     result = Planner().solve(kb)
     metric_lines = [line.strip() for line in texts[0].splitlines() if ":metric" in line]
     assert metric_lines == ([sent] if sent else [])
