@@ -37,7 +37,9 @@ def _knowledge(run_dir) -> dict[str, str]:
 
 def test_a_busy_machine_and_a_tight_planner_limit_change_nothing(tmp_path):
     run_curriculum(CURRICULUM, CONFIG, tmp_path / "quiet")
-    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    # each loop ends with this process, should the test run be killed before its finally
+    spin = "import os\nparent = os.getppid()\nwhile os.getppid() == parent: pass"
+    busy = [subprocess.Popen([sys.executable, "-c", spin]) for _ in range(2)]
     try:
         run_curriculum(CURRICULUM, replace(CONFIG, planner_timeout=0.2), tmp_path / "busy")
     finally:
