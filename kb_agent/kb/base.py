@@ -246,9 +246,10 @@ class KnowledgeBase:
             state = op.apply(tuple(args), state, universe)
         return state, None
 
-    def validate_plan(self, plan: Iterable[tuple[str, tuple[str, ...]]]) -> bool:
-        """Whether the plan applies step by step from the initial state and reaches the goal."""
-        final, failed = self.simulate(plan)
+    def validate_plan(self, plan: Iterable[tuple[str, tuple[str, ...]]], state: State | None = None) -> bool:
+        """Whether the plan applies step by step from ``state`` (default: the initial state)
+        and reaches the goal."""
+        final, failed = self.simulate(plan, state)
         return failed is None and holds(self.task.goal, final, self.universe())
 
     # --- snapshots, equality, diff --------------------------------------------------

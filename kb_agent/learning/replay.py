@@ -59,7 +59,7 @@ class ReplayBuffer:
         self.episode_length += 1
 
     def end_episode(self, success: bool) -> None:
-        """The transitions added since the last call (or ``start_episode``) are one episode,
+        """The transitions added since the last call (or since ``learn`` began) are one episode,
         which reached its goal or not; the slots of a success are marked (as many as the ring
         still holds)."""
         length = min(self.episode_length, self.capacity)

@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
-from kb_agent.kb import KnowledgeBase, State, holds
+from kb_agent.kb import KnowledgeBase, State
 from kb_agent.pddl import format_domain, format_problem, metric_functions
 from kb_agent.planning import up_bridge
 from kb_agent.planning.projection import held_static
@@ -151,8 +151,7 @@ class Planner:
                                            searches(self.engine)[0])
         self.timeouts += status is PlanStatus.TIMEOUT
         plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
-        final, failed = kb.simulate([(s.operator, s.args) for s in plan], start)
-        if status is not PlanStatus.SOLVED or failed is not None or not holds(kb.task.goal, final, kb.universe()):
+        if status is not PlanStatus.SOLVED or not kb.validate_plan([(s.operator, s.args) for s in plan], start):
             return None
         note = f"planned with {', '.join(sorted(static))} held static, the full model confirming the plan"
         return PlanResult(status, plan, self.engine, warnings=(note,))
@@ -257,8 +256,7 @@ def shortened(kb: KnowledgeBase, init: State, plan: tuple[PlanStep, ...]) -> tup
     each step, first to last, is dropped if the rest still applies, in the KB's semantics,
     and reaches the goal). A plan the KB's semantics do not confirm is kept as it is."""
     def reaches(steps) -> bool:
-        final, failed = kb.simulate([(s.operator, s.args) for s in steps], init)
-        return failed is None and holds(kb.task.goal, final, kb.universe())
+        return kb.validate_plan([(s.operator, s.args) for s in steps], init)
 
     steps = list(plan)
     if not reaches(steps):
