@@ -29,11 +29,9 @@ from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.executors import template_match
 from kb_agent.agent.monitor import Failure
-from kb_agent.agent.rl import is_new_action, new_entities
+from kb_agent.agent.novel import carried, is_new_action, new_facts, new_things
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.kb import INITIAL, Atom, KnowledgeBase, State
-
-COUNT_CAP = 9  # counts above this look alike in a context (more of an item is still "more")
+from kb_agent.kb import Atom, KnowledgeBase, State
 
 
 @dataclass(frozen=True)
@@ -103,10 +101,7 @@ class Curiosity:
 
     def context(self, state: State) -> tuple:
         """What an action's outcome may depend on: the facts, and the counts carried (capped)."""
-        inventory = self.detector.names.inventory
-        carried = tuple(sorted((ref.args[0], min(v, COUNT_CAP)) for ref, v in state.values.items()
-                               if ref.fluent == inventory and v > 0))
-        return frozenset(state.atoms), carried
+        return frozenset(state.atoms), carried(state, self.detector.names.inventory)
 
     def _tried(self, actions: list[str], new: set[str], marked: set) -> tuple[set, dict, dict, dict]:
         """Since the novelty: the (action, context) pairs tried, each action's effect rate, the
@@ -128,8 +123,8 @@ class Curiosity:
             rates[action] = (len(effective) + 1) / (len(effective) + len(idle) + 2)
             met[action] = list({frozenset(self._new_facts(s, new, marked)) for s in current})
             most[action] = {}
-            for _, carried in contexts:
-                for item, n in carried:
+            for _, items in contexts:
+                for item, n in items:
                     most[action][item] = max(n, most[action].get(item, 0))
         self.stale = stale - tried
         return tried, rates, met, most
@@ -188,11 +183,7 @@ class Curiosity:
     def new(self) -> set[str]:
         """The new things experiments look for: the entities and entity states of the novelty
         the agent is in, or, when it brought none, all those learned since the domain file."""
-        states = {p for p, pred in self.kb.predicates.items() if pred.provenance != INITIAL}
-        new = new_entities(self.kb) | states
-        current = {n for n in new if (self.kb.entities.get(n) or self.kb.predicates[n]).provenance.novelty
-                   == self.label}
-        return current or new
+        return new_things(self.kb, self.label)
 
     def _marked(self, new: set[str], state: State) -> set[Atom]:
         """The atoms of new states seen since the novelty (the table ``on_fire``): where one
@@ -202,17 +193,8 @@ class Curiosity:
         return {atom for s in states for atom in s.atoms if atom.predicate in new}
 
     def _new_facts(self, state: State, new: set[str], marked: set[Atom]) -> frozenset[tuple]:
-        """The facts of a state about new things (entities, states, and a new state gone
-        from where it was seen), the new items carried (with how many), and what is faced
-        when it is one of those things: an action acts on what is faced, so facing the
-        burning table is another context than facing a tree while the table burns."""
-        facts = {(atom.predicate, *atom.args) for atom in state.atoms
-                 if atom.predicate in new or new & set(atom.args)}
-        facts |= {("lacks", atom.predicate, *atom.args) for atom in marked - state.atoms}
-        touched = {arg for fact in facts for arg in fact[1:]} - {atom.predicate for atom in marked}
-        facts |= {(atom.predicate, *atom.args) for atom in state.atoms
-                  if atom.predicate == self.detector.names.facing and touched & set(atom.args)}
-        return frozenset(facts | {("carries", item, n) for item, n in self.context(state)[1] if item in new})
+        names = self.detector.names
+        return new_facts(state, new, marked, names.facing, names.inventory)
 
 
 def _more(carried: tuple, most: dict[str, int]) -> bool:

@@ -18,6 +18,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from kb_agent.agent.archive import Archive, Entry
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout, compute_reward
 from kb_agent.agent.executors import DeadEnds
@@ -62,7 +63,7 @@ class ExecutorMDP(gym.Env):
 
     def __init__(self, world: gym.Env, layout: Layout, detector: Detector,
                  tasks: list[tuple[StartState | None, Goal]], max_steps: int = 50, seed: int = 0,
-                 hindsight_subgoals: bool = True, return_share: float = 0.0, log=None):
+                 hindsight_subgoals: bool = True, return_share: float = 0.0, log=None, new: set[str] = frozenset()):
         if not tasks:
             raise ValueError("an ExecutorMDP needs at least one (start, goal) task")
         self.world, self.layout, self.detector = world, layout, detector
@@ -70,14 +71,14 @@ class ExecutorMDP(gym.Env):
         self.goal = self.tasks[0][1]
         self.hindsight_subgoals = hindsight_subgoals
         # Go-Explore's "return, then explore" with a reverse curriculum: a share of episodes
-        # start from a state reached before, through the same reset options as the failure
-        # state, favouring states of intermediate difficulty (sometimes but not always solved)
+        # start from a state reached before (kb_agent.agent.archive), its cells made of the
+        # facts about ``new`` things (the novelty's entities and states)
         self.return_share = return_share
         self._outcomes: deque[bool] = deque(maxlen=RECENT)  # the last real episodes: solved or not
         self.log = log  # a TransitionLog: every step is evidence for action models too
         self._state = None
-        self.archive: dict[tuple, list] = {}  # key -> [StartState, goal, visits, tries, successes]
-        self._from: list | None = None  # the archive entry this episode started from
+        self.archive = Archive(set(new), detector.names.facing, detector.names.inventory)
+        self._from: Entry | None = None  # the archive entry this episode started from
         self._start_values: np.ndarray | None = None
         self._rng = np.random.default_rng(seed)
         box = lambda n: gym.spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float32)  # noqa: E731
@@ -122,11 +123,9 @@ class ExecutorMDP(gym.Env):
 
     def _draw_start(self) -> tuple[StartState | None, Goal]:
         self._from = None
-        if self.archive and self._rng.random() < self.practice_share():
-            entries = list(self.archive.values())
-            weights = np.array([_frontier_weight(e) for e in entries])
-            self._from = entries[int(self._rng.choice(len(entries), p=weights / weights.sum()))]
-            return self._from[0], self._from[1]
+        if self.archive.entries and self._rng.random() < self.practice_share():
+            self._from = self.archive.draw(self._rng)
+            return self._from.start, self._from.goal
         return self.tasks[int(self._rng.integers(len(self.tasks)))]
 
     def practice_share(self) -> float:
@@ -138,17 +137,16 @@ class ExecutorMDP(gym.Env):
             return self.return_share
         return self.return_share * (1.0 - sum(self._outcomes) / len(self._outcomes))
 
-    def _remember(self, info: dict[str, Any]) -> None:
+    def _remember(self, info: dict[str, Any], state) -> None:
         start = StartState.from_info(info)
-        entry = self.archive.setdefault(start.key(), [start, self.goal, 0, 0, 0])
-        entry[2] += 1
+        self.archive.remember(start.key(), start, self.goal, state)
 
     def _episode_end(self, success: bool) -> None:
         if self._from is None:
             self._outcomes.append(success)
         else:
-            self._from[3] += 1
-            self._from[4] += int(success)
+            self._from.tries += 1
+            self._from.successes += int(success)
             self._from = None
 
     def step(self, action: int):
@@ -159,9 +157,9 @@ class ExecutorMDP(gym.Env):
         self._steps += 1
         if not info["action_effect"]:  # masked while the state stays the same: no loop on a no-op
             self._dead_ends.add(self._state, int(action))
-        if self.return_share and info["action_effect"]:
-            self._remember(info)
         encoded, out = self._encode(obs, info)
+        if self.return_share and info["action_effect"]:
+            self._remember(info, out["state"])
         if self.log is not None:
             self.log.add(name, self._state, out["state"])
         self._state = out["state"]
@@ -173,12 +171,3 @@ class ExecutorMDP(gym.Env):
             self._episode_end(terminated)
         return encoded, reward, terminated, truncated, out
 
-
-def _frontier_weight(entry: list) -> float:
-    """Rarely visited states first; among tried ones, those solved sometimes but not always."""
-    _, _, visits, tries, successes = entry
-    novelty = 1.0 / np.sqrt(visits)
-    if tries < 3:
-        return novelty
-    rate = successes / tries
-    return novelty * (1.0 if 0.1 <= rate <= 0.9 else 0.1)

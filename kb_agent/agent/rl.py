@@ -17,10 +17,11 @@ from kb_agent.agent.encoding import Layout
 from kb_agent.agent.mdp import ExecutorMDP
 from kb_agent.agent.methods import LearningBudget, Method, make_learner
 from kb_agent.agent.monitor import Failure
+from kb_agent.agent.novel import is_new_action, new_entities, new_things
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.agent.writeback import Evidence
-from kb_agent.kb import INITIAL, Atom, KnowledgeBase, walk
+from kb_agent.agent.writeback import Evidence, root_operator
+from kb_agent.kb import Atom, KnowledgeBase, walk
 from kb_agent.learning import Learner, LearnResult
 
 
@@ -39,7 +40,8 @@ class ExecutorTrainer:
         the budget, or ``stop(steps)`` says a check closed the gap."""
         seed = self.seed + attempt
         mdp = ExecutorMDP(copy.deepcopy(env), layout, self.detector, tasks, max_steps=self.budget.episode_steps,
-                          seed=seed, return_share=self.budget.return_share, log=self.log)
+                          seed=seed, return_share=self.budget.return_share, log=self.log,
+                           new=new_things(self.kb, label))
         learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
                                seed=seed, previous=previous if transfer else None)
         progress = self.reporter.learning(label, self.budget.total_steps)
@@ -109,21 +111,15 @@ def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
     return weights
 
 
-def new_entities(kb: KnowledgeBase) -> set[str]:
-    """The entities the KB learned of since its domain file (a novelty's)."""
-    return {e for e, ent in kb.entities.items() if ent.provenance != INITIAL}
-
-
-def is_new_action(kb: KnowledgeBase, action: str, new: set[str]) -> bool:
-    """An env action the KB learned of since the start, or one naming a new entity."""
-    return kb.actions.get(action, INITIAL) != INITIAL or bool(set(action.split()) & new)
-
-
 def focus(kb: KnowledgeBase, store: ExecutorStore, failure: Failure) -> set[str]:
     """The failed operator's own actions and those acting on the entities whose facts
-    (predicates, not counts) it tests, e.g. ``approach crafting_table``."""
-    executor = store.get(failure.operator)
-    own = set(executor.actions(failure.args)) if executor is not None else set()
+    (predicates, not counts) it tests, e.g. ``approach crafting_table``. A learned operator's
+    policy names no actions ahead: the operator of the domain it supersedes (whose parameters
+    it keeps) names them, e.g. ``craft_pogo_stick`` for the executor that blasts and crafts."""
+    own: set[str] = set()
+    for name in dict.fromkeys((failure.operator, root_operator(kb, failure.operator))):
+        executor = store.get(name)
+        own |= set(executor.actions(failure.args)) if executor is not None else set()
     op = kb.operators[failure.operator]
     entities = {a for node in walk(op.precondition.bind(op.binding(failure.args)))
                 if isinstance(node, Atom) for a in node.args if a in kb.entities}

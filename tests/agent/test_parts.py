@@ -12,7 +12,7 @@ from kb_agent.agent import LearningBudget
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout, compute_reward, squash
 from kb_agent.agent.mdp import ExecutorMDP, StartState
-from kb_agent.agent.monitor import FailureKind, check
+from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.writeback import Evidence, learn_operator
 from kb_agent.kb import Add, Atom, Delete, Entity, FluentRef, NumericEffect, Num, OperatorMeta, State
 from kb_agent.errors import KBAgentError
@@ -262,3 +262,21 @@ def test_evidence_survives_saving(pogostick_kb, tmp_path):
 def test_a_bad_budget_value_is_refused_in_one_line(field, value, words):
     with pytest.raises(KBAgentError, match=re.escape(words)):
         LearningBudget(**{field: value})
+
+
+def test_the_focus_of_a_failed_learned_operator_holds_the_action_of_the_operator_it_supersedes():
+    from dataclasses import replace
+
+    from kb_agent.agent import Agent
+    from kb_agent.agent.rl import focus
+
+    agent = Agent.from_domain(POGOSTICK)
+    kb, store = agent.kb, agent.store
+    craft = kb.operators["craft_pogo_stick"]
+    kb.add_operator(replace(craft, name="learned_craft_pogo_stick_1", provenance="learned:dynamite",
+                            meta=OperatorMeta(supersedes="craft_pogo_stick", support=1)))
+    store.add_learned("learned_craft_pogo_stick_1", learner=None, evidence=Evidence(), tasks=[])
+    state = kb.task.init
+    failure = Failure(FailureKind.MISSING_EFFECT, "learned_craft_pogo_stick_1", (), state, state, state)
+    assert store.get("learned_craft_pogo_stick_1").actions(()) == []  # a policy names no actions ahead
+    assert "craft_pogo_stick" in focus(kb, store, failure)  # its root's action: the craft it must end with

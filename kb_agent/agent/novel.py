@@ -1,0 +1,53 @@
+"""What is new to the KB: the entities, states and actions a novelty brought, and the facts of
+a state about them. Experiments (:mod:`kb_agent.agent.curiosity`) look for contexts with new
+facts; the RL executors' archive (:mod:`kb_agent.agent.archive`) groups the states it returns
+to by them; knowledge-guided exploration (:mod:`kb_agent.agent.rl`) favours new actions.
+"""
+
+from __future__ import annotations
+
+from kb_agent.kb import INITIAL, Atom, KnowledgeBase, State
+
+COUNT_CAP = 9  # counts above this look alike in a context (more of an item is still "more")
+
+
+def new_entities(kb: KnowledgeBase) -> set[str]:
+    """The entities the KB learned of since its domain file (a novelty's)."""
+    return {e for e, ent in kb.entities.items() if ent.provenance != INITIAL}
+
+
+def is_new_action(kb: KnowledgeBase, action: str, new: set[str]) -> bool:
+    """An env action the KB learned of since the start, or one naming a new entity."""
+    return kb.actions.get(action, INITIAL) != INITIAL or bool(set(action.split()) & new)
+
+
+def new_things(kb: KnowledgeBase, novelty: str) -> set[str]:
+    """The entities and entity states (predicates) ``novelty`` brought, or, when it brought
+    none, all those learned since the domain file."""
+    states = {p for p, pred in kb.predicates.items() if pred.provenance != INITIAL}
+    new = new_entities(kb) | states
+    current = {n for n in new if (kb.entities.get(n) or kb.predicates[n]).provenance.novelty == novelty}
+    return current or new
+
+
+def carried(state: State, inventory: str) -> tuple[tuple[str, int], ...]:
+    """The items a state carries, with how many (capped at ``COUNT_CAP``), sorted."""
+    return tuple(sorted((ref.args[0], min(v, COUNT_CAP)) for ref, v in state.values.items()
+                        if ref.fluent == inventory and v > 0))
+
+
+def new_facts(state: State, new: set[str], marked: set[Atom], facing: str, inventory: str) -> frozenset[tuple]:
+    """The facts of a state about new things (entities, states, and a new state gone from
+    where it was seen: ``marked`` holds the atoms of new states seen so far), the new items
+    carried (with how many), and what is faced when it is one of those things: an action
+    acts on what is faced, so facing the burning table is another context than facing a
+    tree while the table burns."""
+    facts = {(atom.predicate, *atom.args) for atom in state.atoms if atom.predicate in new or new & set(atom.args)}
+    facts |= {("lacks", atom.predicate, *atom.args) for atom in marked - state.atoms}
+    touched = {arg for fact in facts for arg in fact[1:]} - {atom.predicate for atom in marked}
+    facts |= {(atom.predicate, *atom.args) for atom in state.atoms
+              if atom.predicate == facing and touched & set(atom.args)}
+    return frozenset(facts | {("carries", item, n) for item, n in carried(state, inventory) if item in new})
+
+
+__all__ = ["COUNT_CAP", "carried", "is_new_action", "new_entities", "new_facts", "new_things"]
