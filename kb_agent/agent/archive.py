@@ -15,11 +15,12 @@ tried from three times or more keeps its weight if it was solved sometimes but n
 a tenth of it otherwise (a reverse curriculum: intermediate difficulty first). Where the
 novelty brought nothing new, there is one cell, and the choice is the states' own.
 
-Why cells: fire's MDP (RL only, the chain bowl, water five times, the burning table, then
-the pogo stick) reached a state of 1,400 distinct ones in 10k steps, each its own entry;
-the few with the table burning and five units of water were drawn about once, the agent
-faced the burning table with five units in 12-18 steps, and it never finished. With these
-cells (seeds 0-1, 10k steps) it did so 51-67 times and the first successes came.
+Why cells: on fire's MDP (RL only; the chain is a bowl, water five times, the burning table,
+then the pogo stick), 10k steps reached 1,400 distinct states, each its own entry; the few
+with the table burning and five units carried were rarely drawn, and the agent faced the
+burning table with five units in 3-12 steps (seeds 0-1), never finishing. With these cells it
+did so in 64-67 steps, and seed 1 reached the goal 7 times. Over 100k steps, seed 2 reached
+the stop rule at 49.6k (greedy 1.00) and seed 0 did not (6 successes).
 """
 
 from __future__ import annotations
