@@ -65,7 +65,6 @@ class Archive:
     entries: dict[tuple, Entry] = field(default_factory=dict)
     marked: set[Atom] = field(default_factory=set)  # atoms of new states seen so far
     cells: dict[frozenset, list[Entry]] = field(default_factory=lambda: defaultdict(list))
-    visits: dict[frozenset, int] = field(default_factory=lambda: defaultdict(int))
 
     def __len__(self) -> int:
         return len(self.entries)
@@ -81,7 +80,6 @@ class Archive:
             entry = self.entries[key] = Entry(start, goal, state, self.cell(state))
             self.cells[entry.cell].append(entry)
         entry.visits += 1
-        self.visits[entry.cell] += 1
 
     def cell(self, state: State) -> frozenset:
         return new_facts(state, self.new, self.marked, self.facing, self.inventory) if self.new else frozenset()
@@ -89,16 +87,18 @@ class Archive:
     def _regroup(self) -> None:
         """Cells again after ``marked`` grew (the entries keep the states they were reached in)."""
         self.cells.clear()
-        self.visits.clear()
         for entry in self.entries.values():
             entry.cell = self.cell(entry.state)
             self.cells[entry.cell].append(entry)
-            self.visits[entry.cell] += entry.visits
+
+    def visits(self, cell: frozenset) -> int:
+        """The visits of a cell: those of its states."""
+        return sum(entry.visits for entry in self.cells.get(cell, ()))
 
     def draw(self, rng: np.random.Generator) -> Entry:
         """A state to return to: a cell by 1/sqrt(its visits), then a state in it by its weight."""
         cells = list(self.cells)
-        weights = np.array([1.0 / np.sqrt(self.visits[c]) for c in cells])
+        weights = np.array([1.0 / np.sqrt(self.visits(c)) for c in cells])
         entries = self.cells[cells[int(rng.choice(len(cells), p=weights / weights.sum()))]]
         weights = np.array([e.weight() for e in entries])
         return entries[int(rng.choice(len(entries), p=weights / weights.sum()))]

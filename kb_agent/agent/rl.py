@@ -41,7 +41,7 @@ class ExecutorTrainer:
         seed = self.seed + attempt
         mdp = ExecutorMDP(copy.deepcopy(env), layout, self.detector, tasks, max_steps=self.budget.episode_steps,
                           seed=seed, return_share=self.budget.return_share, log=self.log,
-                           new=new_things(self.kb, label))
+                          new=new_things(self.kb, label))
         learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
                                seed=seed, previous=previous if transfer else None)
         progress = self.reporter.learning(label, self.budget.total_steps)

@@ -57,7 +57,7 @@ def test_a_new_state_gone_from_where_it_was_seen_is_a_fact_of_its_own():
     lacks = frozenset({("lacks", "on_fire", "crafting_table"), ("facing", "crafting_table")})
     burning = frozenset({("on_fire", "crafting_table"), ("facing", "crafting_table"), ("carries", "water", 5)})
     assert set(archive.cells) == {lacks, burning}
-    assert archive.visits[lacks] == 6  # before x 5, and out
+    assert archive.visits(lacks) == 6  # before x 5, and out
 
 
 def test_without_new_things_there_is_one_cell_and_rarely_visited_states_come_first():
