@@ -150,7 +150,7 @@ class LearnedExecutor:
 def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, max_steps: int) -> tuple[int, bool]:
     """Act greedily with a learned policy until the goal holds, the episode ends or
     ``max_steps`` pass; returns (steps taken, goal reached)."""
-    dead_ends = DeadEnds()
+    dead_ends, cycles = DeadEnds(), Cycles()
     for step in range(max_steps + 1):
         state = session.state
         values = layout.feature_values(state)
@@ -160,8 +160,9 @@ def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, m
             return step, False
         obs = {"observation": layout.observation(session.obs, session.info, values),
                "desired_goal": goal.vector(), "achieved_goal": goal.achieved(values)}
-        mask = dead_ends.mask(state, layout.action_mask(session.info["action_names"]))
+        mask = cycles.mask(obs, dead_ends.mask(state, layout.action_mask(session.info["action_names"])))
         action = learner.act(obs, action_mask=mask, greedy=True)
+        cycles.took(obs, action)
         session.step(layout.actions[action])
         if not session.info["action_effect"]:
             dead_ends.add(state, action)
@@ -184,6 +185,35 @@ class DeadEnds:
             return mask
         narrowed = mask.copy()
         narrowed[list(tried)] = False
+        return narrowed if narrowed.any() else mask
+
+
+class Cycles:
+    """A greedy policy's way out of a cycle: where its input comes back within one run, each
+    action it chose there before led back to the same input, and a deterministic policy
+    would go round again until its steps run out (fire: approach the tap, approach the
+    burning table, with 4 units of water where 5 put the fire out; the fifth
+    ``collect_water`` was its second choice). So the actions it took at an input seen
+    before are masked there, unless nothing else is left. The input is the whole
+    observation (LiDAR included), not the KB's state: turning twice where the facts stay
+    the same is no cycle."""
+
+    def __init__(self) -> None:
+        self._taken: dict[bytes, set[int]] = {}
+
+    @staticmethod
+    def _key(obs: dict) -> bytes:
+        return obs["observation"].tobytes() + obs["desired_goal"].tobytes()
+
+    def took(self, obs: dict, action: int) -> None:
+        self._taken.setdefault(self._key(obs), set()).add(int(action))
+
+    def mask(self, obs: dict, mask):
+        taken = self._taken.get(self._key(obs))
+        if not taken:
+            return mask
+        narrowed = mask.copy()
+        narrowed[list(taken)] = False
         return narrowed if narrowed.any() else mask
 
 

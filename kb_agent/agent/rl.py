@@ -14,6 +14,7 @@ from kb_agent import seeds
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout
+from kb_agent.agent.executors import Cycles
 from kb_agent.agent.mdp import ExecutorMDP
 from kb_agent.agent.methods import LearningBudget, Method, make_learner
 from kb_agent.agent.monitor import Failure
@@ -80,9 +81,10 @@ def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: in
     for k in range(episodes):
         obs, info = mdp.reset(seed=seeds.evidence_episode(seed, k))
         start = info["state"]
-        done = False
+        done, cycles = False, Cycles()  # as the executor runs it (executors.run_policy)
         while not done:  # the MDP's mask already holds back what did nothing in this state
-            action = learner.act(obs, action_mask=info["action_mask"], greedy=True)
+            action = learner.act(obs, action_mask=cycles.mask(obs, info["action_mask"]), greedy=True)
+            cycles.took(obs, action)
             obs, _, terminated, truncated, info = mdp.step(action)
             done = terminated or truncated
         if info["is_success"]:

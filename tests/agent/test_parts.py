@@ -11,6 +11,7 @@ import pytest
 from kb_agent.agent import LearningBudget
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout, compute_reward, squash
+from kb_agent.agent.executors import Session, run_policy
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.writeback import Evidence, learn_operator
@@ -280,3 +281,38 @@ def test_the_focus_of_a_failed_learned_operator_holds_the_action_of_the_operator
     failure = Failure(FailureKind.MISSING_EFFECT, "learned_craft_pogo_stick_1", (), state, state, state)
     assert store.get("learned_craft_pogo_stick_1").actions(()) == []  # a policy names no actions ahead
     assert "craft_pogo_stick" in focus(kb, store, failure)  # its root's action: the craft it must end with
+
+
+class _Cycler:
+    """A greedy 'policy' caught in a 2-cycle: facing the tree it prefers the table, facing
+    the table the tree; its second choice facing the tree is ``break``."""
+
+    def __init__(self, layout, session):
+        self.layout, self.session = layout, session
+        self.chosen: list[str] = []
+
+    def act(self, obs, action_mask, greedy):
+        facing_tree = Atom("facing", ("tree",)) in self.session.state.atoms
+        order = (["approach crafting_table", "break"] if facing_tree else ["approach tree"])
+        order += [a for a in self.layout.actions if a is not None]
+        action = next(self.layout.actions.index(a) for a in order if action_mask[self.layout.actions.index(a)])
+        self.chosen.append(self.layout.actions[action])
+        return action
+
+
+def test_a_greedy_policy_whose_input_comes_back_takes_its_next_choice_there(pogostick_kb):
+    kb = pogostick_kb
+    session = Session(make_env(POGOSTICK), Detector(kb))
+    session.reset(seed=0)
+    for action in session.info["action_names"]:
+        kb.add_action(action, "initial")
+    for action in ("approach crafting_table", "approach tree"):  # where the cycle below passes
+        session.step(action)
+    layout = Layout(kb)
+    logs = FluentRef("inventory", ("tree_log",))
+    goal = layout.goal(session.state, session.state.with_changes(values={logs: 1}))
+    policy = _Cycler(layout, session)
+    steps, reached = run_policy(session, policy, layout, goal, max_steps=20)
+    # tree, table, tree again: the same input, so the table is masked and break comes next
+    assert reached and policy.chosen == ["approach crafting_table", "approach tree", "break"], policy.chosen
+    assert steps == 3
