@@ -25,6 +25,8 @@ from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.kb import Atom, KnowledgeBase, walk
 from kb_agent.learning import Learner, LearnResult
 
+ROUND = 1_000  # the fewest steps of a round of training on after a greedy test fell short
+
 
 class ExecutorTrainer:
     """Trains executors with the method's learner on MDPs formed at failures."""
@@ -55,13 +57,18 @@ class ExecutorTrainer:
 
     def evaluate(self, label: str, learner: Learner, mdp: ExecutorMDP, record) -> tuple[Evidence, float]:
         """Greedy evaluation of a learner that reached the threshold while exploring; while it
-        falls short greedily and budget is left, it trains on with exploration at its floor."""
-        episodes = self.budget.evidence_episodes
-        evidence, rate = collect_evidence(learner, mdp, episodes, seed=self.seed)
-        while rate < self.budget.success_threshold and record.steps < self.budget.total_steps:
+        falls short greedily and budget is left, it trains on with exploration at its floor,
+        each round at least as long as the greedy test before it (and ``ROUND`` steps). The
+        greedy episodes count against the budget too: with a one-step goal (turn away from a
+        tree) that greedy runs kept missing, the window refilled in 105 steps, and the
+        rounds, each with 30 greedy episodes uncounted, ran 750k env steps in a 133k budget."""
+        episodes, total = self.budget.evidence_episodes, self.budget.total_steps
+        evidence, rate, tested = collect_evidence(learner, mdp, episodes, seed=self.seed)
+        spent = record.steps + tested
+        while rate < self.budget.success_threshold and spent < total:
             floor = learner.config.exploration_final_eps
-            learner.config = replace(learner.config, total_steps=self.budget.total_steps - record.steps,
-                                     exploration_initial_eps=floor)
+            learner.config = replace(learner.config, total_steps=total - spent, exploration_initial_eps=floor,
+                                     min_steps=min(max(ROUND, tested), total - spent))
             more = learner.learn(mdp, callback=self.reporter.learning(label, learner.config.total_steps),
                                  exploration_weights=learner.exploration_weights)
             self.reporter.close_learning()
@@ -69,14 +76,16 @@ class ExecutorTrainer:
             record.episodes += more.episodes
             record.wall_time += more.wall_time
             record.success_curve += [(record.steps - more.steps + s, v) for s, v in more.success_curve]
-            evidence, rate = collect_evidence(learner, mdp, episodes, seed=self.seed)
+            evidence, rate, tested = collect_evidence(learner, mdp, episodes, seed=self.seed)
+            spent += more.steps + tested
         return evidence, rate
 
 
-def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tuple[Evidence, float]:
-    """Run the greedy policy; successful runs (start, end) are the evidence for write-back."""
+def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: int) -> tuple[Evidence, float, int]:
+    """Run the greedy policy; successful runs (start, end) are the evidence for write-back.
+    Returns it with the success rate and the env steps taken."""
     evidence = Evidence()
-    successes = 0
+    successes = steps = 0
     share, mdp.return_share = mdp.return_share, 0.0  # evaluate from the true failure states only
     for k in range(episodes):
         obs, info = mdp.reset(seed=seeds.evidence_episode(seed, k))
@@ -86,12 +95,13 @@ def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: in
             action = learner.act(obs, action_mask=cycles.mask(obs, info["action_mask"]), greedy=True)
             cycles.took(obs, action)
             obs, _, terminated, truncated, info = mdp.step(action)
+            steps += 1
             done = terminated or truncated
         if info["is_success"]:
             successes += 1
             evidence.add(start, info["state"])
     mdp.return_share = share
-    return evidence, successes / episodes
+    return evidence, successes / episodes, steps
 
 
 def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,

@@ -59,7 +59,10 @@ class DQNConfig:
     success_threshold: float = 0.99
     """Learning stops once the success rate over the window reaches this ..."""
     success_window: int = 100
-    """... measured over this many most recent episodes (and at least this many seen)."""
+    """... measured over this many most recent episodes (and at least this many seen) ..."""
+    min_steps: int = 0
+    """... and not before this many steps of the call: training on after a greedy test fell
+    short must not stop on a window that a one-step goal refills in 100 steps."""
     device: str = "cpu"
     """"cpu" or "cuda"; "cuda" falls back to the CPU, with a warning, where no GPU is present."""
     num_threads: int = 1
@@ -92,7 +95,7 @@ class DQNConfig:
             self._fail("tau", "in (0, 1]")
         if not 0.0 <= self.success_share < 1.0:
             self._fail("success_share", "in [0, 1)")
-        for name in ("learning_starts", "num_threads", "exploration_steps"):
+        for name in ("learning_starts", "num_threads", "exploration_steps", "min_steps"):
             if getattr(self, name) < 0:
                 self._fail(name, ">= 0")
         if not self.hidden_sizes or min(self.hidden_sizes) < 1:

@@ -174,7 +174,7 @@ class DQN:
         result.success_curve.append((result.steps, window.rate))
         progress = Progress(result.steps, result.episodes, window.rate, self.epsilon, self.config.total_steps)
         result.stopped = callback is not None and callback(progress) is False
-        result.reached = window.reached
+        result.reached = window.reached and result.steps >= self.config.min_steps
         return result.stopped or result.reached
 
     def _maybe_train(self, steps: int) -> None:

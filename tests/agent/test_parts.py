@@ -8,15 +8,18 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from kb_agent.agent import LearningBudget
+from kb_agent.agent import LearningBudget, QuietReporter, get_method
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout, compute_reward, squash
 from kb_agent.agent.executors import Session, run_policy
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import Failure, FailureKind, check
+from kb_agent.agent.records import LearningRecord
+from kb_agent.agent.rl import ExecutorTrainer
 from kb_agent.agent.writeback import Evidence, learn_operator
 from kb_agent.kb import Add, Atom, Delete, Entity, FluentRef, NumericEffect, Num, OperatorMeta, State
 from kb_agent.errors import KBAgentError
+from kb_agent.learning import DQNConfig, LearnResult
 from kb_agent.world import make_env
 from tests.conftest import POGOSTICK
 
@@ -316,3 +319,48 @@ def test_a_greedy_policy_whose_input_comes_back_takes_its_next_choice_there(pogo
     # tree, table, tree again: the same input, so the table is masked and break comes next
     assert reached and policy.chosen == ["approach crafting_table", "approach tree", "break"], policy.chosen
     assert steps == 3
+
+
+class _NeverGreedy:
+    """A learner whose stop rule is met at once while its greedy runs never reach the goal
+    (it turns left for ever): what evaluation's rounds of training on must bound."""
+
+    def __init__(self, left: int):
+        self.left, self.exploration_weights, self.asked = left, None, []
+        self.config = DQNConfig(total_steps=5_000, exploration_final_eps=0.05)
+
+    def learn(self, env, callback=None, exploration_weights=None):
+        self.asked.append(self.config.min_steps)
+        env.reset()
+        steps = max(self.config.min_steps, 1)
+        for _ in range(steps):
+            env.step(self.left)
+        return LearnResult(steps=steps, episodes=1, reached=True)
+
+    def act(self, obs, action_mask=None, greedy=False):
+        return self.left
+
+
+def test_evaluation_counts_its_greedy_episodes_and_trains_on_in_rounds_as_long(pogostick_kb):
+    kb = pogostick_kb
+    steps = []
+    env = make_env(POGOSTICK)
+    _, info = env.reset(seed=0, options={"facing": "tree"})
+    detector = Detector(kb)
+    for action in info["action_names"]:
+        kb.add_action(action, "initial")
+    state, layout = detector.state(info), Layout(kb)
+    goal = layout.goal(state, kb.apply("break", (), state))
+    mdp = ExecutorMDP(env, layout, detector, [(StartState.from_info(info), goal)], max_steps=40, seed=1)
+    step = mdp.step
+    mdp.step = lambda action: (steps.append(action), step(action))[1]
+    budget = LearningBudget(total_steps=5_000, evidence_episodes=30)
+    trainer = ExecutorTrainer(kb, detector, get_method("rapid_her"), budget, None, QuietReporter(), seed=0)
+    learner = _NeverGreedy(layout.actions.index("left"))
+    record = LearningRecord("initial", "break", None, 100, 1, True, 0.0, [])
+    _, rate = trainer.evaluate("initial", learner, mdp, record)
+    assert rate == 0.0
+    # each greedy test is 30 x 40 steps, so each round trains as long, and the tests count:
+    # 100 learned + 1,200 tested, + 1,200 + 1,200, + 1,200 + 1,200 = 6,100 >= 5,000: no more
+    assert learner.asked == [1_200, 1_200]
+    assert len(steps) == 3 * 1_200 + 2 * 1_200 and record.steps == 100 + 2 * 1_200

@@ -150,6 +150,14 @@ def test_practice_episodes_do_not_count_toward_the_stop_rule():
     assert result.reached and result.episodes == 200
 
 
+def test_the_stop_rule_waits_for_min_steps():
+    config = DQNConfig(total_steps=1_000, learning_starts=10_000, seed=0, min_steps=700)
+    result = DQN(config, obs_dim=2, n_actions=3).learn(_OneStepEnv())
+    assert result.reached and result.steps == 700  # the window was full and at 1.0 after 200
+    with pytest.raises(KBAgentError, match="min_steps must be >= 0"):
+        DQNConfig(min_steps=-1)
+
+
 def test_a_success_share_of_the_batch_comes_from_episodes_that_reached_the_goal():
     """DQN's buffer knows an episode by its end: of 5 episodes of 10 steps, one ended at the
     goal; with success_share 0.5, half the batch and a fifth of the rest replay it. An
