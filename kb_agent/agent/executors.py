@@ -192,24 +192,33 @@ class Cycles:
     """A greedy policy's way out of a cycle: where its input comes back within one run, each
     action it chose there before led back to the same input, and a deterministic policy
     would go round again until its steps run out (fire: approach the tap, approach the
-    burning table, with 4 units of water where 5 put the fire out; the fifth
-    ``collect_water`` was its second choice). So the actions it took at an input seen
-    before are masked there, unless nothing else is left. The input is the whole
-    observation (LiDAR included), not the KB's state: turning twice where the facts stay
-    the same is no cycle."""
+    burning table, with 4 units of water where 5 put the fire out; masked at the tap, its
+    next choices, ``select water`` and ``collect_water``, took the fifth). So the actions it
+    took at an input seen before are masked there, unless nothing else is left. The input
+    is the whole observation (LiDAR included), not the KB's state: turning twice where the
+    facts stay the same is no cycle. Nor is an action that leaves the input as it was but
+    did something (a hidden counter: a trader that gives logs every second trade); one that
+    did nothing at all is :class:`DeadEnds`' to mask."""
 
     def __init__(self) -> None:
         self._taken: dict[bytes, set[int]] = {}
+        self._last: tuple[bytes, int] | None = None
 
     @staticmethod
     def _key(obs: dict) -> bytes:
         return obs["observation"].tobytes() + obs["desired_goal"].tobytes()
 
     def took(self, obs: dict, action: int) -> None:
-        self._taken.setdefault(self._key(obs), set()).add(int(action))
+        key = self._key(obs)
+        self._taken.setdefault(key, set()).add(int(action))
+        self._last = key, int(action)
 
     def mask(self, obs: dict, mask):
-        taken = self._taken.get(self._key(obs))
+        key = self._key(obs)
+        if self._last is not None and self._last[0] == key:  # in place: no cycle through other inputs
+            self._taken[key].discard(self._last[1])
+        self._last = None
+        taken = self._taken.get(key)
         if not taken:
             return mask
         narrowed = mask.copy()

@@ -11,7 +11,7 @@ import pytest
 from kb_agent.agent import LearningBudget, QuietReporter, get_method
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout, compute_reward, squash
-from kb_agent.agent.executors import Session, run_policy
+from kb_agent.agent.executors import Cycles, Session, run_policy
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord
@@ -364,3 +364,15 @@ def test_evaluation_counts_its_greedy_episodes_and_trains_on_in_rounds_as_long(p
     # 100 learned + 1,200 tested, + 1,200 + 1,200, + 1,200 + 1,200 = 6,100 >= 5,000: no more
     assert learner.asked == [1_200, 1_200]
     assert len(steps) == 3 * 1_200 + 2 * 1_200 and record.steps == 100 + 2 * 1_200
+
+
+def test_an_action_that_leaves_the_input_as_it_was_is_no_cycle():
+    cycles, mask = Cycles(), np.ones(3, dtype=bool)
+    here = {"observation": np.zeros(2, dtype=np.float32), "desired_goal": np.ones(1, dtype=np.float32)}
+    there = {"observation": np.ones(2, dtype=np.float32), "desired_goal": np.ones(1, dtype=np.float32)}
+    cycles.took(here, 0)
+    assert cycles.mask(here, mask).all()  # a hidden counter moved on: the same action may come again
+    cycles.took(here, 0)
+    assert cycles.mask(there, mask).all()
+    cycles.took(there, 1)
+    assert list(cycles.mask(here, mask)) == [False, True, True]  # back through another input: a cycle
