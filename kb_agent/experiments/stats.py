@@ -187,7 +187,7 @@ def table(groups: list[Group], resamples: int = RESAMPLES, seed: int = 0) -> str
 
 def _method_lines(group: Group, resamples: int, seed: int, horizon: int) -> list[str]:
     seeds = sorted(group.seeds)
-    lines = [f"  {group.method:<14}{'recovered':<24}{f'{len(group.recovered)}/{len(seeds)}':>5}  seeds "
+    lines = [f"  {group.method:<14}{'recovered':<24}{f'{len(group.recovered)}/{len(seeds)}':>5}  of seeds "
              + ", ".join(map(str, seeds))]
     auc = (f"success AUC ({horizon:,})", (lambda r: success_auc(r, horizon), "{:.2f}", "{:.2f}"))
     for name, (value, median_format, mean_format) in [*METRICS.items(), auc]:

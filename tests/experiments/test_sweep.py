@@ -172,7 +172,7 @@ def test_bench_curriculum_prints_the_statistics(tiny_sweep, capsys):
     assert main(["bench", "curriculum", str(tiny_sweep[1])]) == 0
     out = capsys.readouterr().out
     assert "pogostick: initial -> double_logs" in out and "stage 1: double_logs" in out
-    assert "  2/2  seeds 0, 1" in out
+    assert "  2/2  of seeds 0, 1" in out
     assert re.search(r"env steps to recover +2  [\d.,]+ \[[\d.,]+, [\d.,]+\] +[\d.,]+ \[[\d.,]+, [\d.,]+\]\n", out)
     assert re.search(r"success AUC \([\d,]+\) +2  [\d.]+ \[", out)
     # forgetting: the final KB back in the world before the novelty, measured once per run
@@ -194,7 +194,7 @@ def test_runs_that_did_not_recover_or_stopped_are_shown_not_dropped(tiny_sweep, 
     (tmp_path / "s2" / "metrics.jsonl").write_text(lines[0] + "\n")  # stopped after the first stage
     text = table(collect([tmp_path]), resamples=200)
     stage = text.split("stage 1: double_logs")[1]
-    assert "  1/3  seeds 0, 1, 2" in stage and "env steps to recover *      1" in stage
+    assert "  1/3  of seeds 0, 1, 2" in stage and "env steps to recover *      1" in stage
     assert f"* not recovered: seed 1: {failed['env_steps']} env steps, eval 0.50" in stage
     assert "* no record (failed or not run yet): seeds 2" in stage
     assert "final evaluation            2  0.75" in stage  # over both runs that reached the stage
