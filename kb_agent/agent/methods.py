@@ -116,7 +116,8 @@ HER_SETTINGS: dict[str, Any] = dict(n_sampled_goal=1, success_share=0.5)
 
 def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim: int, n_actions: int,
                  seed: int, previous: Learner | None = None) -> Learner:
-    """A fresh learner for ``method``; with transfer, initialised from ``previous``'s weights."""
+    """A fresh learner for ``method``, initialised from ``previous``'s weights when given (the
+    caller decides: transfer, or an executor trained on)."""
     from kb_agent.learning import DQN, HER, DQNConfig, HERConfig
 
     common = dict(total_steps=budget.total_steps, success_threshold=budget.success_threshold,
@@ -126,7 +127,7 @@ def make_learner(method: Method, budget: LearningBudget, obs_dim: int, goal_dim:
         learner = HER(HERConfig(**(HER_SETTINGS | common)), obs_dim=obs_dim, goal_dim=goal_dim, n_actions=n_actions)
     else:  # the paper's DQN baseline sees the observation only: one executor, one goal
         learner = DQN(DQNConfig(**common), obs_dim=obs_dim, n_actions=n_actions)
-    if method.transfer and previous is not None and type(previous) is type(learner):
+    if previous is not None and type(previous) is type(learner):
         learner.load_state_dict(previous.state_dict())
     return learner
 

@@ -141,8 +141,8 @@ class Recovery:
         weights = exploration_weights(layout, self.kb, self.budget.exploration_boost,
                                       focus(self.kb, self.store, failure))
         learner, result, mdp = self.trainer.train(label, len(self.records), layout, tasks, env, previous,
-                                                  transfer=refine or self.method.transfer, weights=weights,
-                                                  stop=check)
+                                                  transfer=self.method.transfer, weights=weights, stop=check,
+                                                  refine=refine)
         if check is not None and check.closed:
             self.store.last_learner = learner  # what it learned still seeds the next executor (TL)
             self._record_models(label, name, diagnosis, check.closed, result.steps, result.episodes, started,

@@ -15,7 +15,7 @@ from kb_agent.agent.executors import Cycles, Session, run_policy
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord
-from kb_agent.agent.rl import ExecutorTrainer
+from kb_agent.agent.rl import REFINE_EPSILON, ExecutorTrainer
 from kb_agent.agent.writeback import Evidence, learn_operator
 from kb_agent.kb import Add, Atom, Delete, Entity, FluentRef, NumericEffect, Num, OperatorMeta, State
 from kb_agent.errors import KBAgentError
@@ -109,13 +109,7 @@ def test_what_an_operator_costs_is_left_free_in_its_goal(pogostick_kb):
 
 def test_mdp_masks_an_action_that_did_nothing_until_the_state_changes(pogostick_kb):
     kb = pogostick_kb
-    env = make_env(POGOSTICK)
-    obs, info = env.reset(seed=0, options={"facing": "tree"})
-    detector = Detector(kb)
-    for action in info["action_names"]:
-        kb.add_action(action, "initial")
-    state = detector.state(info)
-    layout = Layout(kb)
+    env, info, detector, state, layout = _facing_a_tree(kb)
     goal = layout.goal(state, kb.apply("craft_plank", (), state.with_changes(
         values={FluentRef("inventory", ("tree_log",)): 1})))
     mdp = ExecutorMDP(env, layout, detector, [(StartState.from_info(info), goal)], max_steps=20, seed=1)
@@ -321,6 +315,17 @@ def test_a_greedy_policy_whose_input_comes_back_takes_its_next_choice_there(pogo
     assert steps == 3
 
 
+def _facing_a_tree(kb):
+    """A pogostick world reset facing a tree, its actions known to ``kb``: env, info, detector,
+    state, layout."""
+    env = make_env(POGOSTICK)
+    _, info = env.reset(seed=0, options={"facing": "tree"})
+    detector = Detector(kb)
+    for action in info["action_names"]:
+        kb.add_action(action, "initial")
+    return env, info, detector, detector.state(info), Layout(kb)
+
+
 class _NeverGreedy:
     """A learner whose stop rule is met at once while its greedy runs never reach the goal
     (it turns left for ever): what evaluation's rounds of training on must bound."""
@@ -344,12 +349,7 @@ class _NeverGreedy:
 def test_evaluation_counts_its_greedy_episodes_and_trains_on_in_rounds_as_long(pogostick_kb):
     kb = pogostick_kb
     steps = []
-    env = make_env(POGOSTICK)
-    _, info = env.reset(seed=0, options={"facing": "tree"})
-    detector = Detector(kb)
-    for action in info["action_names"]:
-        kb.add_action(action, "initial")
-    state, layout = detector.state(info), Layout(kb)
+    env, info, detector, state, layout = _facing_a_tree(kb)
     goal = layout.goal(state, kb.apply("break", (), state))
     mdp = ExecutorMDP(env, layout, detector, [(StartState.from_info(info), goal)], max_steps=40, seed=1)
     step = mdp.step
@@ -376,3 +376,19 @@ def test_an_action_that_leaves_the_input_as_it_was_is_no_cycle():
     assert cycles.mask(there, mask).all()
     cycles.took(there, 1)
     assert list(cycles.mask(here, mask)) == [False, True, True]  # back through another input: a cycle
+
+
+def test_an_executor_refined_trains_on_from_its_weights_exploring_less_whatever_the_method(pogostick_kb):
+    import torch
+
+    kb = pogostick_kb
+    env, info, detector, state, layout = _facing_a_tree(kb)
+    tasks = [(StartState.from_info(info), layout.goal(state, kb.apply("break", (), state)))]
+    budget = LearningBudget(total_steps=50)  # before learning starts: the weights stay as they came
+    trainer = ExecutorTrainer(kb, detector, get_method("rapid_her"), budget, None, QuietReporter(), seed=0)
+    first, _, _ = trainer.train("initial", 0, layout, tasks, env, None, transfer=False, weights=None)
+    fresh, _, _ = trainer.train("initial", 1, layout, tasks, env, first, transfer=False, weights=None)
+    refined, _, _ = trainer.train("initial", 1, layout, tasks, env, first, transfer=False, weights=None, refine=True)
+    same = lambda a, b: all(torch.equal(x, y) for x, y in zip(a.state_dict().values(), b.state_dict().values()))
+    assert same(refined, first) and not same(fresh, first)  # rapid_her has no transfer, refinement does
+    assert refined.config.exploration_initial_eps == REFINE_EPSILON < fresh.config.exploration_initial_eps == 1.0
