@@ -169,6 +169,15 @@ def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, m
     return max_steps, False
 
 
+def _without(mask, actions):
+    """``mask`` with ``actions`` masked too, unless that leaves nothing."""
+    if not actions:
+        return mask
+    narrowed = mask.copy()
+    narrowed[list(actions)] = False
+    return narrowed if narrowed.any() else mask
+
+
 class DeadEnds:
     """Actions that did nothing in a state: a deterministic greedy policy would repeat them
     for ever, so they are masked until the state changes."""
@@ -180,12 +189,7 @@ class DeadEnds:
         self._tried.setdefault(state, set()).add(action)
 
     def mask(self, state: State, mask):
-        tried = self._tried.get(state)
-        if not tried:
-            return mask
-        narrowed = mask.copy()
-        narrowed[list(tried)] = False
-        return narrowed if narrowed.any() else mask
+        return _without(mask, self._tried.get(state))
 
 
 class Cycles:
@@ -218,12 +222,7 @@ class Cycles:
         if self._last is not None and self._last[0] == key:  # in place: no cycle through other inputs
             self._taken[key].discard(self._last[1])
         self._last = None
-        taken = self._taken.get(key)
-        if not taken:
-            return mask
-        narrowed = mask.copy()
-        narrowed[list(taken)] = False
-        return narrowed if narrowed.any() else mask
+        return _without(mask, self._taken.get(key))
 
 
 def scripted_executors(kb: KnowledgeBase, mapping: dict[str, list[str]]) -> dict[str, ScriptedExecutor]:
