@@ -34,7 +34,10 @@ from kb_agent.kb import Entity, KnowledgeBase, Provenance, SlotsFull, State
 from kb_agent.pddl import read_dir
 from kb_agent.planning import Planner, PlanResult
 
-REPLANS = 12  # plans per episode before the agent gives the episode up
+REPLANS = 12  # plans per learning episode before the agent gives the episode up
+# learning off, a chance step is tried again as long as the plans last, as FF-Replan does:
+# a trader that stays put one step in five is caught within 40 tries but for 1 in 7,500
+EVAL_REPLANS = 40
 RETRIES = 2  # more tries of a step that did nothing where its action once did otherwise
 # misses of a chance action from one state in an episode before it is taken for blocked there:
 # half-time luck misses 5 times running once in 32; a target behind a wall, every time
@@ -124,7 +127,7 @@ class Agent:
         seen: set[tuple] = set()  # the failures recovered from in this episode
         misses: dict[tuple, int] = {}  # learning off: how often each failure came
         unlucky: dict[tuple, int] = {}  # misses taken for chance, per step and state
-        for _ in range(REPLANS):
+        for _ in range(REPLANS if learn else EVAL_REPLANS):
             if session.info["is_success"] or session.done:
                 break
             plan = self.plan(session.state)
@@ -153,7 +156,7 @@ class Agent:
             if failure.kind is FailureKind.PRECONDITION and self.by_chance(failure):
                 step = (failure.operator, failure.args, failure.before)
                 unlucky[step] = unlucky.get(step, 0) + 1
-                if unlucky[step] <= CHANCE_MISSES:
+                if unlucky[step] <= CHANCE_MISSES or not learn:
                     self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
                     continue  # not a gap: the action works by chance (FF-Replan replans, so do we)
                 # the world seemed to decide by chance where the KB's state hides why (two rooms: the

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from kb_agent.agent import Agent, LearningBudget
+from kb_agent.agent.agent import REPLANS
 from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.monitor import FailureKind
 from kb_agent.pddl import format_operator, read_dir
@@ -216,6 +217,10 @@ def test_a_target_that_walked_off_is_approached_again_before_anything_is_learned
     results = [agent.run_episode(env, seed=20 + k) for k in range(4)]
     assert any((f.operator, f.kind) == ("approach", FailureKind.MISSING_EFFECT) for r in results for f in r.failures)
     assert all(r.success for r in results) and all(r.steps == 0 for r in agent.records)  # no RL
+    # learning off, the trader is approached again as long as the plans last, as FF-Replan
+    # does: on this map it walks off 13 times, and the 14th plan catches it
+    result = agent.run_episode(env, seed=348, learn=False)
+    assert result.success and result.plans > REPLANS
 
 
 def test_a_state_an_experiment_shows_joins_the_kb_and_what_it_changed_is_tried_again(planner):
