@@ -20,6 +20,7 @@ from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
 from kb_agent.agent.executors import Outcome, Session, Transition, groundings, template_match
 from kb_agent.agent.inquiry import Inquiry
+from kb_agent.agent.luck import Luck
 from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord
@@ -39,9 +40,6 @@ REPLANS = 12  # plans per learning episode before the agent gives the episode up
 # a trader that stays put one step in five is caught within 40 tries but for 1 in 7,500
 EVAL_REPLANS = 40
 RETRIES = 2  # more tries of a step that did nothing where its action once did otherwise
-# misses of a chance action from one state in an episode before it is taken for blocked there:
-# half-time luck misses 5 times running once in 32; a target behind a wall, every time
-CHANCE_MISSES = 4
 
 
 @dataclass
@@ -75,6 +73,7 @@ class Agent:
         self.store = ExecutorStore(kb, spec.executors, self.budget.episode_steps)
         self.models = models or TransitionLog()  # every transition seen, for action models
         self.label = "initial"  # the novelty the agent is in: the provenance of what it learns
+        self.luck = Luck()  # how often each action did what its step said, this novelty
         if not any(kb.slots.capacity.values()):
             p = spec.placeholders
             kb.reserve_slots(entity=p.entities, action=p.actions, goal=p.goals)
@@ -105,6 +104,7 @@ class Agent:
         """From now on the agent is in novelty ``label`` (``initial``: the world as it was):
         what it learns is recorded with it, and its action models start a new era."""
         self.label = label
+        self.luck.start(label)
 
     # --- the loop --------------------------------------------------------------------
 
@@ -153,14 +153,14 @@ class Agent:
                 continue
             if not learn and failure.kind is not FailureKind.PRECONDITION:
                 continue  # the world moved elsewhere than the KB said: replan from there (FF-Replan)
-            if failure.kind is FailureKind.PRECONDITION and self.by_chance(failure):
+            if (action := self.chance_action(failure)) is not None:
                 step = (failure.operator, failure.args, failure.before)
                 unlucky[step] = unlucky.get(step, 0) + 1
-                if unlucky[step] <= CHANCE_MISSES or not learn:
+                if not learn or not self.luck.ran_out(action, unlucky[step]):
                     self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
                     continue  # not a gap: the action works by chance (FF-Replan replans, so do we)
                 # the world seemed to decide by chance where the KB's state hides why (two rooms: the
-                # target behind the wall on this map); missed so often here, it is a gap
+                # target behind the wall on this map); missed more often here than its rate allows, it is a gap
                 self.reporter.emit("event", f"{failure.operator} missed {unlucky[step]} times from one state: "
                                    "blocked here, not unlucky")
             if learn and self.retried(session, failure):
@@ -214,12 +214,16 @@ class Agent:
                 return True
         return False
 
-    def by_chance(self, failure: Failure) -> bool:
-        """Whether a failure with no effect is a miss of an action seen both to work and not
-        from one state in this novelty (chance, not a gap to recover)."""
-        executor = self.store.get(failure.operator)
-        actions = executor.actions(failure.args) if executor is not None else []
-        return bool(actions) and all(a in self.models.chance for a in actions)
+    def chance_action(self, failure: Failure) -> str | None:
+        """The env action of a blocking failure, when the step is that one action and it was
+        seen both to work and not from one state in this novelty (it may be luck); else None."""
+        actions = self.step_actions(failure.operator, failure.args)
+        return actions[0] if failure.blocking and len(actions) == 1 and actions[0] in self.models.chance else None
+
+    def step_actions(self, operator: str, args: tuple[str, ...]) -> list[str]:
+        """The env actions a step takes, when known ahead (scripted and observed operators)."""
+        executor = self.store.get(operator)
+        return executor.actions(args) if executor is not None else []
 
     def meet(self, info: dict[str, Any]) -> None:
         """At first contact, the env's actions are the known primitive actions, and every
@@ -271,6 +275,8 @@ class Agent:
             outcome = executor.run(session, step.args)
             failure = self.monitor(step.operator, step.args, before, session, outcome, session.transitions[first:],
                                    learn)
+            if len(actions := self.step_actions(step.operator, step.args)) == 1:
+                self.luck.count(actions[0], failure is None or not failure.blocking)
             if failure is not None:
                 return failure, start_info
             if session.done:
