@@ -209,8 +209,10 @@ class Agent:
             taken = len(session.transitions)
             executor.run(session, args)
             effect = any(t.effect for t in session.transitions[taken:])
-            if effect and (failure.kind is FailureKind.PRECONDITION or
-                           check(self.kb, failure.operator, args, before, session.state, effect) is None):
+            # what the step said came (more may have): an effect the KB cannot see is no success
+            # (raw latex: the tap gives latex, not rubber, and the KB's state did not change)
+            again = check(self.kb, failure.operator, args, before, session.state, effect) if effect else failure
+            if again is None or not again.blocking:
                 return True
         return False
 

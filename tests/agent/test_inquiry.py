@@ -237,3 +237,18 @@ def test_a_state_an_experiment_shows_joins_the_kb_and_what_it_changed_is_tried_a
     interact = [op for op in agent.kb.enabled_operators() if op.meta.action == "interact"]
     assert len(interact) == 2  # greet, then trade logs
     assert all(agent.run_episode(env, seed=300 + k, learn=False).success for k in range(5))
+
+
+def test_a_retry_whose_effect_the_kb_cannot_see_is_no_success(planner):
+    """Raw latex: the tap now gives latex, which the KB has no word for, so its state does
+    not change, as when the world refuses. Tried again, the env said something changed, and
+    that was taken for the step working by chance: the episode replanned the tap 12 times
+    and nothing was learned. The step worked only if what it said came."""
+    from kb_agent import seeds
+
+    agent = Agent.from_domain("pogostick", method="infogain", planner=planner, budget=LearningBudget(total_steps=500))
+    assert agent.run_episode(make_env("pogostick"), seed=seeds.learning_episode(0, 0, 0)).success
+    agent.enter_novelty("raw_latex")
+    result = agent.run_episode(make_env("pogostick", ["raw_latex"]), seed=seeds.learning_episode(0, 1, 0))
+    assert result.success and agent.records and "latex" in agent.kb.entities
+    assert any(op.meta.action == "cure" for op in agent.kb.enabled_operators())
