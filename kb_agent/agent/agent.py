@@ -163,6 +163,7 @@ class Agent:
                 # target behind the wall on this map); missed more often here than its rate allows, it is a gap
                 self.reporter.emit("event", f"{failure.operator} missed {unlucky[step]} times from one state: "
                                    "blocked here, not unlucky")
+                self.models.block(action, failure.before)
             if learn and self.retried(session, failure):
                 self.reporter.emit("event", f"{failure.operator} worked when tried again: it works by chance")
                 continue

@@ -154,3 +154,46 @@ def test_a_deleted_atom_is_a_condition_of_its_rule():
     [rule] = learn_rules(log, min_support=1)
     assert "(facing iron_ore)" in map(str, rule.conditions)
     assert "(>= (inventory dynamite) 1)" in map(str, rule.conditions)
+
+
+AIR, DOOR = FluentRef("world", ("air",)), FluentRef("world", ("door",))
+FACING_AIR, FACING_TABLE = Atom("facing", ("air",)), Atom("facing", ("crafting_table",))
+
+
+def room(air: int, door: int) -> State:
+    return State(frozenset({FACING_AIR}), {AIR: air, DOOR: door})
+
+
+def approached(state: State) -> State:
+    return State(frozenset({FACING_TABLE}), dict(state.values))
+
+
+def test_a_count_the_action_does_not_change_is_tested_for_presence_only():
+    """Two rooms: the table was reached on one map with the door closed (it stood on the
+    agent's side), missed on another, and reached there once the door was open. The air
+    cells tell all three apart (90 > 81 > 80), but by the maps they were seen on; presence
+    is what the door's count can say."""
+    log = TransitionLog()
+    log.add("approach crafting_table", room(90, 1), approached(room(90, 1)))
+    log.add("approach crafting_table", room(80, 1), room(80, 1))
+    log.add("approach crafting_table", room(81, 0), approached(room(81, 0)))
+    rules = learn_rules(log, min_support=1)
+    conditions = {str(c) for r in rules for c in r.conditions}
+    assert conditions == {"(facing air)", "(<= (world door) 0)"}, conditions  # (facing air): the effect deletes it
+
+
+def test_a_chance_action_is_learned_from_where_it_worked_and_where_it_was_blocked(tmp_path):
+    log = TransitionLog()
+    action = "approach crafting_table"
+    log.add(action, room(90, 1), approached(room(90, 1)))
+    log.add(action, room(90, 1), room(90, 1))  # two outcomes from one state: chance
+    log.add(action, room(81, 0), approached(room(81, 0)))
+    assert action in log.chance
+    learned = lambda log: {str(c) for r in learn_rules(log, min_support=1, by_chance=[action]) for c in r.conditions}  # noqa: E731
+    assert learned(log) == {"(facing air)"}  # from where it worked only: facing air, it works anywhere
+    log.block(action, room(80, 1))  # missed there more often than its luck allows
+    assert learned(log) == {"(facing air)", "(<= (world door) 0)"}
+    log.save(tmp_path / "log.json.gz")
+    assert learned(TransitionLog.load(tmp_path / "log.json.gz")) == {"(facing air)", "(<= (world door) 0)"}
+    log.add(action, room(80, 1), approached(room(80, 1)))  # it worked from there after all: luck
+    assert not log.blocked[action]

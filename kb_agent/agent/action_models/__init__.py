@@ -12,7 +12,13 @@ does, in the KB's terms. From that evidence each env action gets *rules*:
   effect from. Conditions are chosen greedily by FOIL's gain, atoms before counts; a rule
   stops growing as soon as it excludes every counter-example, so it is the most general
   one the evidence allows, and execution monitoring adds the counter-examples that refine
-  it. A count an effect decreases is always required to be at least the decrease;
+  it. A count an effect decreases is always required to be at least the decrease; a count
+  the effect does not change is tested only for presence (``>= 1`` / ``<= 0``): a threshold
+  on it would tell states apart by the map they were seen on (its air cells, the trees
+  left), and the next map would contradict it;
+- an action seen to work and to miss from one state is *chance*: its rules are read from
+  where it worked, and from where it missed more often than its luck allows
+  (:mod:`kb_agent.agent.luck`), blocked by what the KB cannot see;
 - an action whose outcome is not a function of the KB state (``forward`` lands on whatever
   the map holds) shows conflicting outcomes from one state and gets no rule;
 - a novelty can change what an action does, so each transition carries its *era* (the

@@ -90,10 +90,11 @@ class Features:
             return col == 0.0
         return col >= cond.value if cond.test == ">=" else col <= cond.value
 
-    def candidates(self, rows: np.ndarray) -> list[tuple[Condition, np.ndarray, float]]:
+    def candidates(self, rows: np.ndarray, presence: set = frozenset()) -> list[tuple[Condition, np.ndarray, float]]:
         """Every condition over the columns, with the states it holds in, and a rank to break
         ties with: atoms first (an atom that holds before one that does not: preconditions
-        say what must be there far more often than what must not), then the era, then counts."""
+        say what must be there far more often than what must not), then the era, then counts.
+        A count in ``presence`` is tested only for being there at all (>= 1) or not (<= 0)."""
         out = []
         for j, column in enumerate(self.columns):
             col = self.x[:, j]
@@ -103,6 +104,9 @@ class Features:
                         (Condition(column, "false"), col == 0.0, rank + 0.5)]
                 continue
             at_least, at_most = (2, 2) if column is ERA else (3, 4)
+            if column in presence:
+                out += [(Condition(column, ">=", 1), col >= 1, at_least), (Condition(column, "<=", 0), col <= 0, at_most)]
+                continue
             for v in np.unique(col[rows & ~np.isnan(col)]):
                 out += [(Condition(column, ">=", v), col >= v, at_least), (Condition(column, "<=", v), col <= v, at_most)]
         return out
@@ -113,8 +117,13 @@ def cover(features: Features, positive: np.ndarray, negative: np.ndarray, effect
            cautious: set[str] = frozenset(), held: set[str] = frozenset(),
            nothing: str = "") -> list[tuple[tuple[Condition, ...], int]]:
     """Sequential covering: rules until the positives are covered (or too few are left);
-    support counts every time a state was seen."""
+    support counts every time a state was seen. A count the effect does not change is
+    tested only for being there or not: thresholds are for what an action uses up or makes
+    (5 units of water), while a threshold on another count tells states apart by the map
+    they were seen on (the air cells of two rooms, the trees left), which the next map
+    contradicts."""
     rules = []
+    untouched = {c for c in features.fluents if c not in _touched(effect)}
     uncovered = positive.copy()
     everywhere = np.ones(len(positive), dtype=bool)
     while times[uncovered].sum() >= min_support:
@@ -123,7 +132,7 @@ def cover(features: Features, positive: np.ndarray, negative: np.ndarray, effect
         chosen: list[tuple[Condition, np.ndarray]] = []
         holds = _all([m for _, m in required], everywhere)
         while (holds & negative).any():
-            best = _best_condition(features, holds & uncovered, holds & negative, _touched(effect))
+            best = _best_condition(features, holds & uncovered, holds & negative, _touched(effect), untouched)
             if best is None:
                 break
             chosen.append(best)
@@ -206,13 +215,14 @@ def _touched(effect: Effect) -> set:
     return {*adds, *deletes, *(ref for ref, _ in deltas)}
 
 
-def _best_condition(features: Features, pos: np.ndarray, neg: np.ndarray, touched: set = frozenset()):
+def _best_condition(features: Features, pos: np.ndarray, neg: np.ndarray, touched: set = frozenset(),
+                    presence: set = frozenset()):
     p0, n0 = pos.sum(), neg.sum()
     if p0 == 0:
         return None
     base = math.log2(p0 / (p0 + n0))
     best, best_key = None, None
-    for cond, mask, rank in features.candidates(pos):
+    for cond, mask, rank in features.candidates(pos, presence):
         p1, n1 = int((pos & mask).sum()), int((neg & mask).sum())
         if p1 == 0 or n1 == n0:
             continue

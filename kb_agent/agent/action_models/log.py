@@ -60,6 +60,9 @@ class TransitionLog:
         self.ineffective: dict[str, OrderedDict[State, Seen]] = {}  # states it did nothing in
         self.conflicts: Counter[str] = Counter()
         self.chance: set[str] = set()  # actions seen with two outcomes from one state in one era
+        # states a chance action missed from more often than its luck allows (blocked there by
+        # what the state does not say), with the era and vocabulary they were seen in
+        self.blocked: dict[str, OrderedDict[State, Seen]] = {}
         self.seen: Counter[str] = Counter()
         self.support: Counter[tuple[str, Effect]] = Counter()  # how often each effect was seen
         self.era, self.era_label = 0, ""
@@ -97,6 +100,8 @@ class TransitionLog:
         old = effective.get(before) or ineffective.get(before)
         if effect is not None:
             self.support[action, effect] += 1
+        if effect is not None:
+            self.blocked.get(action, {}).pop(before, None)  # it works from there after all: luck
         if old is not None and old.effect == effect:
             old.times += 1
             old.era, old.words = self.era, len(self.words) - 1
@@ -111,6 +116,11 @@ class TransitionLog:
         table[before] = Seen(effect, 1, self.era, len(self.words) - 1)
         if len(table) > self.cap:
             table.popitem(last=False)
+
+    def block(self, action: str, before: State) -> None:
+        """``action`` missed from ``before`` too often for luck: a chance action is learned from
+        where it worked and from where it was blocked."""
+        self.blocked.setdefault(action, OrderedDict())[before] = Seen(None, 1, self.era, len(self.words) - 1)
 
     def classes(self, min_support: int = 3) -> int:
         """How many (action, effect) pairs have been seen from ``min_support`` states: when it
@@ -151,7 +161,8 @@ class TransitionLog:
                     action: {"effective": [[*row(s, seen), _effect_data(seen.effect)]
                                            for s, seen in self.effective[action].items()],
                              "ineffective": [row(s, seen) for s, seen in self.ineffective.get(action, {}).items()]}
-                    for action in self.effective}}
+                    for action in self.effective},
+                "blocked": {action: [row(s, seen) for s, seen in table.items()] for action, table in self.blocked.items()}}
         with gzip.open(path, "wt") as f:
             json.dump(data, f)
 
@@ -176,6 +187,9 @@ class TransitionLog:
                                                       for s, n, (era, words) in tables["ineffective"])
                 for seen in log.effective[action].values():
                     log.support[action, seen.effect] += seen.times
+            for action, rows in data.get("blocked", {}).items():
+                log.blocked[action] = OrderedDict((State.from_data(s), Seen(None, n, era, words))
+                                                  for s, n, (era, words) in rows)
         except (OSError, ValueError, TypeError, KeyError) as err:
             raise KBAgentError(f"{path}: not a transition log ({err})") from None
         return log

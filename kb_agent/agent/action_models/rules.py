@@ -78,9 +78,12 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
     safe guess is that it does (a blast seen only with dynamite selected is not a blast
     with whatever is carried, as covering alone concluded from the bowl carried meanwhile);
     it costs a plan one select. An action in ``by_chance`` (seen to work and not from one
-    state, and modelled by the KB) is learned from where it worked only: a miss tells nothing
-    of when it works, the planner counts on the outcome it wants, and the agent replans on a
-    miss, as FF-Replan does."""
+    state, and modelled by the KB) is learned from where it worked and where it was blocked
+    (missed more often than its luck allows, :mod:`kb_agent.agent.luck`) only: a miss tells
+    nothing of when it works, the planner counts on the outcome it wants, and the agent
+    replans on a miss, as FF-Replan does. A state it was blocked in differs from those it
+    worked in by what the KB cannot see (two rooms: the target behind the closed door), and
+    covering finds what else sets them apart that the KB can say (the door still there)."""
     anchored, cautious = set(anchored), set(cautious)
     held = set(held)
     rules = []
@@ -89,7 +92,8 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
         chance = action in by_chance
         if not effective or not (chance or log.deterministic(action)):
             continue
-        table = {**effective, **({} if chance else log.ineffective.get(action) or {})}
+        blocked = {state: seen for state, seen in log.blocked.get(action, {}).items() if seen.era == log.era}
+        table = {**effective, **(blocked if chance else log.ineffective.get(action) or {})}
         states, seen = list(table), list(table.values())
         unknown = [log.unknown_then(x.words, x.era) for x in seen]
         effects = _read_again([x.effect for x in seen], unknown, [x.era for x in seen])
