@@ -16,6 +16,11 @@ from kb_agent.experiments.probes import EPISODE_GIF
 from kb_agent.experiments.runner import StageResult, load_results, stage_dir
 from kb_agent.experiments.stats import joined
 
+# the band around a method's median curve: the middle half of its seeds (a min-max band of
+# five seeds spans 0 to 1 wherever one seed is still at 0, and hides the rest)
+QUARTILES = (25, 75)
+BAND = "median; band: middle half of seeds"
+
 
 def print_summary(results: list[StageResult]) -> None:
     from rich.console import Console
@@ -67,7 +72,7 @@ def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
                 ys = np.array([np.interp(grid, [x for x, _ in c], [y for _, y in c], right=c[-1][1]) for c in series])
                 ax.plot(grid, np.median(ys, axis=0), color=colour, lw=1.2, label=f"{method} (n={len(series)})")
                 if len(series) > 1:
-                    ax.fill_between(grid, ys.min(axis=0), ys.max(axis=0), color=colour, alpha=0.2, lw=0)
+                    ax.fill_between(grid, *np.percentile(ys, QUARTILES, axis=0), color=colour, alpha=0.2, lw=0)
             ax.scatter([r.env_steps for r in found], [r.eval_success for r in found], marker="*", s=60,
                        color=colour, edgecolors="black", linewidths=0.4, zorder=3,
                        label=None if series or not found else f"{method}: evaluation")
@@ -81,7 +86,8 @@ def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     for ax in axes[0]:
         legend.update(zip(*reversed(ax.get_legend_handles_labels())))
     if legend:
-        axes[0][-1].legend(list(legend.values()), list(legend), fontsize=7, loc="lower right")
+        axes[0][-1].legend(list(legend.values()), list(legend), fontsize=7, loc="lower right", title=BAND,
+                           title_fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -159,7 +165,7 @@ def _plot_curriculum(runs: dict[str, list[StageResult]], path: Path) -> Path | N
         ys = np.array([_held(pts, grid) for pts, _ in found])
         ax.step(grid, np.median(ys, axis=0), where="post", color=colour, lw=1.2, label=f"{method} (n={len(found)})")
         if len(found) > 1:
-            ax.fill_between(grid, ys.min(axis=0), ys.max(axis=0), step="post", color=colour, alpha=0.2, lw=0)
+            ax.fill_between(grid, *np.percentile(ys, QUARTILES, axis=0), step="post", color=colour, alpha=0.2, lw=0)
         for _, starts in found:
             for x, _ in starts[1:]:
                 ax.axvline(x, ymin=0, ymax=0.04, color=colour, lw=0.8)
@@ -171,7 +177,7 @@ def _plot_curriculum(runs: dict[str, list[StageResult]], path: Path) -> Path | N
     ax.axhline(0.99, color="grey", lw=0.6, ls="--")
     ax.set_xlabel("env steps since the first novelty (ticks: where each seed's next stage began)")
     ax.set_ylabel("success")
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="lower right", title=BAND, title_fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
