@@ -220,13 +220,9 @@ class Agent:
     def chance_action(self, failure: Failure) -> str | None:
         """The env action of a blocking failure, when the step is that one action and it was
         seen both to work and not from one state in this novelty (it may be luck); else None."""
-        actions = self.step_actions(failure.operator, failure.args)
-        return actions[0] if failure.blocking and len(actions) == 1 and actions[0] in self.models.chance else None
-
-    def step_actions(self, operator: str, args: tuple[str, ...]) -> list[str]:
-        """The env actions a step takes, when known ahead (scripted and observed operators)."""
-        executor = self.store.get(operator)
-        return executor.actions(args) if executor is not None else []
+        executor = self.store.get(failure.operator)
+        actions = executor.actions(failure.args) if executor is not None else []
+        return actions[0] if len(actions) == 1 and actions[0] in self.models.chance else None
 
     def meet(self, info: dict[str, Any]) -> None:
         """At first contact, the env's actions are the known primitive actions, and every
@@ -278,7 +274,7 @@ class Agent:
             outcome = executor.run(session, step.args)
             failure = self.monitor(step.operator, step.args, before, session, outcome, session.transitions[first:],
                                    learn)
-            if len(actions := self.step_actions(step.operator, step.args)) == 1:
+            if len(actions := executor.actions(step.args)) == 1:  # scripted and observed steps
                 self.luck.count(actions[0], failure is None or not failure.blocking)
             if failure is not None:
                 return failure, start_info

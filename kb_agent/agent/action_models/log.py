@@ -100,7 +100,6 @@ class TransitionLog:
         old = effective.get(before) or ineffective.get(before)
         if effect is not None:
             self.support[action, effect] += 1
-        if effect is not None:
             self.blocked.get(action, {}).pop(before, None)  # it works from there after all: luck
         if old is not None and old.effect == effect:
             old.times += 1
