@@ -80,7 +80,8 @@ class Agent:
         self.trainer = ExecutorTrainer(kb, self.detector, self.method, self.budget,
                                        self.models if self.budget.action_models else None, self.reporter, seed)
         gaps = ModelGaps(kb, self.store, self.models, self.planner)
-        inquiry = Inquiry(kb, self.detector, self.store, self.models, gaps, self.planner, self.budget, self.reporter)
+        inquiry = Inquiry(kb, self.detector, self.store, self.models, gaps, self.planner, self.budget, self.reporter,
+                          self.luck)
         self.recovery = Recovery(kb, self.detector, self.store, self.models, gaps, self.trainer, inquiry,
                                  self.method, self.budget, self.reporter)
 
@@ -164,6 +165,7 @@ class Agent:
                 self.reporter.emit("event", f"{failure.operator} missed {unlucky[step]} times from one state: "
                                    "blocked here, not unlucky")
                 self.models.block(action, failure.before)
+                self.luck.blocked(action, unlucky.pop(step))
             if learn and self.retried(session, failure):
                 self.reporter.emit("event", f"{failure.operator} worked when tried again: it works by chance")
                 continue

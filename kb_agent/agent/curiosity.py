@@ -13,11 +13,13 @@ holding something new; within a rank, the fewest steps, then the most new things
 most uncertain outcome (the entropy of the action's effect rate since the novelty).
 
 New things: the entities and states the current novelty brought (all since the domain file
-if none), a new state gone from where it was seen (the fire put out), the new items carried
-(with how many), and what is faced when it is one of those. Where the failed operator's
+if none), a new state or entity gone from where it was seen (the fire put out, the door
+broken), the new items carried (with how many), and what is faced when it is one of those. Where the failed operator's
 precondition holds, its action is tried again only carrying more of some item (a numeric
 probe), not holding another. Actions the KB has no operator for and had from the start
-(turning, stepping) are not experimented with: no plan uses them.
+(turning, stepping) are not experimented with: no plan uses them; nor are chance actions
+(their outcomes teach little), but for the failed step's own where something new holds (the
+door broken). A new action never tried is tried once anywhere, new things at hand or not.
 """
 
 from __future__ import annotations
@@ -29,9 +31,9 @@ from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.executors import template_match
 from kb_agent.agent.monitor import Failure
-from kb_agent.agent.novel import carried, is_new_action, new_facts, new_things
+from kb_agent.agent.novel import carried, is_new_action, new_facts, new_things, present
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.kb import Atom, KnowledgeBase, State
+from kb_agent.kb import Atom, FluentRef, KnowledgeBase, State
 
 
 @dataclass(frozen=True)
@@ -53,14 +55,17 @@ class Curiosity:
 
     def choose(self, trial: KnowledgeBase, state: State, info: dict, failure: Failure | None) -> Experiment | None:
         """The experiment of largest expected information gain per step (None: nothing untried)."""
-        actions = [a for a in info["action_names"] if a not in self.log.chance]  # chance outcomes teach little
+        # chance outcomes teach little, but for the failed step's own action where something new
+        # holds: blocked where the KB could not say why, it may work with the new thing gone
+        focus = self._focus(failure)
+        actions = [a for a in info["action_names"] if a not in self.log.chance or a in focus]
         new = self.new()
         marked = self._marked(new, state)
         tried, rates, met, most = self._tried(actions, new, marked)
         ranks = self.ranks(trial, actions, failure)
         best: Experiment | None = None
-        for setup, reached in self._reachable(trial, state, actions):
-            key, facts = self.context(reached), self._new_facts(reached, new, marked)
+        for setup, reached in self._reachable(trial, state, actions, new):
+            key, facts = self.context(reached, new), self._new_facts(reached, new, marked)
             for action in actions:
                 if not ranks[action] or (action, key) in tried or self.predict(trial, action, reached) is not None:
                     continue  # not worth it, tried here, or an operator vouches for the outcome
@@ -68,10 +73,12 @@ class Curiosity:
                 # the failed operator's precondition holds: what else it needs can only be new
                 held = ranks[action] == 3 and self.kb.applicable(failure.operator, failure.args, reached)
                 probe = held and _more(key[1], most.get(action, {}))
-                if not facts and (new or ranks[action] != 2) and (action, key) not in self.stale:
+                if not facts and (new or ranks[action] != 2) and (action, key) not in self.stale and (
+                        ranks[action] != 2 or met[action]):
                     continue  # nothing new here (where the novelty brought no new thing but an
                     # action, that action is tried in every context it was not; so is one
-                    # tried here only before the KB had the name of what it did)
+                    # tried here only before the KB had the name of what it did; a new action
+                    # never tried is tried anywhere once: ``approach door``, the door shut)
                 if facts and not probe and any(facts <= other for other in before):
                     continue  # it met these new things together already
                 unseen = facts.difference(*before)
@@ -99,9 +106,11 @@ class Curiosity:
             return 1 if action in modelled else 0
         return {a: rank(a) for a in actions}
 
-    def context(self, state: State) -> tuple:
-        """What an action's outcome may depend on: the facts, and the counts carried (capped)."""
-        return frozenset(state.atoms), carried(state, self.detector.names.inventory)
+    def context(self, state: State, new: set[str] = frozenset()) -> tuple:
+        """What an action's outcome may depend on: the facts, the counts carried (capped), and
+        which of the ``new`` entities the world holds (the door broken or not)."""
+        names = self.detector.names
+        return frozenset(state.atoms), carried(state, names.inventory), present(state, new, names.world)
 
     def _tried(self, actions: list[str], new: set[str], marked: set) -> tuple[set, dict, dict, dict]:
         """Since the novelty: the (action, context) pairs tried, each action's effect rate, the
@@ -111,7 +120,7 @@ class Curiosity:
         for action in actions:
             effective = [s for s, seen in self.log.effective.get(action, {}).items() if seen.era == self.log.era]
             idle = [s for s, seen in self.log.ineffective.get(action, {}).items() if seen.era == self.log.era]
-            contexts = [self.context(s) for s in effective + idle]
+            contexts = [self.context(s, new) for s in effective + idle]
             # a context described before the KB learned a name it holds (the trader's
             # greeted state) was not told apart from one without it: not tried yet
             table = {**self.log.effective.get(action, {}), **self.log.ineffective.get(action, {})}
@@ -123,7 +132,7 @@ class Curiosity:
             rates[action] = (len(effective) + 1) / (len(effective) + len(idle) + 2)
             met[action] = list({frozenset(self._new_facts(s, new, marked)) for s in current})
             most[action] = {}
-            for _, items in contexts:
+            for _, items, _ in contexts:
                 for item, n in items:
                     most[action][item] = max(n, most[action].get(item, 0))
         self.stale = stale - tried
@@ -147,18 +156,18 @@ class Curiosity:
                 lifted |= fits if "{" in template else set()
         return modelled, lifted
 
-    def _reachable(self, trial: KnowledgeBase, state: State, actions: list[str]):
+    def _reachable(self, trial: KnowledgeBase, state: State, actions: list[str], new: set[str]):
         """(setup actions, predicted state) for the states at most two predicted steps away."""
-        frontier, seen = [((), state)], {self.context(state)}
+        frontier, seen = [((), state)], {self.context(state, new)}
         yield (), state
         for _ in range(2):
             following = []
             for setup, at in frontier:
                 for action in actions:
                     after = self.predict(trial, action, at)
-                    if after is None or after == at or self.context(after) in seen:
+                    if after is None or after == at or self.context(after, new) in seen:
                         continue
-                    seen.add(self.context(after))
+                    seen.add(self.context(after, new))
                     following.append(((*setup, action), after))
                     yield (*setup, action), after
             frontier = following
@@ -185,14 +194,18 @@ class Curiosity:
         the agent is in, or, when it brought none, all those learned since the domain file."""
         return new_things(self.kb, self.label)
 
-    def _marked(self, new: set[str], state: State) -> set[Atom]:
-        """The atoms of new states seen since the novelty (the table ``on_fire``): where one
-        no longer holds, that is a new context too (the fire put out)."""
+    def _marked(self, new: set[str], state: State) -> set[Atom | FluentRef]:
+        """The atoms of new states seen since the novelty (the table ``on_fire``), and the world
+        counts of new entities seen in the world since: where one no longer holds, that is a
+        new context too (the fire put out, the door broken)."""
         states = [state] + [s for table in (*self.log.effective.values(), *self.log.ineffective.values())
                             for s, seen in table.items() if seen.era == self.log.era]
-        return {atom for s in states for atom in s.atoms if atom.predicate in new}
+        world = self.detector.names.world
+        return ({atom for s in states for atom in s.atoms if atom.predicate in new}
+                | {ref for s in states for ref, v in s.values.items()
+                   if ref.fluent == world and v > 0 and ref.args and ref.args[0] in new})
 
-    def _new_facts(self, state: State, new: set[str], marked: set[Atom]) -> frozenset[tuple]:
+    def _new_facts(self, state: State, new: set[str], marked: set) -> frozenset[tuple]:
         names = self.detector.names
         return new_facts(state, new, marked, names.facing, names.inventory)
 

@@ -6,8 +6,14 @@ At an impasse (an operator failed, or no plan exists) the agent, in the episode 
 1. learns rules for every env action from all it saw (:mod:`kb_agent.agent.action_models`,
    each outcome seen once is evidence enough: actions are deterministic until shown not to be);
 2. asks the planner for a plan to the task goal with the KB and those rules (the failed
-   operator left out); if there is one it follows it, monitoring every step: a surprise (the
-   world did something the model did not predict) is new evidence, and it goes back to 1;
+   operator left out, or, a lifted one, only its groundings whose env action failed:
+   ``approach`` toward the door never failed and is how the door is reached; and where a
+   new entity's presence tells where the failed grounding works, that *gate* is one more
+   precondition of all its groundings, :func:`~kb_agent.agent.action_models.rules.suspicions`);
+   if there is one it follows it, monitoring every step: a surprise (the world did
+   something the model did not predict) is new evidence, and it goes back to 1; a chance
+   step that misses from one state more often than its luck allows is blocked there
+   (:mod:`kb_agent.agent.luck`), which is evidence too;
 3. if there is none, it runs the experiment with the largest expected information gain
    (:mod:`kb_agent.agent.curiosity`: an env action in a nearby context whose outcome the
    models cannot vouch for); when none is left, a *role experiment*
@@ -25,16 +31,19 @@ covering learner excludes every counter-example.
 
 from __future__ import annotations
 
+import re
 import time
 
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.action_models.closing import ModelGaps, explains, observed
+from kb_agent.agent.action_models.rules import suspicions
 from kb_agent.agent.amounts import next_amount
 from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import diagnose
 from kb_agent.agent.doubts import next_doubt
-from kb_agent.agent.executors import ScriptedExecutor, Session
+from kb_agent.agent.executors import ScriptedExecutor, Session, template_match
+from kb_agent.agent.luck import Luck
 from kb_agent.agent.methods import LearningBudget
 from kb_agent.agent.monitor import Failure, check
 from kb_agent.agent.reachability import unreachable
@@ -42,7 +51,7 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.agent.roles import next_probe, run_probe
-from kb_agent.kb import KnowledgeBase, Provenance
+from kb_agent.kb import Equals, FluentRef, Formula, KnowledgeBase, Or, Provenance, State
 from kb_agent.planning import Planner
 
 REPLAN_EVERY = 5  # experiments between plans when the models did not change (the state did)
@@ -52,9 +61,14 @@ class Inquiry:
     """Experiments at an impasse (see the module docstring)."""
 
     def __init__(self, kb: KnowledgeBase, detector: Detector, store: ExecutorStore, log: TransitionLog,
-                 gaps: ModelGaps, planner: Planner, budget: LearningBudget, reporter: QuietReporter):
+                 gaps: ModelGaps, planner: Planner, budget: LearningBudget, reporter: QuietReporter,
+                 luck: Luck | None = None):
         self.kb, self.detector, self.store, self.log, self.gaps = kb, detector, store, log, gaps
         self.planner, self.budget, self.reporter = planner, budget, reporter
+        self.luck = luck or Luck()  # the agent's: an experiment's step counts as the plan's do
+        self._unlucky: dict[tuple, int] = {}  # misses of a chance step per (action, state), this impasse
+        self._failed, self._groundings, self._spared = "", [], ()  # the failed operator, where it failed
+        self._gate: Formula | None = None  # what blocks it, for all its groundings (see _gated)
         self.curiosity = Curiosity(kb, detector, store, log)
         self._doubted: set[tuple] = set()  # the doubt experiments made (see kb_agent.agent.doubts)
 
@@ -64,12 +78,14 @@ class Inquiry:
         failed = failure.operator if failure is not None else ""
         provenance, self.curiosity.label = Provenance("observed", label), label
         first, started, experiments = session.steps, time.perf_counter(), 0
-        seen_from = len(session.transitions)
+        seen_from, self._unlucky = len(session.transitions), {}
+        # the failed operator's groundings that failed here (their env action); the rest stands
+        self._spared = self._scopes(failure.operator, [failure.args]) if failure is not None else self._scopes("", [])
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         probed: set[tuple[str, str]] = set()  # role experiments made: (operator, new entity)
         amounts: set[tuple[str, int]] = set()  # amount experiments made: (operator, factor)
         while session.steps - first < self.budget.experiment_steps and not session.done:
-            rules, trial = self.models(failed, provenance)
+            rules, trial = self.models(failed, provenance, self._spared)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
             if planned is None or planned[0] != models or planned[2] >= REPLAN_EVERY:
                 # the relaxed reachability spares the planner goals it cannot reach
@@ -111,7 +127,7 @@ class Inquiry:
             self.reporter.emit("event", f"experiments: {experiments} in {session.steps - first} env steps left "
                                "the gap open")
             return None
-        rules, trial = self.models(failed, provenance)  # with what the last steps showed
+        rules, trial = self.models(failed, provenance, self._spared)  # with what the last steps showed
         used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
         self.reporter.emit("event", f"{experiments} experiments and the plans they allowed took "
                            f"{session.steps - first} env steps to the goal")
@@ -128,19 +144,44 @@ class Inquiry:
             diagnose(self.kb, self.detector, None, session.info, label, episode_start)
             self.log.follow(self.kb)
 
-    def models(self, failed: str, provenance: Provenance):
+    def models(self, failed: str, provenance: Provenance, spared: tuple[dict[str, str], ...] = ()):
         """Rules from all evidence (for a KB action with chance outcomes, where it can work), and a trial KB with
-        them and without the failed operator."""
+        them and without the failed operator (or its ``spared`` groundings only)."""
         self.curiosity.label = provenance.novelty
         names = self.detector.names
         # a chance outcome of an action the KB models is a miss to replan on; of one it does
         # not (stepping, whose outcome hangs on where the agent is), there is nothing to learn
-        modelled = self.curiosity.modelled(self.kb, self.log.actions())[0]
-        return self.gaps.trial(failed, provenance, min_support=1, anchored=(names.facing,),
-                               cautious=self.curiosity.new() & set(self.kb.predicates),
+        modelled, new = self.curiosity.modelled(self.kb, self.log.actions())[0], self.curiosity.new()
+        families = self._families()
+        suspected = suspicions(self.log, self.log.chance & modelled,
+                               {FluentRef(names.world, (e,)) for e in new & set(self.kb.entities)}, families)
+        self._gate = self._gated(failed, families, suspected)
+        return self.gaps.trial(failed, provenance, spared, self._gate, min_support=1, anchored=(names.facing,),
+                               cautious=new & set(self.kb.predicates),
                                held=(names.selected,), nothing=names.nothing,
                                actions=[a for a in self.log.actions() if a not in self.log.chance or a in modelled],
-                               by_chance=self.log.chance & modelled)
+                               by_chance=self.log.chance & modelled, suspected=suspected)
+
+    def _gated(self, failed: str, families: dict[str, str], suspected: dict) -> Formula | None:
+        """What the failed lifted operator needs, learned from its blocked grounding: the
+        suspect's condition, unless a parameter its action names is the suspect's entity
+        (``(or (= ?to door) (<= (world door) 0))``: any target is approached once the door is
+        broken, and the door itself to break it). None when none of its actions is suspected."""
+        conditions = sorted({str(c): c for a, c in suspected.items() if families.get(a) == failed}.items())
+        if not conditions:
+            return None
+        condition = conditions[0][1]
+        shown = re.findall(r"\{([^}]*)\}", self.store.get(failed).template[0])
+        return Or((*(Equals(f"?{name}", condition.feature.args[0]) for name in shown), condition.formula()))
+
+    def _families(self) -> dict[str, str]:
+        """Env action -> the operator whose one-action template with a parameter carries it
+        out (``approach tree`` -> ``approach``)."""
+        families = {}
+        for name, executor in self.store.executors.items():
+            if isinstance(executor, ScriptedExecutor) and len(executor.template) == 1 and "{" in executor.template[0]:
+                families.update({a: name for a in self.log.actions() if template_match(executor.template[0], a)})
+        return families
 
     def _doubt(self, rules, trial: KnowledgeBase, session: Session, failure: Failure | None):
         """The next doubt experiment (:mod:`kb_agent.agent.doubts`) on a rule of an action
@@ -169,9 +210,29 @@ class Inquiry:
             before, first = session.state, len(session.transitions)
             executor.run(session, step.args)
             effect = any(t.effect for t in session.transitions[first:])
-            if check(trial, step.operator, step.args, before, session.state, effect) is not None or session.done:
+            failure = check(trial, step.operator, step.args, before, session.state, effect)
+            if len(actions := executor.actions(step.args)) == 1:
+                self._count(actions[0], before, failure is None or not failure.blocking)
+            if failure is not None and failure.blocking and step.operator == self._failed and self._spared:
+                self._spared = self._scopes(step.operator, [*self._groundings, step.args])
+            if failure is not None or session.done:
                 break  # a surprise is evidence: the caller learns from it and plans again
         return session.steps > first_step
+
+    def _count(self, action: str, before: State, hit: bool) -> None:
+        """A single-action step's luck; a chance action that missed from one state more often
+        than its rate allows is blocked there, so the rules are learned again without it (else
+        the planner counts on the outcome it wants from there, and every plan is the same miss:
+        two rooms, the table behind the door approached until the experiments' steps ran out)."""
+        self.luck.count(action, hit)
+        if hit or action not in self.log.chance:
+            return
+        key = (action, before)
+        self._unlucky[key] = self._unlucky.get(key, 0) + 1
+        if self.luck.ran_out(action, self._unlucky[key]):
+            self.reporter.emit("event", f"{action} missed {self._unlucky[key]} times from one state: blocked there")
+            self.log.block(action, before)
+            self.luck.blocked(action, self._unlucky.pop(key))
 
     def _adopt(self, trial: KnowledgeBase, rules, failed: str, episode_start: dict, seen: list,
                provenance: Provenance) -> list[str]:
@@ -184,5 +245,22 @@ class Inquiry:
         used = {s.operator for s in again.plan if observed(trial.operators[s.operator])} if again.solved else set()
         used |= {name for name, op in trial.operators.items() if op.enabled and observed(op) and any(
             t.action == op.meta.action and explains(trial, name, (), t.before, t.after) for t in seen)}
-        return self.gaps.adopt(rules, failed, used, provenance)
+        return self.gaps.adopt(rules, failed, used, provenance, self._spared, self._gate)
+
+    def _scopes(self, operator: str, groundings: list[tuple[str, ...]]) -> tuple[dict[str, str], ...]:
+        """The scopes of the failed operator's failed groundings: the parameters its one env
+        action names (``approach {to}``: ``{"?to": "crafting_table"}``); none (the operator
+        goes whole) where its executor is not one action naming some."""
+        self._failed, self._groundings = operator, groundings
+        executor, op = self.store.get(operator), self.kb.operators.get(operator)
+        if not isinstance(executor, ScriptedExecutor) or len(executor.template) != 1 or op is None:
+            return ()
+        scopes = []
+        for args in groundings:
+            shown = template_match(executor.template[0], executor.actions(args)[0]) or {}
+            scope = {param: value for param, value in op.binding(args).items() if param.lstrip("?") in shown}
+            if not scope:
+                return ()
+            scopes.append(scope)
+        return tuple(dict(t) for t in dict.fromkeys(tuple(sorted(s.items())) for s in scopes))
 

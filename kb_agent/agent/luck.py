@@ -45,3 +45,9 @@ class Luck:
     def ran_out(self, action: str, misses: int) -> bool:
         """Whether ``misses`` misses in a row (the last ones counted) are too many for luck."""
         return (1.0 - self.rate(action, misses)) ** misses < SIGNIFICANCE
+
+    def blocked(self, action: str, misses: int) -> None:
+        """The last ``misses`` misses were a block, not luck: they leave the count. Else every
+        state found blocked lowers the rate, and the next one takes longer to find (two
+        rooms: 3 misses, then 7, then 15, from one state after another behind the door)."""
+        self.tries[action] -= min(misses, self.tries[action] - self.hits[action])

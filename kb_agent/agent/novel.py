@@ -6,7 +6,7 @@ to by them; knowledge-guided exploration (:mod:`kb_agent.agent.rl`) favours new 
 
 from __future__ import annotations
 
-from kb_agent.kb import INITIAL, Atom, KnowledgeBase, State
+from kb_agent.kb import INITIAL, Atom, FluentRef, KnowledgeBase, State
 
 COUNT_CAP = 9  # counts above this look alike in a context (more of an item is still "more")
 
@@ -36,18 +36,29 @@ def carried(state: State, inventory: str) -> tuple[tuple[str, int], ...]:
                         if ref.fluent == inventory and v > 0))
 
 
-def new_facts(state: State, new: set[str], marked: set[Atom], facing: str, inventory: str) -> frozenset[tuple]:
-    """The facts of a state about new things (entities, states, and a new state gone from
-    where it was seen: ``marked`` holds the atoms of new states seen so far), the new items
-    carried (with how many), and what is faced when it is one of those things: an action
-    acts on what is faced, so facing the burning table is another context than facing a
-    tree while the table burns."""
+def new_facts(state: State, new: set[str], marked: set[Atom | FluentRef], facing: str,
+              inventory: str) -> frozenset[tuple]:
+    """The facts of a state about new things (entities, states, and a new thing gone from
+    where it was seen: ``marked`` holds the atoms of new states seen so far, and the world
+    counts of new entities seen in the world), the new items carried (with how many), and
+    what is faced when it is one of those things: an action acts on what is faced, so facing
+    the burning table is another context than facing a tree while the table burns, and the
+    table approached with the door broken is another than with the door shut."""
+    atoms = {m for m in marked if isinstance(m, Atom)}
     facts = {(atom.predicate, *atom.args) for atom in state.atoms if atom.predicate in new or new & set(atom.args)}
-    facts |= {("lacks", atom.predicate, *atom.args) for atom in marked - state.atoms}
-    touched = {arg for fact in facts for arg in fact[1:]} - {atom.predicate for atom in marked}
+    facts |= {("lacks", atom.predicate, *atom.args) for atom in atoms - state.atoms}
+    facts |= {("lacks", ref.fluent, *ref.args) for ref in marked - atoms if state.values.get(ref, 0) <= 0}
+    touched = {arg for fact in facts for arg in fact[1:]} - {m.predicate if isinstance(m, Atom) else m.fluent
+                                                              for m in marked}
     facts |= {(atom.predicate, *atom.args) for atom in state.atoms
               if atom.predicate == facing and touched & set(atom.args)}
     return frozenset(facts | {("carries", item, n) for item, n in carried(state, inventory) if item in new})
 
 
-__all__ = ["COUNT_CAP", "carried", "is_new_action", "new_entities", "new_facts", "new_things"]
+def present(state: State, new: set[str], world: str) -> frozenset[str]:
+    """The new entities a state's world holds: a context holds them or not, as it holds atoms."""
+    return frozenset(ref.args[0] for ref, v in state.values.items()
+                     if ref.fluent == world and v > 0 and ref.args and ref.args[0] in new)
+
+
+__all__ = ["COUNT_CAP", "carried", "is_new_action", "new_entities", "new_facts", "new_things", "present"]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 
 from kb_agent.agent.action_models import TransitionLog, effect_of, learn_rules, operator_base
+from kb_agent.agent.action_models.rules import suspicions
 from kb_agent.kb import Atom, FluentRef, OperatorMeta, Provenance, State, holds
 
 WATER, BOWL = FluentRef("inventory", ("water",)), FluentRef("inventory", ("bowl",))
@@ -197,3 +198,59 @@ def test_a_chance_action_is_learned_from_where_it_worked_and_where_it_was_blocke
     assert learned(TransitionLog.load(tmp_path / "log.json.gz")) == {"(facing air)", "(<= (world door) 0)"}
     log.add(action, room(80, 1), approached(room(80, 1)))  # it worked from there after all: luck
     assert not log.blocked[action]
+
+
+def test_a_chance_actions_rule_is_read_from_the_novelty_s_new_thing_first():
+    """Two rooms, as the inquiry saw it (seed 3): the table reached on maps where it stood on
+    the agent's side with the door shut (sticks carried), blocked behind the door (none
+    carried), and reached once the door was broken. Covering alone tells the blocked states
+    apart by the sticks; with the door's count a suspect, the rule is the door gone, and the
+    maps it worked on with the door shut are luck the KB cannot tell from a block. The
+    other approaches take the same suspicion (the tree may be behind the door too), but the
+    door's own."""
+    stick = FluentRef("inventory", ("stick",))
+    carrying = lambda air, door, sticks: State(frozenset({FACING_AIR}), {AIR: air, DOOR: door, stick: sticks})  # noqa: E731
+    log, action = TransitionLog(), "approach crafting_table"
+    for state in (carrying(90, 1, 4), carrying(88, 1, 8)):
+        log.add(action, state, approached(state))
+    for blocked in (carrying(80, 1, 0), carrying(82, 1, 0)):
+        log.block(action, blocked)  # missed there more often than its luck allows
+    log.add(action, carrying(81, 0, 0), approached(carrying(81, 0, 0)))
+    facing = lambda thing, state: State(frozenset({Atom("facing", (thing,))}), dict(state.values))  # noqa: E731
+    for thing in ("tree", "door"):
+        log.add(f"approach {thing}", carrying(90, 1, 4), facing(thing, carrying(90, 1, 4)))
+    families = {a: "approach" for a in log.actions()}
+    learned = lambda suspected=None: [{str(c) for c in r.conditions} for r in learn_rules(  # noqa: E731
+        log, min_support=1, by_chance=[action], suspected=suspected) if r.action == action]
+    assert {"(>= (inventory stick) 1)", "(facing air)"} in learned()  # a mark of the map
+    suspected = suspicions(log, [action], {DOOR}, families)
+    assert learned(suspected) == [{"(facing air)", "(<= (world door) 0)"}]
+    assert {a: str(c) for a, c in suspected.items()} == {action: "(<= (world door) 0)",
+                                                          "approach tree": "(<= (world door) 0)"}
+    assert not [r for r in learn_rules(log, min_support=1, suspected=suspected) if r.action == "approach tree"]
+    assert suspicions(log, [action], {AIR}, families) == {}  # a count there in every state suspects nothing
+
+
+def test_a_deterministic_action_prefers_the_suspect_only_where_nothing_is_left_out():
+    """Two rooms, seed 0: the table behind the door from the first map on, so the approach
+    never worked with the door shut in this novelty (before it, the KB had no word for the
+    door). It missed facing the trader and the door, and worked facing air once the door was
+    broken: facing air alone tells them apart, and so does the door; the door is preferred,
+    as nothing it worked in is left out. An approach of the table already faced (nothing to
+    do) is no failure."""
+    log, action = TransitionLog(), "approach crafting_table"
+    log.start_era("initial")
+    before_novelty = State(frozenset({FACING_AIR}), {AIR: 90})
+    log.add(action, before_novelty, approached(before_novelty))
+    log.start_era("two_rooms")
+    facing = lambda thing, door: State(frozenset({Atom("facing", (thing,))}), {AIR: 85, DOOR: door})  # noqa: E731
+    for thing in ("trader", "door"):
+        log.add(action, facing(thing, 1), facing(thing, 1))
+    log.add(action, facing("crafting_table", 0), facing("crafting_table", 0))
+    log.add(action, room(86, 0), approached(room(86, 0)))
+    suspected = suspicions(log, [], {DOOR}, {action: "approach"})
+    assert {a: str(c) for a, c in suspected.items()} == {action: "(<= (world door) 0)"}
+    rules = [{str(c) for c in r.conditions} for r in learn_rules(log, min_support=1, suspected=suspected)]
+    assert rules == [{"(facing air)", "(not (facing crafting_table))", "(<= (world door) 0)"}]
+    log.add(action, room(87, 1), approached(room(87, 1)))  # it worked with the door shut: not preferred
+    assert suspicions(log, [], {DOOR}, {action: "approach"}) == {}

@@ -218,8 +218,8 @@ def test_a_target_that_walked_off_is_approached_again_before_anything_is_learned
     assert any((f.operator, f.kind) == ("approach", FailureKind.MISSING_EFFECT) for r in results for f in r.failures)
     assert all(r.success for r in results) and all(r.steps == 0 for r in agent.records)  # no RL
     # learning off, the trader is approached again as long as the plans last, as FF-Replan
-    # does: on this map it walks off 13 times, and the 14th plan catches it
-    result = agent.run_episode(env, seed=348, learn=False)
+    # does: on this map it walks off 14 times, and the 15th plan catches it
+    result = agent.run_episode(env, seed=417, learn=False)
     assert result.success and result.plans > REPLANS
 
 
@@ -252,3 +252,27 @@ def test_a_retry_whose_effect_the_kb_cannot_see_is_no_success(planner):
     result = agent.run_episode(make_env("pogostick", ["raw_latex"]), seed=seeds.learning_episode(0, 1, 0))
     assert result.success and agent.records and "latex" in agent.kb.entities
     assert any(op.meta.action == "cure" for op in agent.kb.enabled_operators())
+
+
+def test_a_target_behind_a_door_is_reached_by_experiments_that_open_it(planner):
+    """From a real env run: two rooms, seed 3, the map on which the table is behind the
+    door. Blocked from one state after another (each block leaves the luck count, so the
+    next is found as fast), the planner runs out of plans; `approach door`, a new action
+    never tried, is tried, then `break` facing the door, then the blocked step with the
+    door gone. Its rule is read from the new thing first: the table is approached where the
+    door is gone, not where sticks happen to be carried. `approach` stays, with what blocked
+    the table as the safe guess for every target but the door (how the door is reached)."""
+    from kb_agent import seeds
+
+    agent = Agent.from_domain("trading", method="infogain", planner=planner, budget=LearningBudget(total_steps=300))
+    agent.enter_novelty("two_rooms")
+    env = make_env("trading", ["two_rooms"])
+    assert agent.run_episode(env, seed=seeds.learning_episode(3, 1, 0)).success
+    assert agent.run_episode(env, seed=seeds.learning_episode(3, 1, 1)).success
+    closed = [r for r in agent.records if r.closed_by == "experiments" and r.failed_operator == "approach"]
+    assert closed and all(r.steps == 0 for r in agent.records)  # no RL
+    table = [agent.kb.operators[n] for n in closed[0].operators
+             if agent.kb.operators[n].meta.action == "approach crafting_table"]
+    assert table and "(<= (world door) 0)" in str(table[0].precondition)
+    approach = agent.kb.operators["approach"]
+    assert approach.enabled and "(or (= ?to door) (<= (world door) 0))" in str(approach.precondition)

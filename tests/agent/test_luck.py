@@ -34,3 +34,23 @@ def test_the_counts_begin_again_in_a_new_novelty_only():
     assert luck.tries["trade"] == 1
     luck.start("b")
     assert luck.tries["trade"] == 0 and luck.rate("trade") == 0.5
+
+
+def test_a_run_of_misses_found_to_be_a_block_leaves_the_count():
+    """Two rooms: every state behind the door is a block. Counted as luck, each block would
+    lower the rate, and the next state would take longer to be found blocked (2, 4, 6 misses here)."""
+    luck = Luck()
+    luck.start("two_rooms")
+    for _ in range(8):
+        luck.count("approach crafting_table", True)
+    runs = []
+    for _ in range(3):
+        misses = 0
+        while not luck.ran_out("approach crafting_table", misses):
+            luck.count("approach crafting_table", False)
+            misses += 1
+        luck.blocked("approach crafting_table", misses)
+        runs.append(misses)
+    assert runs == [2, 2, 2] and luck.rate("approach crafting_table") == 0.9
+    luck.blocked("approach crafting_table", 5)  # never below the hits
+    assert luck.tries["approach crafting_table"] == luck.hits["approach crafting_table"] == 8

@@ -9,10 +9,13 @@ exists, the gap is closed: the rules the plans use join the KB as ground operato
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from kb_agent.agent.action_models.log import TransitionLog
 from kb_agent.agent.action_models.rules import Rule, learn_rules, operator_base
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.kb import KnowledgeBase, Operator, Provenance, State
+from kb_agent.agent.writeback import narrowed
+from kb_agent.kb import And, Formula, KnowledgeBase, Operator, Provenance, State, conjuncts
 from kb_agent.planning import Planner
 
 
@@ -46,18 +49,21 @@ class ModelGaps:
             used |= {step.operator for step in plan.plan if observed(trial.operators[step.operator])}
         return self.adopt(rules, failed, used, provenance)
 
-    def trial(self, failed: str, provenance: Provenance, **learning) -> tuple[list[Rule], KnowledgeBase]:
+    def trial(self, failed: str, provenance: Provenance, spared: tuple[dict[str, str], ...] = (),
+              gate: Formula | None = None, **learning) -> tuple[list[Rule], KnowledgeBase]:
         """Rules from all evidence (``learning``: :func:`learn_rules`' options) and a trial copy
-        of the KB with them, without the failed operator."""
+        of the KB with them, without the failed operator (or, given ``spared``, without the
+        groundings those scopes give; given a ``gate``, with it as one more precondition)."""
         rules = learn_rules(self.log, lambda *t: self.explained(*t, failed=failed), **learning)
         trial = self.kb.snapshot()
-        apply_rules(trial, rules, failed, None, provenance)
+        apply_rules(trial, rules, failed, None, provenance, spared, gate)
         return rules, trial
 
-    def adopt(self, rules: list[Rule], failed: str, used: set[str], provenance: Provenance) -> list[str]:
-        """The rules named in ``used`` join the KB (the failed operator disabled), each carried
-        out by its env action; their names."""
-        apply_rules(self.kb, rules, failed, used, provenance)
+    def adopt(self, rules: list[Rule], failed: str, used: set[str], provenance: Provenance,
+              spared: tuple[dict[str, str], ...] = (), gate: Formula | None = None) -> list[str]:
+        """The rules named in ``used`` join the KB (the failed operator disabled, or narrowed
+        away from the ``spared`` scopes, or gated), each carried out by its env action; their names."""
+        apply_rules(self.kb, rules, failed, used, provenance, spared, gate)
         for name in sorted(used):
             self.store.bind_observed(name)
         return sorted(used)
@@ -71,12 +77,16 @@ class ModelGaps:
 
 
 def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str] | None,
-                provenance: Provenance) -> None:
+                provenance: Provenance, spared: tuple[dict[str, str], ...] = (), gate: Formula | None = None) -> None:
     """Refine the observed operators of ``kb`` with ``rules`` (one whose rule is gone is
     disabled), add the other rules as new operators (only those named in ``keep``, unless
     it is None) and disable the failed operator (unless it is an observed one: those are
-    refined instead). Names are given in the same order every time, so a trial KB and
-    the KB agree on them."""
+    refined instead), or, given ``spared`` scopes (``{"?to": "crafting_table"}``: the
+    groundings whose env action failed), narrow it away from them only: ``approach`` toward
+    the door never failed, and is still how the door is reached. A ``gate`` (what blocked
+    the failed grounding, for every grounding but those of the thing it names: ``(or (= ?to
+    door) (<= (world door) 0))``) is one more precondition instead, for all of them. Names
+    are given in the same order every time, so a trial KB and the KB agree on them."""
     fresh = list(rules)
     for name, op in list(kb.operators.items()):
         if not (op.enabled and observed(op)):
@@ -96,7 +106,16 @@ def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str
         if keep is None or name in keep:
             kb.add_operator(rule.operator(name, provenance))
     op = kb.operators.get(failed)
-    if op is not None and op.enabled and not observed(op):
+    if op is None or not op.enabled or observed(op):
+        return
+    if gate is not None:
+        if gate not in conjuncts(op.precondition):
+            kb.replace_operator(failed, replace(op, precondition=And((*conjuncts(op.precondition), gate))), provenance)
+    elif spared:
+        for scope in spared:
+            op = narrowed(op, scope)
+        kb.replace_operator(failed, op, provenance)
+    else:
         kb.disable_operator(failed, provenance)
 
 

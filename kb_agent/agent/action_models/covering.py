@@ -115,19 +115,23 @@ class Features:
 def cover(features: Features, positive: np.ndarray, negative: np.ndarray, effect: Effect,
            times: np.ndarray, min_support: int, anchored: set[str] = frozenset(),
            cautious: set[str] = frozenset(), held: set[str] = frozenset(),
-           nothing: str = "") -> list[tuple[tuple[Condition, ...], int]]:
+           nothing: str = "", suspected: Condition | None = None) -> list[tuple[tuple[Condition, ...], int]]:
     """Sequential covering: rules until the positives are covered (or too few are left);
     support counts every time a state was seen. A count the effect does not change is
     tested only for being there or not: thresholds are for what an action uses up or makes
     (5 units of water), while a threshold on another count tells states apart by the map
     they were seen on (the air cells of two rooms, the trees left), which the next map
-    contradicts."""
+    contradicts. A ``suspected`` condition (:func:`suspect_condition`) is every rule's first, and
+    the positives without it are left out."""
     rules = []
     untouched = {c for c in features.fluents if c not in _touched(effect)}
     uncovered = positive.copy()
     everywhere = np.ones(len(positive), dtype=bool)
+    suspicion = [(suspected, features.mask(suspected))] if suspected is not None else []
+    for _, mask in suspicion:
+        uncovered &= mask
     while times[uncovered].sum() >= min_support:
-        required = _implied(features, effect)
+        required = _implied(features, effect) + suspicion
         required += [c for c in _anchored(features, uncovered, anchored) if c[0] not in dict(required)]
         chosen: list[tuple[Condition, np.ndarray]] = []
         holds = _all([m for _, m in required], everywhere)
@@ -149,6 +153,25 @@ def cover(features: Features, positive: np.ndarray, negative: np.ndarray, effect
         rules.append((tuple(conditions), int(times[covered].sum())))
         uncovered &= ~covered
     return rules
+
+
+def suspect_condition(features: Features, positive: np.ndarray, negative: np.ndarray, suspects: set) -> Condition | None:
+    """The presence test of a suspect that holds in the most positives and in no negative,
+    or None. A chance action blocked where the KB cannot say why (the table behind the
+    closed door of a second room) worked there on other maps too, so covering alone tells
+    the blocked states from the others by marks of the map (sticks carried). The novelty's
+    new things are the first suspects: where the action never missed with a new entity
+    gone (the door broken), that is its rule, and the states it worked in with the entity
+    there are luck the KB cannot tell apart from a block. (A count unknown then, NaN,
+    passes neither test.)"""
+    best = None
+    for column in sorted(set(suspects) & set(features.fluents), key=str):
+        col = features.x[:, features.index[column]]
+        for cond, mask in ((Condition(column, "<=", 0), col <= 0), (Condition(column, ">=", 1), col >= 1)):
+            hits = int((positive & mask).sum())
+            if hits and not (negative & mask).any() and (best is None or hits > best[0]):
+                best = hits, cond
+    return None if best is None else best[1]
 
 
 def _implied(features: Features, effect: Effect) -> list[tuple[Condition, np.ndarray]]:

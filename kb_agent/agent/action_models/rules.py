@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import re
 from collections import Counter
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
-from kb_agent.agent.action_models.covering import ERA, Condition, Features, cover, implied_conditions, number
+from kb_agent.agent.action_models.covering import (
+    ERA, Condition, Features, cover, implied_conditions, number, suspect_condition,
+)
 from kb_agent.agent.action_models.log import Effect, TransitionLog, after
 from kb_agent.kb import (
     TRUE,
@@ -57,7 +59,8 @@ def operator_base(action: str) -> str:
 def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], bool] | None = None,
                 min_support: int = 3, actions: Iterable[str] | None = None,
                 anchored: Iterable[str] = (), cautious: Iterable[str] = (), held: Iterable[str] = (),
-                nothing: str = "", by_chance: Iterable[str] = ()) -> list[Rule]:
+                nothing: str = "", by_chance: Iterable[str] = (),
+                suspected: Mapping[str, Condition] | None = None) -> list[Rule]:
     """Rules for every deterministic action of the log (see the module docstring).
 
     ``explained(action, before, after)`` says whether the KB already predicts a transition;
@@ -83,7 +86,8 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
     nothing of when it works, the planner counts on the outcome it wants, and the agent
     replans on a miss, as FF-Replan does. A state it was blocked in differs from those it
     worked in by what the KB cannot see (two rooms: the target behind the closed door), and
-    covering finds what else sets them apart that the KB can say (the door still there)."""
+    covering finds what else sets them apart that the KB can say (the door still there);
+    an action's ``suspected`` condition (:func:`suspicions`) comes first in every rule."""
     anchored, cautious = set(anchored), set(cautious)
     held = set(held)
     rules = []
@@ -114,11 +118,54 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
                 positive = np.zeros(len(states), dtype=bool)
                 positive[group] = True
                 for conditions, covered in cover(features, positive, negative, effect, times, min_support, anchored,
-                                                  cautious, held, nothing):
+                                                  cautious, held, nothing, (suspected or {}).get(action)):
                     if all(c.holds_now(log.era) for c in conditions if c.feature is ERA):  # else: outdated
                         rules.append(Rule(action, tuple(c for c in conditions if c.feature is not ERA), effect,
                                           covered))
     return rules
+
+
+def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
+               families: Mapping[str, str]) -> dict[str, Condition]:
+    """Per env action, the condition its rules start from, if any: the suspect's presence
+    test (:func:`covering.suspect_condition`) that held where the action worked and nowhere
+    it failed in this novelty: for a chance action, where it was blocked (the states it
+    worked in with the suspect otherwise are left out, as luck); for another, where it did
+    nothing, and only if the test held wherever it worked in this novelty (nothing is left
+    out: the test is merely preferred to the marks of the map that also tell them apart).
+    A failure counts where the action's effect could have come (an approach of what is
+    already faced is none). The other actions of its family (``families``: action -> the
+    lifted operator that carries it out, ``approach {to}``) take the same, but those naming
+    the suspect's entity (``approach door``: how the door is reached). What blocked one
+    approach is the safe guess for all of them: the tree behind the door is approached after
+    the door is broken, not missed on the way."""
+    found: dict[str, Condition] = {}
+    chance = set(by_chance)
+    for action in log.actions():
+        effective = log.effective.get(action) or {}
+        failed = (log.blocked if action in chance else log.ineffective).get(action) or {}
+        failed = {state: seen for state, seen in failed.items() if seen.era == log.era and state not in effective}
+        if not effective or not failed:
+            continue
+        table = {**effective, **failed}
+        states = list(table)
+        features = Features(states, [table[s].era for s in states],
+                            [log.unknown_then(table[s].words, table[s].era) for s in states])
+        positive = np.arange(len(states)) < len(effective)
+        could = np.zeros(len(states), dtype=bool)  # where some effect it had could have come
+        for effect in {seen.effect for seen in effective.values()}:
+            could |= np.all([features.mask(c) for c in implied_conditions(effect) if c.feature in features.index]
+                            or [np.ones(len(states), dtype=bool)], axis=0)
+        condition = suspect_condition(features, positive, ~positive & could, suspects)
+        now = positive & (np.array([table[s].era for s in states]) == log.era)
+        if condition is not None and (action in chance or features.mask(condition)[now].all()):
+            found[action] = condition
+    for action, condition in list(found.items()):
+        entity = condition.feature.args[0]
+        for other in log.actions():
+            if families.get(other) and families.get(other) == families.get(action) and entity not in other.split():
+                found.setdefault(other, condition)
+    return found
 
 
 def _outdated(group: list[int], effects: list[Effect | None], effect: Effect, states: list[State], seen: list,
@@ -180,4 +227,4 @@ def _by_anchor(states: list[State], rows: list[int], anchored: set[str]) -> list
     return [groups[k] for k in sorted(groups, key=lambda k: sorted(map(str, k)))]
 
 
-__all__ = ["ERA", "Condition", "Rule", "implied_conditions", "learn_rules", "operator_base"]
+__all__ = ["ERA", "Condition", "Rule", "implied_conditions", "learn_rules", "operator_base", "suspicions"]
