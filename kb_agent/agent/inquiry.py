@@ -35,7 +35,7 @@ import re
 import time
 
 from kb_agent.agent.action_models import TransitionLog
-from kb_agent.agent.action_models.closing import ModelGaps, explains, observed
+from kb_agent.agent.action_models.closing import Gate, ModelGaps, explains, observed
 from kb_agent.agent.action_models.rules import suspicions
 from kb_agent.agent.amounts import next_amount
 from kb_agent.agent.curiosity import Curiosity, Experiment
@@ -51,7 +51,7 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.agent.roles import next_probe, run_probe
-from kb_agent.kb import Equals, FluentRef, Formula, KnowledgeBase, Or, Provenance, State
+from kb_agent.kb import Equals, FluentRef, KnowledgeBase, Or, Provenance, State
 from kb_agent.planning import Planner
 
 REPLAN_EVERY = 5  # experiments between plans when the models did not change (the state did)
@@ -67,8 +67,9 @@ class Inquiry:
         self.planner, self.budget, self.reporter = planner, budget, reporter
         self.luck = luck or Luck()  # the agent's: an experiment's step counts as the plan's do
         self._unlucky: dict[tuple, int] = {}  # misses of a chance step per (action, state), this impasse
-        self._failed, self._groundings, self._spared = "", [], ()  # the failed operator, where it failed
-        self._gate: Formula | None = None  # what blocks it, for all its groundings (see _gated)
+        self._failing: dict[str, list[tuple[str, ...]]] = {}  # KB operators failed at this impasse, with where
+        self._spared: dict[str, tuple[dict[str, str], ...]] = {}  # their failed groundings (see _scopes)
+        self._gates: dict[str, Gate] = {}  # what blocks lifted operators, for all their groundings (see _gated)
         self.curiosity = Curiosity(kb, detector, store, log)
         self._doubted: set[tuple] = set()  # the doubt experiments made (see kb_agent.agent.doubts)
 
@@ -79,13 +80,13 @@ class Inquiry:
         provenance, self.curiosity.label = Provenance("observed", label), label
         first, started, experiments = session.steps, time.perf_counter(), 0
         seen_from, self._unlucky = len(session.transitions), {}
-        # the failed operator's groundings that failed here (their env action); the rest stands
-        self._spared = self._scopes(failure.operator, [failure.args]) if failure is not None else self._scopes("", [])
+        # the KB operators that failed here, with their arguments: those groundings go, the rest stands
+        self._failing = {failure.operator: [failure.args]} if failure is not None else {}
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         probed: set[tuple[str, str]] = set()  # role experiments made: (operator, new entity)
         amounts: set[tuple[str, int]] = set()  # amount experiments made: (operator, factor)
         while session.steps - first < self.budget.experiment_steps and not session.done:
-            rules, trial = self.models(failed, provenance, self._spared)
+            rules, trial = self.models(failed, provenance, self._failing)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
             if planned is None or planned[0] != models or planned[2] >= REPLAN_EVERY:
                 # the relaxed reachability spares the planner goals it cannot reach
@@ -127,7 +128,7 @@ class Inquiry:
             self.reporter.emit("event", f"experiments: {experiments} in {session.steps - first} env steps left "
                                "the gap open")
             return None
-        rules, trial = self.models(failed, provenance, self._spared)  # with what the last steps showed
+        rules, trial = self.models(failed, provenance, self._failing)  # with what the last steps showed
         used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
         self.reporter.emit("event", f"{experiments} experiments and the plans they allowed took "
                            f"{session.steps - first} env steps to the goal")
@@ -144,9 +145,10 @@ class Inquiry:
             diagnose(self.kb, self.detector, None, session.info, label, episode_start)
             self.log.follow(self.kb)
 
-    def models(self, failed: str, provenance: Provenance, spared: tuple[dict[str, str], ...] = ()):
+    def models(self, failed: str, provenance: Provenance, failing: dict[str, list[tuple[str, ...]]] | None = None):
         """Rules from all evidence (for a KB action with chance outcomes, where it can work), and a trial KB with
-        them and without the failed operator (or its ``spared`` groundings only)."""
+        them and without the failed operator (or, of the lifted ones ``failing`` names, without
+        the groundings that failed; gated where a new thing tells where they work)."""
         self.curiosity.label = provenance.novelty
         names = self.detector.names
         # a chance outcome of an action the KB models is a miss to replan on; of one it does
@@ -155,24 +157,30 @@ class Inquiry:
         families = self._families()
         suspected = suspicions(self.log, self.log.chance & modelled,
                                {FluentRef(names.world, (e,)) for e in new & set(self.kb.entities)}, families)
-        self._gate = self._gated(failed, families, suspected)
-        return self.gaps.trial(failed, provenance, spared, self._gate, min_support=1, anchored=(names.facing,),
+        self._spared = {op: scopes for op, args in (failing or {}).items() if (scopes := self._scopes(op, args))}
+        self._gates = {op: gate for op in sorted(set(families.values())) if (gate := self._gated(op, families, suspected))}
+        return self.gaps.trial(failed, provenance, self._spared, self._gates, min_support=1, anchored=(names.facing,),
                                cautious=new & set(self.kb.predicates),
                                held=(names.selected,), nothing=names.nothing,
                                actions=[a for a in self.log.actions() if a not in self.log.chance or a in modelled],
                                by_chance=self.log.chance & modelled, suspected=suspected)
 
-    def _gated(self, failed: str, families: dict[str, str], suspected: dict) -> Formula | None:
-        """What the failed lifted operator needs, learned from its blocked grounding: the
+    def _gated(self, operator: str, families: dict[str, str], suspected: dict) -> Gate | None:
+        """What a lifted operator needs, learned from a grounding of it that failed: the
         suspect's condition, unless a parameter its action names is the suspect's entity
         (``(or (= ?to door) (<= (world door) 0))``: any target is approached once the door is
-        broken, and the door itself to break it). None when none of its actions is suspected."""
-        conditions = sorted({str(c): c for a, c in suspected.items() if families.get(a) == failed}.items())
-        if not conditions:
+        broken, and the door itself to break it), with the scopes of its suspected actions
+        (``{"?to": "tree"}``), whose failures the gate now explains. None when none of its
+        actions is suspected."""
+        actions = sorted(a for a in suspected if families.get(a) == operator)
+        if not actions:
             return None
-        condition = conditions[0][1]
-        shown = re.findall(r"\{([^}]*)\}", self.store.get(failed).template[0])
-        return Or((*(Equals(f"?{name}", condition.feature.args[0]) for name in shown), condition.formula()))
+        condition = min((suspected[a] for a in actions), key=str)
+        template = self.store.get(operator).template[0]
+        shown = re.findall(r"\{([^}]*)\}", template)
+        answered = tuple({f"?{k}": v for k, v in template_match(template, a).items()} for a in actions)
+        return Gate(Or((*(Equals(f"?{name}", condition.feature.args[0]) for name in shown), condition.formula())),
+                    answered)
 
     def _families(self) -> dict[str, str]:
         """Env action -> the operator whose one-action template with a parameter carries it
@@ -211,28 +219,32 @@ class Inquiry:
             executor.run(session, step.args)
             effect = any(t.effect for t in session.transitions[first:])
             failure = check(trial, step.operator, step.args, before, session.state, effect)
+            blocked = failure is not None and failure.blocking
             if len(actions := executor.actions(step.args)) == 1:
-                self._count(actions[0], before, failure is None or not failure.blocking)
-            if failure is not None and failure.blocking and step.operator == self._failed and self._spared:
-                self._spared = self._scopes(step.operator, [*self._groundings, step.args])
+                # a KB operator's grounding that failed goes too, unless its action may be unlucky
+                lucky = not self._count(actions[0], before, not blocked) and actions[0] in self.log.chance
+                if blocked and not lucky and not observed(op) and step.args:
+                    self._failing.setdefault(step.operator, []).append(step.args)
             if failure is not None or session.done:
                 break  # a surprise is evidence: the caller learns from it and plans again
         return session.steps > first_step
 
-    def _count(self, action: str, before: State, hit: bool) -> None:
+    def _count(self, action: str, before: State, hit: bool) -> bool:
         """A single-action step's luck; a chance action that missed from one state more often
-        than its rate allows is blocked there, so the rules are learned again without it (else
-        the planner counts on the outcome it wants from there, and every plan is the same miss:
-        two rooms, the table behind the door approached until the experiments' steps ran out)."""
+        than its rate allows is blocked there (True), so the rules are learned again without it
+        (else the planner counts on the outcome it wants from there, and every plan is the same
+        miss: two rooms, the table behind the door approached until the experiments' steps ran out)."""
         self.luck.count(action, hit)
         if hit or action not in self.log.chance:
-            return
+            return False
         key = (action, before)
         self._unlucky[key] = self._unlucky.get(key, 0) + 1
-        if self.luck.ran_out(action, self._unlucky[key]):
-            self.reporter.emit("event", f"{action} missed {self._unlucky[key]} times from one state: blocked there")
-            self.log.block(action, before)
-            self.luck.blocked(action, self._unlucky.pop(key))
+        if not self.luck.ran_out(action, self._unlucky[key]):
+            return False
+        self.reporter.emit("event", f"{action} missed {self._unlucky[key]} times from one state: blocked there")
+        self.log.block(action, before)
+        self.luck.blocked(action, self._unlucky.pop(key))
+        return True
 
     def _adopt(self, trial: KnowledgeBase, rules, failed: str, episode_start: dict, seen: list,
                provenance: Provenance) -> list[str]:
@@ -245,13 +257,12 @@ class Inquiry:
         used = {s.operator for s in again.plan if observed(trial.operators[s.operator])} if again.solved else set()
         used |= {name for name, op in trial.operators.items() if op.enabled and observed(op) and any(
             t.action == op.meta.action and explains(trial, name, (), t.before, t.after) for t in seen)}
-        return self.gaps.adopt(rules, failed, used, provenance, self._spared, self._gate)
+        return self.gaps.adopt(rules, failed, used, provenance, self._spared, self._gates)
 
     def _scopes(self, operator: str, groundings: list[tuple[str, ...]]) -> tuple[dict[str, str], ...]:
-        """The scopes of the failed operator's failed groundings: the parameters its one env
-        action names (``approach {to}``: ``{"?to": "crafting_table"}``); none (the operator
-        goes whole) where its executor is not one action naming some."""
-        self._failed, self._groundings = operator, groundings
+        """The scopes of an operator's failed groundings: the parameters its one env action
+        names (``approach {to}``: ``{"?to": "crafting_table"}``); none (the failed operator
+        goes whole, another stays) where its executor is not one action naming some."""
         executor, op = self.store.get(operator), self.kb.operators.get(operator)
         if not isinstance(executor, ScriptedExecutor) or len(executor.template) != 1 or op is None:
             return ()

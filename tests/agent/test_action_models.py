@@ -231,13 +231,13 @@ def test_a_chance_actions_rule_is_read_from_the_novelty_s_new_thing_first():
     assert suspicions(log, [action], {AIR}, families) == {}  # a count there in every state suspects nothing
 
 
-def test_a_deterministic_action_prefers_the_suspect_only_where_nothing_is_left_out():
-    """Two rooms, seed 0: the table behind the door from the first map on, so the approach
-    never worked with the door shut in this novelty (before it, the KB had no word for the
-    door). It missed facing the trader and the door, and worked facing air once the door was
-    broken: facing air alone tells them apart, and so does the door; the door is preferred,
-    as nothing it worked in is left out. An approach of the table already faced (nothing to
-    do) is no failure."""
+def test_an_action_that_did_nothing_is_suspected_the_same_way():
+    """Two rooms, seed 0: the table behind the door from the first map on (before the
+    novelty, the KB had no word for the door). The approach missed facing the trader and
+    the door, and worked facing air once the door was broken: facing air alone tells them
+    apart, and so does the door, which is the rule. An approach of the table already faced
+    (nothing to do) is no failure. Seen to work with the door shut on another map (seed 2),
+    it is still the door: that map's success is luck the KB cannot tell from a miss."""
     log, action = TransitionLog(), "approach crafting_table"
     log.start_era("initial")
     before_novelty = State(frozenset({FACING_AIR}), {AIR: 90})
@@ -252,5 +252,8 @@ def test_a_deterministic_action_prefers_the_suspect_only_where_nothing_is_left_o
     assert {a: str(c) for a, c in suspected.items()} == {action: "(<= (world door) 0)"}
     rules = [{str(c) for c in r.conditions} for r in learn_rules(log, min_support=1, suspected=suspected)]
     assert rules == [{"(facing air)", "(not (facing crafting_table))", "(<= (world door) 0)"}]
-    log.add(action, room(87, 1), approached(room(87, 1)))  # it worked with the door shut: not preferred
+    log.add(action, room(87, 1), approached(room(87, 1)))  # it worked with the door shut, on another map
+    assert {a: str(c) for a, c in suspicions(log, [], {DOOR}, {action: "approach"}).items()} == {
+        action: "(<= (world door) 0)"}
+    log.add(action, room(88, 0), room(88, 0))  # it missed with the door gone: the door is no suspect
     assert suspicions(log, [], {DOOR}, {action: "approach"}) == {}

@@ -9,13 +9,14 @@ exists, the gap is closed: the rules the plans use join the KB as ground operato
 
 from __future__ import annotations
 
-from dataclasses import replace
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 
 from kb_agent.agent.action_models.log import TransitionLog
 from kb_agent.agent.action_models.rules import Rule, learn_rules, operator_base
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.agent.writeback import narrowed
-from kb_agent.kb import And, Formula, KnowledgeBase, Operator, Provenance, State, conjuncts
+from kb_agent.agent.writeback import narrowed, scope_formula
+from kb_agent.kb import And, Formula, KnowledgeBase, Not, Operator, Provenance, State, conjuncts
 from kb_agent.planning import Planner
 
 
@@ -27,6 +28,21 @@ def observed(op: Operator) -> bool:
 def explains(kb: KnowledgeBase, name: str, args: tuple[str, ...], before: State, after: State) -> bool:
     """Whether operator ``name`` with ``args`` applies in ``before`` and leads to ``after``."""
     return kb.applicable(name, args, before) and kb.apply(name, args, before) == after
+
+
+Spared = Mapping[str, tuple[dict[str, str], ...]]  # operator -> the scopes of its failed groundings
+
+
+@dataclass(frozen=True)
+class Gate:
+    """One more precondition for all groundings of a lifted operator, and the scopes of the
+    groundings whose failures it explains (they are no longer narrowed away)."""
+
+    formula: Formula
+    answered: tuple[dict[str, str], ...] = ()
+
+
+Gates = Mapping[str, Gate]  # operator -> its gate
 
 
 class ModelGaps:
@@ -49,21 +65,21 @@ class ModelGaps:
             used |= {step.operator for step in plan.plan if observed(trial.operators[step.operator])}
         return self.adopt(rules, failed, used, provenance)
 
-    def trial(self, failed: str, provenance: Provenance, spared: tuple[dict[str, str], ...] = (),
-              gate: Formula | None = None, **learning) -> tuple[list[Rule], KnowledgeBase]:
+    def trial(self, failed: str, provenance: Provenance, spared: Spared | None = None, gates: Gates | None = None,
+              **learning) -> tuple[list[Rule], KnowledgeBase]:
         """Rules from all evidence (``learning``: :func:`learn_rules`' options) and a trial copy
-        of the KB with them, without the failed operator (or, given ``spared``, without the
-        groundings those scopes give; given a ``gate``, with it as one more precondition)."""
+        of the KB with them, without the failed operator (``spared`` and ``gates``: see
+        :func:`apply_rules`)."""
         rules = learn_rules(self.log, lambda *t: self.explained(*t, failed=failed), **learning)
         trial = self.kb.snapshot()
-        apply_rules(trial, rules, failed, None, provenance, spared, gate)
+        apply_rules(trial, rules, failed, None, provenance, spared, gates)
         return rules, trial
 
     def adopt(self, rules: list[Rule], failed: str, used: set[str], provenance: Provenance,
-              spared: tuple[dict[str, str], ...] = (), gate: Formula | None = None) -> list[str]:
+              spared: Spared | None = None, gates: Gates | None = None) -> list[str]:
         """The rules named in ``used`` join the KB (the failed operator disabled, or narrowed
-        away from the ``spared`` scopes, or gated), each carried out by its env action; their names."""
-        apply_rules(self.kb, rules, failed, used, provenance, spared, gate)
+        or gated: :func:`apply_rules`), each carried out by its env action; their names."""
+        apply_rules(self.kb, rules, failed, used, provenance, spared, gates)
         for name in sorted(used):
             self.store.bind_observed(name)
         return sorted(used)
@@ -77,16 +93,17 @@ class ModelGaps:
 
 
 def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str] | None,
-                provenance: Provenance, spared: tuple[dict[str, str], ...] = (), gate: Formula | None = None) -> None:
+                provenance: Provenance, spared: Spared | None = None, gates: Gates | None = None) -> None:
     """Refine the observed operators of ``kb`` with ``rules`` (one whose rule is gone is
     disabled), add the other rules as new operators (only those named in ``keep``, unless
     it is None) and disable the failed operator (unless it is an observed one: those are
-    refined instead), or, given ``spared`` scopes (``{"?to": "crafting_table"}``: the
-    groundings whose env action failed), narrow it away from them only: ``approach`` toward
-    the door never failed, and is still how the door is reached. A ``gate`` (what blocked
-    the failed grounding, for every grounding but those of the thing it names: ``(or (= ?to
-    door) (<= (world door) 0))``) is one more precondition instead, for all of them. Names
-    are given in the same order every time, so a trial KB and the KB agree on them."""
+    refined instead). A lifted operator ``spared`` names (the failed one, or one that failed
+    on the way) is narrowed away from the scopes given (``{"?to": "crafting_table"}``: the
+    groundings whose env action failed) instead: ``approach`` toward the door never failed,
+    and is still how the door is reached. One ``gates`` names takes its gate (what blocked a
+    grounding, for every grounding but those of the thing it names: ``(or (= ?to door) (<=
+    (world door) 0))``) as one more precondition instead, for all of them. Names are given
+    in the same order every time, so a trial KB and the KB agree on them."""
     fresh = list(rules)
     for name, op in list(kb.operators.items()):
         if not (op.enabled and observed(op)):
@@ -105,18 +122,26 @@ def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str
         taken.add(name)
         if keep is None or name in keep:
             kb.add_operator(rule.operator(name, provenance))
-    op = kb.operators.get(failed)
-    if op is None or not op.enabled or observed(op):
-        return
-    if gate is not None:
-        if gate not in conjuncts(op.precondition):
-            kb.replace_operator(failed, replace(op, precondition=And((*conjuncts(op.precondition), gate))), provenance)
-    elif spared:
-        for scope in spared:
-            op = narrowed(op, scope)
-        kb.replace_operator(failed, op, provenance)
-    else:
-        kb.disable_operator(failed, provenance)
+    spared, gates = spared or {}, gates or {}
+    for name in sorted({failed, *spared, *gates} - {""}):
+        op = kb.operators.get(name)
+        if op is None or not op.enabled or observed(op):
+            continue
+        gate = gates.get(name)
+        if gate is None and not spared.get(name):
+            if name == failed:
+                kb.disable_operator(name, provenance)
+            continue
+        answered = {scope_formula(scope) for scope in gate.answered} if gate is not None else set()
+        kept = [c for c in conjuncts(op.precondition) if not (isinstance(c, Not) and c.body in answered)]
+        new = replace(op, precondition=And(tuple(kept)))
+        for scope in spared.get(name, ()):
+            if scope_formula(scope) not in answered and Not(scope_formula(scope)) not in conjuncts(new.precondition):
+                new = narrowed(new, scope)
+        if gate is not None and gate.formula not in conjuncts(new.precondition):
+            new = replace(new, precondition=And((*conjuncts(new.precondition), gate.formula)))
+        if new != op:
+            kb.replace_operator(name, new, provenance)
 
 
 class ModelCheck:

@@ -129,12 +129,15 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
                families: Mapping[str, str]) -> dict[str, Condition]:
     """Per env action, the condition its rules start from, if any: the suspect's presence
     test (:func:`covering.suspect_condition`) that held where the action worked and nowhere
-    it failed in this novelty: for a chance action, where it was blocked (the states it
-    worked in with the suspect otherwise are left out, as luck); for another, where it did
-    nothing, and only if the test held wherever it worked in this novelty (nothing is left
-    out: the test is merely preferred to the marks of the map that also tell them apart).
-    A failure counts where the action's effect could have come (an approach of what is
-    already faced is none). The other actions of its family (``families``: action -> the
+    it failed in this novelty: for a chance action, where it was blocked; for another, where
+    it did nothing (and its effect could have come: an approach of what is already faced is
+    no failure). The states it worked in with the suspect otherwise are left out, as luck:
+    the table approached with the door shut on one map and missed with it shut on another,
+    which differ by what the KB cannot see (the rooms), is approached with the door gone.
+    Only actions of a family are suspected: one carried out by a lifted operator (``approach
+    {to}``) acts where its target is, which the KB's facts do not hold; an action of its own
+    (``break``) acts on what is faced and held, which they do, and covering finds it
+    (``(holding axe)``, not the axe gone from the floor). The other actions of its family (``families``: action -> the
     lifted operator that carries it out, ``approach {to}``) take the same, but those naming
     the suspect's entity (``approach door``: how the door is reached). What blocked one
     approach is the safe guess for all of them: the tree behind the door is approached after
@@ -142,6 +145,8 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
     found: dict[str, Condition] = {}
     chance = set(by_chance)
     for action in log.actions():
+        if not families.get(action):
+            continue  # a lifted operator's action only: where its outcome hangs on what the KB cannot see
         effective = log.effective.get(action) or {}
         failed = (log.blocked if action in chance else log.ineffective).get(action) or {}
         failed = {state: seen for state, seen in failed.items() if seen.era == log.era and state not in effective}
@@ -152,13 +157,13 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
         features = Features(states, [table[s].era for s in states],
                             [log.unknown_then(table[s].words, table[s].era) for s in states])
         positive = np.arange(len(states)) < len(effective)
-        could = np.zeros(len(states), dtype=bool)  # where some effect it had could have come
+        could = np.zeros(len(states), dtype=bool)  # where what some effect it had made was not there yet
         for effect in {seen.effect for seen in effective.values()}:
-            could |= np.all([features.mask(c) for c in implied_conditions(effect) if c.feature in features.index]
+            could |= np.all([features.mask(c) for c in implied_conditions(effect)
+                             if c.feature in features.index and c.test != "true"]
                             or [np.ones(len(states), dtype=bool)], axis=0)
         condition = suspect_condition(features, positive, ~positive & could, suspects)
-        now = positive & (np.array([table[s].era for s in states]) == log.era)
-        if condition is not None and (action in chance or features.mask(condition)[now].all()):
+        if condition is not None:
             found[action] = condition
     for action, condition in list(found.items()):
         entity = condition.feature.args[0]
