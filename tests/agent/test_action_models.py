@@ -257,3 +257,22 @@ def test_an_action_that_did_nothing_is_suspected_the_same_way():
         action: "(<= (world door) 0)"}
     log.add(action, room(88, 0), room(88, 0))  # it missed with the door gone: the door is no suspect
     assert suspicions(log, [], {DOOR}, {action: "approach"}) == {}
+
+
+def test_a_world_before_the_novelty_without_its_entity_suspects_nothing():
+    """Fence, seed 4: fences everywhere since the novelty, none before it. That the table
+    was approached in a fence-free world is no evidence that breaking every fence would
+    do: the rule read so, `(<= (world fence) 0)`, left the table out of reach (0.00)."""
+    fence, action = FluentRef("world", ("fence",)), "approach crafting_table"
+    log = TransitionLog()
+    log.start_era("initial")
+    fenceless = State(frozenset({FACING_AIR}), {AIR: 90, fence: 0})
+    log.add(action, fenceless, approached(fenceless))
+    log.start_era("fence")
+    fenced = State(frozenset({FACING_AIR}), {AIR: 70, fence: 12})
+    log.add(action, fenced, fenced)
+    assert suspicions(log, [], {fence}, {action: "approach"}) == {}
+    broken = State(frozenset({FACING_AIR}), {AIR: 71, fence: 0})
+    log.add(action, broken, approached(broken))  # in the novelty, with every fence gone: a suspect
+    assert {a: str(c) for a, c in suspicions(log, [], {fence}, {action: "approach"}).items()} == {
+        action: "(<= (world fence) 0)"}

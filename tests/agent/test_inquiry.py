@@ -276,3 +276,23 @@ def test_a_target_behind_a_door_is_reached_by_experiments_that_open_it(planner):
     assert table and "(<= (world door) 0)" in str(table[0].precondition)
     approach = agent.kb.operators["approach"]
     assert approach.enabled and "(or (= ?to door) (<= (world door) 0))" in str(approach.precondition)
+
+
+def test_a_gate_answers_the_narrowing_of_a_target_it_explains(planner):
+    """From a real env run: two rooms, seed 2. On the first map the tree is behind the door;
+    the experiments open it but get a log from a sapling planted on the agent's side, so
+    `approach` is narrowed away from trees only. On the next map the table is behind the
+    door and is approached once it is open: the door's gate now explains the trees too, and
+    their narrowing goes (else no tree could be approached again: no plan on the third map)."""
+    from kb_agent import seeds
+
+    agent = Agent.from_domain("trading", method="infogain", planner=planner, budget=LearningBudget(total_steps=300))
+    agent.enter_novelty("two_rooms")
+    env = make_env("trading", ["two_rooms"])
+    assert agent.run_episode(env, seed=seeds.learning_episode(2, 1, 0)).success
+    assert "(not (= ?to tree))" in str(agent.kb.operators["approach"].precondition)
+    assert agent.run_episode(env, seed=seeds.learning_episode(2, 1, 1)).success
+    approach = str(agent.kb.operators["approach"].precondition)
+    assert "(not (= ?to tree))" not in approach and "(or (= ?to door) (<= (world door) 0))" in approach
+    assert all(r.steps == 0 for r in agent.records)  # no RL
+    assert all(agent.run_episode(env, seed=seeds.evaluation_episode(2, 1, k), learn=False).success for k in range(3))

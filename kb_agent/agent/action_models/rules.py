@@ -157,12 +157,14 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
         features = Features(states, [table[s].era for s in states],
                             [log.unknown_then(table[s].words, table[s].era) for s in states])
         positive = np.arange(len(states)) < len(effective)
+        now = np.array([table[s].era == log.era for s in states])  # the novelty's evidence: before
+        # it the new entity was nowhere, and a fence-free world says nothing of breaking them all
         could = np.zeros(len(states), dtype=bool)  # where what some effect it had made was not there yet
         for effect in {seen.effect for seen in effective.values()}:
             could |= np.all([features.mask(c) for c in implied_conditions(effect)
                              if c.feature in features.index and c.test != "true"]
                             or [np.ones(len(states), dtype=bool)], axis=0)
-        condition = suspect_condition(features, positive, ~positive & could, suspects)
+        condition = suspect_condition(features, positive & now, ~positive & could, suspects)
         if condition is not None:
             found[action] = condition
     for action, condition in list(found.items()):
