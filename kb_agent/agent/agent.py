@@ -20,7 +20,7 @@ from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
 from kb_agent.agent.executors import Outcome, Session, Transition, groundings, template_match
 from kb_agent.agent.inquiry import Inquiry
-from kb_agent.agent.luck import Luck
+from kb_agent.agent.luck import Luck, Misses
 from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord
@@ -127,7 +127,7 @@ class Agent:
         result = EpisodeResult(False, 0)
         seen: set[tuple] = set()  # the failures recovered from in this episode
         misses: dict[tuple, int] = {}  # learning off: how often each failure came
-        unlucky: dict[tuple, int] = {}  # misses taken for chance, per step and state
+        unlucky = Misses(self.luck)  # misses taken for chance, per step and state
         for _ in range(REPLANS if learn else EVAL_REPLANS):
             if session.info["is_success"] or session.done:
                 break
@@ -156,16 +156,16 @@ class Agent:
                 continue  # the world moved elsewhere than the KB said: replan from there (FF-Replan)
             if (action := self.chance_action(failure)) is not None:
                 step = (failure.operator, failure.args, failure.before)
-                unlucky[step] = unlucky.get(step, 0) + 1
-                if not learn or not self.luck.ran_out(action, unlucky[step]):
+                run = unlucky.add(step)
+                if not learn or not unlucky.ran_out(step, action):
                     self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
                     continue  # not a gap: the action works by chance (FF-Replan replans, so do we)
                 # the world seemed to decide by chance where the KB's state hides why (two rooms: the
                 # target behind the wall on this map); missed more often here than its rate allows, it is a gap
-                self.reporter.emit("event", f"{failure.operator} missed {unlucky[step]} times from one state: "
+                self.reporter.emit("event", f"{failure.operator} missed {run} times from one state: "
                                    "blocked here, not unlucky")
                 self.models.block(action, failure.before)
-                self.luck.blocked(action, unlucky.pop(step))
+                unlucky.block(step, action)
             if learn and self.retried(session, failure):
                 self.reporter.emit("event", f"{failure.operator} worked when tried again: it works by chance")
                 continue

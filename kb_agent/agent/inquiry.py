@@ -43,7 +43,7 @@ from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import diagnose
 from kb_agent.agent.doubts import next_doubt
 from kb_agent.agent.executors import ScriptedExecutor, Session, template_match
-from kb_agent.agent.luck import Luck
+from kb_agent.agent.luck import Luck, Misses
 from kb_agent.agent.methods import LearningBudget
 from kb_agent.agent.monitor import Failure, check
 from kb_agent.agent.reachability import unreachable
@@ -66,7 +66,7 @@ class Inquiry:
         self.kb, self.detector, self.store, self.log, self.gaps = kb, detector, store, log, gaps
         self.planner, self.budget, self.reporter = planner, budget, reporter
         self.luck = luck or Luck()  # the agent's: an experiment's step counts as the plan's do
-        self._unlucky: dict[tuple, int] = {}  # misses of a chance step per (action, state), this impasse
+        self._unlucky = Misses(self.luck)  # misses of a chance step per (action, state), this impasse
         self._failing: dict[str, list[tuple[str, ...]]] = {}  # KB operators failed at this impasse, with where
         self._spared: dict[str, tuple[dict[str, str], ...]] = {}  # their failed groundings (see _scopes)
         self._gates: dict[str, Gate] = {}  # what blocks lifted operators, for all their groundings (see _gated)
@@ -79,7 +79,7 @@ class Inquiry:
         failed = failure.operator if failure is not None else ""
         provenance, self.curiosity.label = Provenance("observed", label), label
         first, started, experiments = session.steps, time.perf_counter(), 0
-        seen_from, self._unlucky = len(session.transitions), {}
+        seen_from, self._unlucky = len(session.transitions), Misses(self.luck)
         # the KB operators that failed here, with their arguments: those groundings go, the rest stands
         self._failing = {failure.operator: [failure.args]} if failure is not None else {}
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
@@ -238,12 +238,12 @@ class Inquiry:
         if hit or action not in self.log.chance:
             return False
         key = (action, before)
-        self._unlucky[key] = self._unlucky.get(key, 0) + 1
-        if not self.luck.ran_out(action, self._unlucky[key]):
+        run = self._unlucky.add(key)
+        if not self._unlucky.ran_out(key, action):
             return False
-        self.reporter.emit("event", f"{action} missed {self._unlucky[key]} times from one state: blocked there")
+        self.reporter.emit("event", f"{action} missed {run} times from one state: blocked there")
         self.log.block(action, before)
-        self.luck.blocked(action, self._unlucky.pop(key))
+        self._unlucky.block(key, action)
         return True
 
     def _adopt(self, trial: KnowledgeBase, rules, failed: str, episode_start: dict, seen: list,

@@ -51,3 +51,26 @@ class Luck:
         state found blocked lowers the rate, and the next one takes longer to find (two
         rooms: 3 misses, then 7, then 15, from one state after another behind the door)."""
         self.tries[action] -= min(misses, self.tries[action] - self.hits[action])
+
+
+class Misses:
+    """Runs of misses of chance steps, per step (with the state it was taken from), in one
+    episode or one impasse: a run too long for the action's luck is a block, and its misses
+    leave the luck count."""
+
+    def __init__(self, luck: Luck) -> None:
+        self.luck = luck
+        self.runs: Counter[tuple] = Counter()
+
+    def add(self, key: tuple) -> int:
+        """One more miss of the step ``key``; the run's length."""
+        self.runs[key] += 1
+        return self.runs[key]
+
+    def ran_out(self, key: tuple, action: str) -> bool:
+        return self.luck.ran_out(action, self.runs[key])
+
+    def block(self, key: tuple, action: str) -> None:
+        """The step's run was a block, not luck."""
+        self.luck.blocked(action, self.runs.pop(key))
+

@@ -134,12 +134,12 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
     no failure). The states it worked in with the suspect otherwise are left out, as luck:
     the table approached with the door shut on one map and missed with it shut on another,
     which differ by what the KB cannot see (the rooms), is approached with the door gone.
-    Only actions of a family are suspected: one carried out by a lifted operator (``approach
-    {to}``) acts where its target is, which the KB's facts do not hold; an action of its own
-    (``break``) acts on what is faced and held, which they do, and covering finds it
-    (``(holding axe)``, not the axe gone from the floor). The other actions of its family (``families``: action -> the
-    lifted operator that carries it out, ``approach {to}``) take the same, but those naming
-    the suspect's entity (``approach door``: how the door is reached). What blocked one
+    Only actions of a family (``families``: action -> the lifted operator that carries it
+    out, ``approach {to}``) are suspected: such an action acts where its target is, which
+    the KB's facts do not hold; an action of its own (``break``) acts on what is faced and
+    held, which they do, and covering finds it (``(holding axe)``, not the axe gone from the
+    floor). The other actions of its family take the same, but those naming the suspect's
+    entity (``approach door``: how the door is reached). What blocked one
     approach is the safe guess for all of them: the tree behind the door is approached after
     the door is broken, not missed on the way."""
     found: dict[str, Condition] = {}
@@ -170,7 +170,7 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
     for action, condition in list(found.items()):
         entity = condition.feature.args[0]
         for other in log.actions():
-            if families.get(other) and families.get(other) == families.get(action) and entity not in other.split():
+            if families.get(other) == families[action] and entity not in other.split():
                 found.setdefault(other, condition)
     return found
 
