@@ -15,12 +15,13 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from kb_agent import resources
 from kb_agent.agent.action_models import ModelGaps, TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
-from kb_agent.agent.executors import Outcome, Session, Transition, groundings, template_match
+from kb_agent.agent.executors import Outcome, Session, Transition, template_match
 from kb_agent.agent.inquiry import Inquiry
-from kb_agent.agent.luck import Luck, Misses
+from kb_agent.agent.luck import RETRIES, Chance, Luck, Misses
 from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord
@@ -29,7 +30,6 @@ from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.rl import ExecutorTrainer
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.store import ExecutorStore
-from kb_agent import resources
 from kb_agent.errors import KBAgentError
 from kb_agent.kb import Entity, KnowledgeBase, Provenance, SlotsFull, State
 from kb_agent.pddl import read_dir
@@ -39,7 +39,6 @@ REPLANS = 12  # plans per learning episode before the agent gives the episode up
 # learning off, a chance step is tried again as long as the plans last, as FF-Replan does:
 # a trader that stays put one step in five is caught within 40 tries but for 1 in 7,500
 EVAL_REPLANS = 40
-RETRIES = 2  # more tries of a step that did nothing where its action once did otherwise
 
 
 @dataclass
@@ -84,6 +83,8 @@ class Agent:
                           self.luck)
         self.recovery = Recovery(kb, self.detector, self.store, self.models, gaps, self.trainer, inquiry,
                                  self.method, self.budget, self.reporter)
+        self.chance = Chance(kb, self.store, self.models, self.luck, self.reporter,
+                             retries=self.method.experiments and self.budget.action_models)
 
     @classmethod
     def from_domain(cls, domain_dir: str | Path, **kwargs) -> Agent:
@@ -154,19 +155,9 @@ class Agent:
                 continue
             if not learn and failure.kind is not FailureKind.PRECONDITION:
                 continue  # the world moved elsewhere than the KB said: replan from there (FF-Replan)
-            if (action := self.chance_action(failure)) is not None:
-                step = (failure.operator, failure.args, failure.before)
-                run = unlucky.add(step)
-                if not learn or not unlucky.ran_out(step, action):
-                    self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
-                    continue  # not a gap: the action works by chance (FF-Replan replans, so do we)
-                # the world seemed to decide by chance where the KB's state hides why (two rooms: the
-                # target behind the wall on this map); missed more often here than its rate allows, it is a gap
-                self.reporter.emit("event", f"{failure.operator} missed {run} times from one state: "
-                                   "blocked here, not unlucky")
-                self.models.block(action, failure.before)
-                unlucky.block(step, action)
-            if learn and self.retried(session, failure):
+            if self.chance.unlucky(failure, unlucky, learn):
+                continue  # not a gap: the action works by chance
+            if learn and self.chance.retried(session, failure):
                 self.reporter.emit("event", f"{failure.operator} worked when tried again: it works by chance")
                 continue
             key = (failure.operator, failure.args, failure.kind, failure.before)
@@ -184,47 +175,6 @@ class Agent:
             result.learned += [name for r in self.records[records:] for name in r.operators]
         result.success, result.steps = bool(session.info["is_success"]), session.steps
         return result
-
-    def retried(self, session: Session, failure: Failure) -> bool:
-        """A scripted step that did nothing, or not what it said, where its action once did
-        otherwise from the same state is tried again, up to RETRIES times, before anything
-        is learned: a surprise is repeated before it is believed. True when the world did it
-        after all (the transition log then holds two outcomes from one state in this
-        novelty: chance). A trader that walked off as it was approached is approached again
-        from where the agent stands."""
-        executor = self.store.get(failure.operator)
-        if not self.method.experiments or not self.budget.action_models or executor is None or \
-                self.store.learned(failure.operator) is not None:
-            return False
-        actions = executor.actions(failure.args)
-        if len(actions) != 1 or not self.models.conflicts.get(actions[0]):
-            return False
-        # the same env action, its other arguments read from where the agent is (approach from air now)
-        op, template = self.kb.operators[failure.operator], executor.template[0]
-        candidates = [failure.args, *groundings(op, template, actions[0], sorted(self.kb.entities))]
-        for _ in range(RETRIES):
-            before = session.state
-            if session.done or (failure.kind is FailureKind.PRECONDITION and before != failure.before):
-                return False
-            args = next((a for a in candidates if executor.can_start(a, before)), None)
-            if args is None:
-                return False
-            taken = len(session.transitions)
-            executor.run(session, args)
-            effect = any(t.effect for t in session.transitions[taken:])
-            # what the step said came (more may have): an effect the KB cannot see is no success
-            # (raw latex: the tap gives latex, not rubber, and the KB's state did not change)
-            again = check(self.kb, failure.operator, args, before, session.state, effect) if effect else failure
-            if again is None or not again.blocking:
-                return True
-        return False
-
-    def chance_action(self, failure: Failure) -> str | None:
-        """The env action of a blocking failure, when the step is that one action and it was
-        seen both to work and not from one state in this novelty (it may be luck); else None."""
-        executor = self.store.get(failure.operator)
-        actions = executor.actions(failure.args) if executor is not None else []
-        return actions[0] if len(actions) == 1 and actions[0] in self.models.chance else None
 
     def meet(self, info: dict[str, Any]) -> None:
         """At first contact, the env's actions are the known primitive actions, and every

@@ -239,6 +239,19 @@ def template_match(template: str, action: str) -> dict[str, str] | None:
     return None if match is None else match.groupdict()
 
 
+def template_params(template: str) -> list[str]:
+    """The parameters a template names, in order (``approach {to}``: ``["to"]``)."""
+    return re.findall(r"\{([^}]*)\}", template)
+
+
+def lifted_template(executor) -> str | None:
+    """The template of a scripted executor that is one env action naming a parameter
+    (``approach {to}``): its groundings are one action family. None for any other."""
+    if isinstance(executor, ScriptedExecutor) and len(executor.template) == 1 and template_params(executor.template[0]):
+        return executor.template[0]
+    return None
+
+
 def groundings(op: Operator, template: str, action: str, context: list[str]) -> Iterator[tuple[str, ...]]:
     """Arguments of ``op`` under which ``template`` names ``action``: parameters the template
     shows are read off the action, the others range over ``context``."""

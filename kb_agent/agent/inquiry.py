@@ -31,7 +31,6 @@ covering learner excludes every counter-example.
 
 from __future__ import annotations
 
-import re
 import time
 
 from kb_agent.agent.action_models import TransitionLog
@@ -42,7 +41,7 @@ from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import diagnose
 from kb_agent.agent.doubts import next_doubt
-from kb_agent.agent.executors import ScriptedExecutor, Session, template_match
+from kb_agent.agent.executors import ScriptedExecutor, Session, lifted_template, template_match, template_params
 from kb_agent.agent.luck import Luck, Misses
 from kb_agent.agent.methods import LearningBudget
 from kb_agent.agent.monitor import Failure, check
@@ -177,7 +176,7 @@ class Inquiry:
             return None
         condition = min((suspected[a] for a in actions), key=str)
         template = self.store.get(operator).template[0]
-        shown = re.findall(r"\{([^}]*)\}", template)
+        shown = template_params(template)
         answered = tuple({f"?{k}": v for k, v in template_match(template, a).items()} for a in actions)
         return Gate(Or((*(Equals(f"?{name}", condition.feature.args[0]) for name in shown), condition.formula())),
                     answered)
@@ -187,8 +186,8 @@ class Inquiry:
         out (``approach tree`` -> ``approach``)."""
         families = {}
         for name, executor in self.store.executors.items():
-            if isinstance(executor, ScriptedExecutor) and len(executor.template) == 1 and "{" in executor.template[0]:
-                families.update({a: name for a in self.log.actions() if template_match(executor.template[0], a)})
+            if (template := lifted_template(executor)) is not None:
+                families.update({a: name for a in self.log.actions() if template_match(template, a)})
         return families
 
     def _doubt(self, rules, trial: KnowledgeBase, session: Session, failure: Failure | None):

@@ -9,13 +9,24 @@ said and those that did not. A run of misses is luck while the action's own rate
 run makes it likelier than ``SIGNIFICANCE``: at an even rate 7 misses in a row are a gap, at
 one in five (a trader that stays put a step in five) 21, at nine in ten 2. Learning off, a
 chance step is tried again as long as the episode's plans last (FF-Replan).
+
+:class:`Chance` holds the agent's decisions on a failed step that may be luck: try it again,
+block the state, or repeat a surprise before believing it.
 """
 
 from __future__ import annotations
 
 from collections import Counter
 
+from kb_agent.agent.action_models import TransitionLog
+from kb_agent.agent.executors import Session, groundings
+from kb_agent.agent.monitor import Failure, FailureKind, check
+from kb_agent.agent.reporter import QuietReporter
+from kb_agent.agent.store import ExecutorStore
+from kb_agent.kb import KnowledgeBase
+
 SIGNIFICANCE = 0.01  # a run of misses less likely than this under the action's rate is a gap
+RETRIES = 2  # more tries of a step that did nothing where its action once did otherwise
 
 
 class Luck:
@@ -74,3 +85,71 @@ class Misses:
         """The step's run was a block, not luck."""
         self.luck.blocked(action, self.runs.pop(key))
 
+
+
+class Chance:
+    """What the agent does with a blocking failure that may be luck (see the module
+    docstring): the env action's luck and the transition log's two outcomes decide."""
+
+    def __init__(self, kb: KnowledgeBase, store: ExecutorStore, log: TransitionLog, luck: Luck,
+                 reporter: QuietReporter, retries: bool):
+        self.kb, self.store, self.log, self.luck, self.reporter = kb, store, log, luck, reporter
+        self.retries = retries  # whether a surprise is repeated before it is believed (experiments and models on)
+
+    def action(self, failure: Failure) -> str | None:
+        """The env action of a blocking failure, when the step is that one action and it was
+        seen both to work and not from one state in this novelty (it may be luck); else None."""
+        executor = self.store.get(failure.operator)
+        actions = executor.actions(failure.args) if executor is not None else []
+        return actions[0] if len(actions) == 1 and actions[0] in self.log.chance else None
+
+    def unlucky(self, failure: Failure, misses: Misses, learn: bool) -> bool:
+        """True when the failed step's action works by chance and its run of misses from this
+        state is still luck: not a gap, the agent tries again (FF-Replan replans, so does it).
+        Learning off, it always is. A run too long for the action's rate is a block: the
+        world seemed to decide by chance where the KB's state hides why (two rooms: the target
+        behind the wall on this map), and the log is told so."""
+        if (action := self.action(failure)) is None:
+            return False
+        step = (failure.operator, failure.args, failure.before)
+        run = misses.add(step)
+        if not learn or not misses.ran_out(step, action):
+            self.reporter.emit("event", f"{failure.operator} missed, as its action may: trying again")
+            return True
+        self.reporter.emit("event", f"{failure.operator} missed {run} times from one state: blocked here, not unlucky")
+        self.log.block(action, failure.before)
+        misses.block(step, action)
+        return False
+
+    def retried(self, session: Session, failure: Failure) -> bool:
+        """A scripted step that did nothing, or not what it said, where its action once did
+        otherwise from the same state is tried again, up to RETRIES times, before anything
+        is learned: a surprise is repeated before it is believed. True when the world did it
+        after all (the transition log then holds two outcomes from one state in this
+        novelty: chance). A trader that walked off as it was approached is approached again
+        from where the agent stands."""
+        executor = self.store.get(failure.operator)
+        if not self.retries or executor is None or self.store.learned(failure.operator) is not None:
+            return False
+        actions = executor.actions(failure.args)
+        if len(actions) != 1 or not self.log.conflicts.get(actions[0]):
+            return False
+        # the same env action, its other arguments read from where the agent is (approach from air now)
+        op, template = self.kb.operators[failure.operator], executor.template[0]
+        candidates = [failure.args, *groundings(op, template, actions[0], sorted(self.kb.entities))]
+        for _ in range(RETRIES):
+            before = session.state
+            if session.done or (failure.kind is FailureKind.PRECONDITION and before != failure.before):
+                return False
+            args = next((a for a in candidates if executor.can_start(a, before)), None)
+            if args is None:
+                return False
+            taken = len(session.transitions)
+            executor.run(session, args)
+            effect = any(t.effect for t in session.transitions[taken:])
+            # what the step said came (more may have): an effect the KB cannot see is no success
+            # (raw latex: the tap gives latex, not rubber, and the KB's state did not change)
+            again = check(self.kb, failure.operator, args, before, session.state, effect) if effect else failure
+            if again is None or not again.blocking:
+                return True
+        return False

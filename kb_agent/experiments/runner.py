@@ -1,4 +1,5 @@
-"""Run an agent through a curriculum, with everything on disk as it goes.
+"""Run an agent through a curriculum, with everything on disk as it goes
+(:mod:`kb_agent.experiments.rundir` is the run directory).
 
 A run directory holds ``config.json``; ``metrics.jsonl`` (one line per stage, written
 atomically when the stage ends); ``knowledge/NN_<stage>/`` with the KB as PDDL after that
@@ -15,7 +16,6 @@ is evaluated, learning off, on ``eval_episodes`` fresh seeds.
 from __future__ import annotations
 
 import json
-import shutil
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -26,11 +26,14 @@ import gymnasium as gym
 from kb_agent import seeds
 from kb_agent.agent import Agent, LearningBudget, QuietReporter, agent_class, get_method
 from kb_agent.agent.methods import DEFAULT_METHOD
-from kb_agent.errors import KBAgentError, SourceError
-from kb_agent.files import append_record, read_json, read_records, write_text
+from kb_agent.errors import KBAgentError
+from kb_agent.files import append_record
 from kb_agent.experiments.curriculum import Curriculum
 from kb_agent.experiments.probes import EPISODE_GIF, film_episode, measure_forgetting, probe_success
-from kb_agent.pddl import write
+from kb_agent.experiments.rundir import StageResult, claim, finished, load_results, save_knowledge, stage_dir
+
+__all__ = ["RunConfig", "StageResult", "check_run", "identity", "load_results", "run_curriculum", "run_stage",
+           "stage_dir"]
 
 
 @dataclass
@@ -65,43 +68,6 @@ class RunConfig:
             raise KBAgentError(f"run setting budget: {err}") from None
 
 
-@dataclass
-class StageResult:
-    index: int
-    stage: str
-    novelties: list[str]
-    method: str
-    seed: int
-    learning_steps: int  # of env_steps, those RL executors took while learning (the paper's count)
-    learning_episodes: int
-    recovered: bool  # the stage's evaluation met the success threshold
-    learned: list[str]  # operators written back
-    eval_success: float
-    eval_episodes: int
-    wall_time: float
-    curves: list[list[tuple[int, float]]]  # success curve of each learning attempt
-    operators: int  # operators in the KB after the stage (enabled)
-    diff: str
-    env_steps: int = 0  # every env step after the novelty until evaluation: plans, experiments, RL
-    eval_steps: int = 0  # env steps of the evaluation episodes, reported apart
-    experiments: int = 0  # actions the agent tried to learn what they do (not to follow a plan)
-    planner_calls: int = 0  # plans asked for in the stage (cached answers included)
-    # what the machine decides, like wall_time: engine runs (a timed-out call is run again with
-    # more time), those that timed out, and the seconds spent in them
-    planner_engine_runs: int = 0
-    planner_timeouts: int = 0
-    planner_seconds: float = 0.0
-    # success right after the novelty, before any learning: the KB the stage began with (a
-    # fresh agent loaded from it), on the stage's evaluation maps, learning off
-    jump_start: float | None = None
-
-    MACHINE_DEPENDENT = ("wall_time", "planner_engine_runs", "planner_timeouts", "planner_seconds")
-
-
-def stage_dir(run_dir: Path, index: int, label: str) -> Path:
-    return run_dir / "knowledge" / f"{index:02d}_{label}"
-
-
 def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Path,
                    reporter: QuietReporter | None = None, resume: bool = True,
                    plan_cache: Path | None = None) -> list[StageResult]:
@@ -115,8 +81,8 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     run_dir = Path(run_dir)
     reporter = reporter or QuietReporter()
     check_run(curriculum, config)
-    _check_config(run_dir, curriculum, config, resume)
-    done = _finished(run_dir, curriculum, reporter)
+    claim(run_dir, identity(curriculum, config), resume)
+    done = finished(run_dir, curriculum, reporter)
     domain = curriculum.domain_dir()
     planner = Planner(timeout=config.planner_timeout, patience=config.planner_patience,
                       cache=PlanCache(plan_cache or run_dir / "plan_cache"), retry_timeouts=False)
@@ -222,7 +188,7 @@ def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], e
                       f"{agent.budget.success_threshold}; tried {tried}")
     return StageResult(index, label, novelties, config.method, config.seed,
                        sum(r.steps for r in records), sum(r.episodes for r in records),
-                       recovered, [name for r in records for name in r.operators],
+                       recovered, list(dict.fromkeys(name for r in records for name in r.operators)),
                        rate, config.eval_episodes, time.perf_counter() - start,
                        [r.success_curve for r in records], len(agent.kb.enabled_operators()),
                        str(before.diff(agent.kb)), env_steps, env.counts.steps - env_steps,
@@ -231,78 +197,7 @@ def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], e
                                                          planner.seconds), counts)))
 
 
-def save_knowledge(agent: Agent, out: Path, domain: Path, previous, result: StageResult) -> None:
-    """The KB after a stage, as a domain folder a fresh agent can load and plan with."""
-    tmp = out.with_name(out.name + ".tmp")
-    if tmp.exists():
-        shutil.rmtree(tmp)
-    tmp.mkdir(parents=True)
-    agent.save(tmp)
-    write(agent.kb, tmp)
-    shutil.copy(domain / "agent.yaml", tmp / "agent.yaml")
-    (tmp / "diff.txt").write_text(result.diff + "\n")
-    (tmp / "diagnoses.json").write_text(json.dumps(
-        [r.as_dict(agent.kb) for r in agent.records if r.label == result.stage], indent=2) + "\n")
-    if out.exists():
-        shutil.rmtree(out)
-    tmp.rename(out)  # a stage is on disk whole or not at all
-
-
-def load_results(run_dir: Path) -> list[StageResult]:
-    """Every stage result in a run's metrics file (a torn last line, from a kill, is dropped)."""
-    path = run_dir / "metrics.jsonl"
-    if not path.is_file():
-        return []
-    results = []
-    for number, data in enumerate(read_records(path), start=1):
-        try:
-            data["curves"] = [[tuple(p) for p in c] for c in data["curves"]]
-            results.append(StageResult(**data))
-        except (KeyError, TypeError) as err:
-            raise SourceError(f"not a stage record: {err}", file=str(path), line=number) from None
-    return results
-
-
-def _finished(run_dir: Path, curriculum: Curriculum, reporter: QuietReporter) -> list[StageResult]:
-    """The stages finished in the curriculum's order: a metrics record with the stage's index
-    and name and its knowledge folder. What follows the first stage not finished runs again,
-    so its records are dropped from the metrics file."""
-    records = load_results(run_dir)
-    done = []
-    for index, stage in enumerate(curriculum.stages):
-        match = [r for r in records if r.index == index and r.stage == stage.label]
-        if not match or not stage_dir(run_dir, index, stage.label).is_dir():
-            if match:
-                reporter.emit("warning", f"stage {index} ({stage.label}) has a metrics record but no folder "
-                              f"{stage_dir(run_dir, index, stage.label)}: it runs again, with those after it")
-            break
-        done.append(match[-1])
-    if len(done) != len(records):
-        write_text(run_dir / "metrics.jsonl", "".join(json.dumps(asdict(r)) + "\n" for r in done))
-    return done
-
-
 def identity(curriculum: Curriculum, config: RunConfig) -> dict:
     """What a run's config.json holds, as read back from it: a run directory belongs to
     one identity, and a run with another is refused rather than mixed into it."""
     return json.loads(json.dumps({"curriculum": curriculum.model_dump(), "config": asdict(config)}))
-
-
-def _check_config(run_dir: Path, curriculum: Curriculum, config: RunConfig, resume: bool) -> None:
-    if run_dir.exists() and not run_dir.is_dir():
-        raise KBAgentError(f"{run_dir}: is a file, expected a run directory (or a path that does not exist yet)")
-    path = run_dir / "config.json"
-    wanted = identity(curriculum, config)
-    if path.is_file():
-        saved = read_json(path)
-        if not resume:
-            raise KBAgentError(f"{run_dir} already holds a run; pass --resume to continue it or pick another --run-dir")
-        if saved != wanted:
-            raise KBAgentError(f"{run_dir} holds a run with another configuration; pick another --run-dir")
-    else:
-        try:
-            run_dir.mkdir(parents=True, exist_ok=True)
-        except OSError as err:
-            raise KBAgentError(f"{run_dir}: cannot make the run directory: {err.strerror or err}") from None
-        write_text(path, json.dumps(wanted, indent=2) + "\n")
-
