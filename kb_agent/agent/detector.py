@@ -57,6 +57,24 @@ class Detector:
                 values[FluentRef(fluent, (entity,))] = int(counts.get(entity, 0))
         return State(frozenset(atoms), values)
 
+    def info(self, state: State, like: Mapping[str, Any]) -> dict[str, Any]:
+        """The documented ``info`` fields a symbolic state says (the inverse of :meth:`state`,
+        as far as it goes), with the counts and entity states an info the world gave
+        (``like``) shows: where a state the KB predicts, not one seen, is to be set up in the
+        world (a learning episode's start). Nothing selected is None, as the world says it."""
+        n, atoms = self.names, state.atoms
+        one = lambda predicate: next((a.args[0] for a in atoms if a.predicate == predicate), None)  # noqa: E731
+        selected = one(n.selected)
+        shown = {s for found in (like.get("states") or {}).values() for s in found}
+        states: dict[str, list[str]] = {}
+        for atom in sorted(atoms, key=str):
+            if atom.predicate in shown and len(atom.args) == 1:
+                states.setdefault(atom.args[0], []).append(atom.predicate)
+        counts = lambda fluent, field: {e: int(state.values.get(FluentRef(fluent, (e,)), v))  # noqa: E731
+                                        for e, v in like[field].items()}  # the KB's count, or the one seen
+        return {"inventory": counts(n.inventory, "inventory"), "selected": None if selected == n.nothing else selected,
+                "facing": one(n.facing), "world": counts(n.world, "world"), "states": states}
+
     def observed_init(self, init: State, info: Mapping[str, Any]) -> State:
         """``init`` with what ``info`` shows put over it: the counts and the atoms of the
         predicates the detector reads (facing, holding, entity states) are taken as seen;

@@ -160,12 +160,12 @@ def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, m
             return step, False
         obs = {"observation": layout.observation(session.obs, session.info, values),
                "desired_goal": goal.vector(), "achieved_goal": goal.achieved(values)}
-        mask = cycles.mask(obs, dead_ends.mask(state, layout.action_mask(session.info["action_names"])))
+        mask = cycles.mask(obs, dead_ends.mask(obs, layout.action_mask(session.info["action_names"])))
         action = learner.act(obs, action_mask=mask, greedy=True)
         cycles.took(obs, action)
         session.step(layout.actions[action])
         if not session.info["action_effect"]:
-            dead_ends.add(state, action)
+            dead_ends.add(obs, action)
     return max_steps, False
 
 
@@ -179,17 +179,20 @@ def _without(mask, actions):
 
 
 class DeadEnds:
-    """Actions that did nothing in a state: a deterministic greedy policy would repeat them
-    for ever, so they are masked until the state changes."""
+    """Actions that did nothing at an input: a deterministic greedy policy would repeat them
+    for ever, so they are masked until the input changes. The input is the whole observation
+    (LiDAR included), not the KB's state: where an action works hangs on more than the facts
+    (a sapling planted only with free cells all round), and keyed on the facts a place that
+    refused it masked it everywhere else the agent walked with the same facts."""
 
     def __init__(self) -> None:
-        self._tried: dict[State, set[int]] = {}
+        self._tried: dict[bytes, set[int]] = {}
 
-    def add(self, state: State, action: int) -> None:
-        self._tried.setdefault(state, set()).add(action)
+    def add(self, obs: dict, action: int) -> None:
+        self._tried.setdefault(obs["observation"].tobytes(), set()).add(action)
 
-    def mask(self, state: State, mask):
-        return _without(mask, self._tried.get(state))
+    def mask(self, obs: dict, mask):
+        return _without(mask, self._tried.get(obs["observation"].tobytes()))
 
 
 class Cycles:

@@ -4,7 +4,7 @@ Episodes reset the world to new seeded maps with a failure state's inventory, se
 item, faced entity, entity counts and entity states (as far as the world allows); when an
 executor failed from several states, each episode draws one of them (with its own goal). The goal
 is the failed operator's expected effects; the reward is the relaxed HER reward (0 when the
-goal holds, -1 otherwise). An action that did nothing is masked until the state changes, so
+goal holds, -1 otherwise). An action that did nothing is masked until the observation changes, so
 an episode never spends itself repeating a no-op. Observations, goals and actions use the KB's placeholder
 layout, so their sizes are fixed across novelties.
 """
@@ -77,6 +77,7 @@ class ExecutorMDP(gym.Env):
         self._outcomes: deque[bool] = deque(maxlen=RECENT)  # the last real episodes: solved or not
         self.log = log  # a TransitionLog: every step is evidence for action models too
         self._state = None
+        self._input: dict | None = None  # the last observation, where a no-op is masked
         self.archive = Archive(set(new), detector.names.facing, detector.names.inventory)
         self._from: Entry | None = None  # the archive entry this episode started from
         self._start_values: np.ndarray | None = None
@@ -101,10 +102,10 @@ class ExecutorMDP(gym.Env):
         achieved = self.goal.achieved(values, self._start_values if self.hindsight_subgoals else None)
         desired = self.goal.vector()
         success = bool(compute_reward(achieved, desired) == 0.0)
-        mask = self._dead_ends.mask(state, self.layout.action_mask(info["action_names"]))
-        return ({"observation": self.layout.observation(obs, info, values), "achieved_goal": achieved,
-                 "desired_goal": desired},
-                {"is_success": success, "action_mask": mask, "world": info, "state": state})
+        encoded = {"observation": self.layout.observation(obs, info, values), "achieved_goal": achieved,
+                   "desired_goal": desired}
+        mask = self._dead_ends.mask(encoded, self.layout.action_mask(info["action_names"]))
+        return encoded, {"is_success": success, "action_mask": mask, "world": info, "state": state}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -118,7 +119,7 @@ class ExecutorMDP(gym.Env):
         obs, info = self.world.reset(seed=world_seed, options=start.options() if start else None)
         self._world_actions = {name: i for i, name in enumerate(info["action_names"])}
         encoded, out = self._encode(obs, info)
-        self._state = out["state"]
+        self._state, self._input = out["state"], encoded
         return encoded, out
 
     def _draw_start(self) -> tuple[StartState | None, Goal]:
@@ -155,9 +156,10 @@ class ExecutorMDP(gym.Env):
             raise ValueError(f"action slot {action} ({name!r}) is not available in this world (masked)")
         obs, _, world_done, world_cut, info = self.world.step(self._world_actions[name])
         self._steps += 1
-        if not info["action_effect"]:  # masked while the state stays the same: no loop on a no-op
-            self._dead_ends.add(self._state, int(action))
+        if not info["action_effect"]:  # masked while the input stays the same: no loop on a no-op
+            self._dead_ends.add(self._input, int(action))
         encoded, out = self._encode(obs, info)
+        self._input = encoded
         if self.return_share and info["action_effect"]:
             self._remember(info, out["state"])
         if self.log is not None:

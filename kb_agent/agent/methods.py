@@ -70,7 +70,9 @@ class LearningBudget:
     experiment_steps: int = 1_500  # env steps an impasse may spend on experiments before RL takes over
     model_check_first: int = 1_000  # env steps of RL before the first plan check on new evidence
     model_check_every: int = 20_000  # env steps between plan checks, besides new evidence
-    evidence_episodes: int = 30  # greedy episodes that test a learned executor and give its evidence
+    # greedy episodes that test a learned executor and give its evidence: at 0.99, 99 of 100
+    # (30 of 30 passed an executor that then failed on 5 of 100 maps 1 time in 5)
+    evidence_episodes: int = 100
     overrides: dict[str, Any] = field(default_factory=dict)  # any other DQNConfig / HERConfig field
 
     def __post_init__(self) -> None:

@@ -27,7 +27,7 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import Diagnosis, diagnose, diagnose_no_plan
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.executors import Session
+from kb_agent.agent.executors import Session, groundings, lifted_template
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.mdp import StartState
 from kb_agent.agent.methods import LearningBudget, Method
@@ -53,6 +53,9 @@ class Recovery:
         self.trainer, self.inquiry, self.method = trainer, inquiry, method
         self.budget, self.reporter = budget, reporter
         self.records: list[LearningRecord] = []
+        # (novelty, operator) -> the learner of an attempt that fell short: nothing it learned is
+        # lost (crowded saplings: 0.85 and then 0.93 training success in two 5,000-step attempts)
+        self._unfinished: dict[tuple[str, str], Learner] = {}
 
     def no_plan(self, label: str, session: Session, episode_start: dict) -> bool:
         """No plan exists from where the agent is: say what the planner cannot reach, then
@@ -117,7 +120,7 @@ class Recovery:
         back after a recovery from it in this episode (a loop), so experiments and action
         models, which closed it before, are skipped for RL.
 
-        A learned operator that fails in the novelty it was learned for is *refined*: its
+        A learned operator that fails in the novelty it was learned for is *refined* (no experiments): its
         executor trains on, from all the states it failed from. One that fails in a later
         novelty gets a new executor (starting from the last one's weights with transfer)."""
         snapshot = self.kb.snapshot()
@@ -138,7 +141,11 @@ class Recovery:
         states = list(dict.fromkeys(self.detector.state(i) for i in infos))
         started = time.perf_counter()
         observed = Provenance("observed", label)
-        if self.method.experiments and session is not None and not session.done and not escalate:
+        # an executor learned in this novelty that failed from a new state is refined, not
+        # experimented around: its evidence (99 of 100 maps) outweighs one episode's, and the rules
+        # an inquiry adopted in its place were read from that episode (fence, seed 0: a rule for
+        # the table that asks for a fence, another that moves forward to face a tree; 0.00)
+        if self.method.experiments and session is not None and not session.done and not escalate and not refine:
             record = self.inquiry.recover(label, failure, session, infos[0])
             if record is not None:
                 record.diagnosis = diagnosis
@@ -147,15 +154,19 @@ class Recovery:
         if self.budget.action_models and not escalate and (used := self.gaps.close(name, states, observed)):
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True
-        tasks = (self.store.tasks[name] if refine else []) + [(StartState.from_info(start_info), goal)]
-        previous = self.store.learned(name).learner if refine else self.store.last_learner
+        start = StartState.from_info(start_info)
+        tasks = (self.store.tasks[name] if refine else
+                 [(start, goal)] + self._sibling_tasks(layout, failure, start, before, infos))
+        # an attempt on this failure that fell short left a learner: the next one trains on from it
+        unfinished = None if refine else self._unfinished.pop((label, name), None)
+        previous = self.store.learned(name).learner if refine else unfinished or self.store.last_learner
         check = (ModelCheck(self.gaps, name, states, observed, self.budget.model_check_first,
                             self.budget.model_check_every) if self.budget.action_models else None)
         weights = exploration_weights(layout, self.kb, self.budget.exploration_boost,
                                       focus(self.kb, self.store, failure))
         learner, result, mdp = self.trainer.train(label, len(self.records), layout, tasks, env, previous,
                                                   transfer=self.method.transfer, weights=weights, stop=check,
-                                                  refine=refine)
+                                                  refine=refine or unfinished is not None)
         if check is not None and check.closed:
             self.store.last_learner = learner  # what it learned still seeds the next executor (TL)
             self._record_models(label, name, diagnosis, check.closed, result.steps, result.episodes, started,
@@ -167,6 +178,7 @@ class Recovery:
         evidence, record.evaluation = (self.trainer.evaluate(label, learner, mdp, record) if result.reached
                                        else (Evidence(), 0.0))
         if not evidence.runs:
+            self._unfinished[(label, name)] = learner
             self.kb.restore(snapshot)
             self.reporter.emit("warning", f"learning for {name} used {result.steps} of its "
                                f"{self.budget.total_steps} steps without reaching {self.budget.success_threshold}: "
@@ -181,6 +193,41 @@ class Recovery:
         record.operators = [new.name]
         self.reporter.emit("learned", format_operator(new))
         return True
+
+    def _sibling_tasks(self, layout: Layout, failure: Failure, start: StartState, before: State,
+                       infos: tuple[dict, dict, dict]) -> list:
+        """More (start, goal) tasks where the failed operator's executor is one env action
+        naming a parameter (``approach {to}``): what RL learns for it stands for every
+        grounding, so it is trained on each, not on the failed one alone (fence, seed 0:
+        trained to face a tree from where it failed, the executor then failed on 42 of 100
+        maps). They are the operator's other groundings from where it failed, and every step of
+        it in the KB's plan from where the episode began, from the state the plan reaches
+        there (toward a tree from the table: 3 of the last 100 maps failed so without it)."""
+        executor, op = self.store.get(failure.operator), self.kb.operators[failure.operator]
+        if (template := lifted_template(executor)) is None:
+            return []
+        if failure_scope(op, failure.args, executor.actions(failure.args), set(self.kb.actions)):
+            return []  # what it learns stands for the failed grounding only (``approach air``)
+        context = sorted({x for atom in before.atoms for x in atom.args})
+        steps = [(before, args) for action in sorted(self.kb.actions)
+                 for args in groundings(op, template, action, context) if args != failure.args]
+        like = {**infos[2], "states": {k: v for info in infos for k, v in (info.get("states") or {}).items()}}
+        plan = self.gaps.planner.solve(self.kb, init=(state := self.detector.state(infos[0])))
+        for step in plan.plan if plan.solved else ():
+            if step.operator == failure.operator:
+                steps.append((state, step.args))
+            state = self.kb.apply(step.operator, step.args, state)
+        tasks, posed = [], {(start.key(), layout.goal(before, self.kb.apply(failure.operator, failure.args,
+                                                                            before)).vector().tobytes())}
+        for state, args in steps:
+            if not self.kb.applicable(failure.operator, args, state):
+                continue
+            goal = layout.goal(state, self.kb.apply(failure.operator, args, state))
+            task = StartState.from_info(self.detector.info(state, like)) if state != before else start
+            if (goal.at_least.any() or goal.at_most.any()) and (key := (task.key(), goal.vector().tobytes())) not in posed:
+                posed.add(key)
+                tasks.append((task, goal))
+        return tasks
 
     def _write_back(self, label: str, failure: Failure, learner: Learner, evidence: Evidence, tasks,
                     record: LearningRecord):

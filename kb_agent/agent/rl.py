@@ -74,7 +74,8 @@ class ExecutorTrainer:
         Each test draws new maps: trained on until the same 30 passed, a fire executor met 2 of
         50 new maps it could not finish."""
         episodes, total = self.budget.evidence_episodes, self.budget.total_steps
-        evidence, rate, tested = collect_evidence(learner, mdp, episodes, seed=self.seed)
+        threshold = self.budget.success_threshold
+        evidence, rate, tested = collect_evidence(learner, mdp, episodes, seed=self.seed, threshold=threshold)
         first = episodes
         spent = record.steps + tested
         while rate < self.budget.success_threshold and spent < total:
@@ -88,20 +89,27 @@ class ExecutorTrainer:
             record.episodes += more.episodes
             record.wall_time += more.wall_time
             record.success_curve += [(record.steps - more.steps + s, v) for s, v in more.success_curve]
-            evidence, rate, tested = collect_evidence(learner, mdp, episodes, seed=self.seed, first=first)
+            evidence, rate, tested = collect_evidence(learner, mdp, episodes, seed=self.seed, first=first,
+                                                      threshold=threshold)
             spent, first = spent + more.steps + tested, first + episodes
         return evidence, rate
 
 
-def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: int,
-                     first: int = 0) -> tuple[Evidence, float, int]:
+def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: int, first: int = 0,
+                     threshold: float | None = None) -> tuple[Evidence, float, int]:
     """Run the greedy policy for ``episodes`` episodes, the evidence stream's from ``first``
     on; successful runs (start, end) are the evidence for write-back. Returns it with the
-    success rate and the env steps taken."""
+    success rate (of the episodes run) and the env steps taken. With a ``threshold``, the
+    test stops as soon as it cannot reach it (2 misses in 100 at 0.99): a test long enough
+    to tell 0.99 from 0.95 costs a policy that is far from it no more than a short one."""
     evidence = Evidence()
-    successes = steps = 0
+    successes = steps = run = 0
+    allowed = episodes if threshold is None else int((1.0 - threshold) * episodes + 1e-9)
     share, mdp.return_share = mdp.return_share, 0.0  # evaluate from the true failure states only
     for k in range(episodes):
+        if run - successes > allowed:
+            break
+        run += 1
         obs, info = mdp.reset(seed=seeds.evidence_episode(seed, (first + k) % seeds.STAGE))
         start = info["state"]
         done, cycles = False, Cycles()  # as the executor runs it (executors.run_policy)
@@ -115,7 +123,7 @@ def collect_evidence(learner: Learner, mdp: ExecutorMDP, episodes: int, seed: in
             successes += 1
             evidence.add(start, info["state"])
     mdp.return_share = share
-    return evidence, successes / episodes, steps
+    return evidence, successes / run, steps
 
 
 def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,

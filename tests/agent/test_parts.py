@@ -107,7 +107,7 @@ def test_what_an_operator_costs_is_left_free_in_its_goal(pogostick_kb):
     assert layout.goal(start, only_costs).at_most[index["plank"]] == 1.0
 
 
-def test_mdp_masks_an_action_that_did_nothing_until_the_state_changes(pogostick_kb):
+def test_mdp_masks_an_action_that_did_nothing_until_the_observation_changes(pogostick_kb):
     kb = pogostick_kb
     env, info, detector, state, layout = _facing_a_tree(kb)
     goal = layout.goal(state, kb.apply("craft_plank", (), state.with_changes(
@@ -121,6 +121,31 @@ def test_mdp_masks_an_action_that_did_nothing_until_the_state_changes(pogostick_
     _, _, _, _, info = mdp.step(layout.actions.index("break"))  # a log: the state changed
     assert info["action_mask"][craft]
     assert mdp.reset(seed=3)[1]["action_mask"][craft]  # a new episode forgets
+
+
+def test_a_no_op_is_masked_where_it_did_nothing_not_wherever_the_facts_are_the_same(pogostick_kb):
+    """Where an action works may hang on more than the KB's facts (a sapling planted only with
+    free cells all round): refused at one place, it is tried again once the agent turned, with
+    the same facts, and masked again when the agent turns back to where it did nothing."""
+    kb = pogostick_kb
+    env, info, detector, state, layout = _facing_a_tree(kb)
+    goal = layout.goal(state, kb.apply("break", (), state))
+    mdp = ExecutorMDP(env, layout, detector, [(StartState.from_info({**info, "facing": "air"}), goal)],
+                      max_steps=20, seed=1)
+    _, info = mdp.reset(seed=2)
+    act = {name: layout.actions.index(name) for name in ("break", "left", "right")}
+    facts = info["state"]
+    _, _, _, _, info = mdp.step(act["break"])  # facing air: nothing to break
+    assert not info["world"]["action_effect"] and not info["action_mask"][act["break"]]
+    turned = None
+    for _ in range(4):  # turn until the facts are the same but the view is not
+        _, _, _, _, info = mdp.step(act["left"])
+        if info["state"] == facts:
+            turned = info
+            break
+    assert turned is not None and turned["action_mask"][act["break"]]
+    _, _, _, _, info = mdp.step(act["right"])  # back where it did nothing
+    assert info["state"] == facts and not info["action_mask"][act["break"]]
 
 
 def test_mdp_resets_to_the_failure_state_and_rewards_the_goal(pogostick_kb):
@@ -361,12 +386,13 @@ def test_evaluation_counts_its_greedy_episodes_and_trains_on_in_rounds_as_long(p
     record = LearningRecord("initial", "break", None, 100, 1, True, 0.0, [])
     _, rate = trainer.evaluate("initial", learner, mdp, record)
     assert rate == 0.0
-    # each greedy test is 30 x 40 steps, so each round trains as long, and the tests count:
-    # 100 learned + 1,200 tested, + 1,200 + 1,200, + 1,200 + 1,200 = 6,100 >= 5,000: no more
-    assert learner.asked == [1_200, 1_200]
-    assert len(steps) == 3 * 1_200 + 2 * 1_200 and record.steps == 100 + 2 * 1_200
+    # at 0.99 a greedy test of 30 stops at its first miss (40 steps), so each round trains
+    # ROUND steps, and the tests count: 100 learned + 40 tested, + 4 x (1,000 + 40) = 4,300,
+    # + 700 + 40 = 5,040 >= 5,000: no more
+    assert learner.asked == [1_000] * 4 + [700]
+    assert len(steps) == 6 * 40 + 4_700 and record.steps == 100 + 4_700
     tests = [m for m in maps if m is not None]  # the greedy tests' resets, not training's
-    assert len(tests) == 3 * 30 and len(set(tests)) == 90  # each on new maps, not the 30 it was trained on to pass
+    assert len(tests) == 6 and len(set(tests)) == 6  # each on new maps, not the ones it was trained on to pass
 
 
 def test_an_action_that_leaves_the_input_as_it_was_is_no_cycle():
@@ -395,3 +421,29 @@ def test_an_executor_refined_trains_on_from_its_weights_exploring_less_whatever_
     same = lambda a, b: all(torch.equal(x, y) for x, y in zip(a.state_dict().values(), b.state_dict().values()))
     assert same(refined, first) and not same(fresh, first)  # rapid_her has no transfer, refinement does
     assert refined.config.exploration_initial_eps == REFINE_EPSILON < fresh.config.exploration_initial_eps == 1.0
+
+
+def test_an_attempt_that_fell_short_is_trained_on_by_the_next(planner):
+    """Nothing an attempt learned is lost: where RL fell short of the threshold (the KB left
+    as it was), the next attempt on the same failure starts from its learner, exploring as a
+    refinement does (crowded saplings: 0.85, then 0.93 training success, each attempt from
+    scratch)."""
+    from kb_agent.agent import Agent
+
+    agent = Agent.from_domain(POGOSTICK, method="rapid_dqn", planner=planner,
+                              budget=LearningBudget(total_steps=300, action_models=False))
+    calls, train = [], agent.trainer.train
+
+    def spy(label, attempt, layout, tasks, env, previous, transfer, weights, stop=None, refine=False):
+        learner, result, mdp = train(label, attempt, layout, tasks, env, previous, transfer, weights, stop, refine)
+        calls.append((previous, refine, learner, result.reached))
+        return learner, result, mdp
+
+    agent.trainer.train = spy
+    agent.enter_novelty("axe_to_break")
+    env = make_env(POGOSTICK, ["axe_to_break"])
+    for seed in range(2):
+        agent.run_episode(env, seed=seed)
+    assert len(calls) == 2 and not any(reached for *_, reached in calls)  # 300 steps: too few for break
+    assert calls[0][0] is None and not calls[0][1]
+    assert calls[1][0] is calls[0][2] and calls[1][1]

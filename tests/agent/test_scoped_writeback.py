@@ -9,7 +9,11 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
+
 from kb_agent.agent import Agent
+from kb_agent.agent.encoding import Layout
+from kb_agent.agent.mdp import StartState
 from kb_agent.agent.monitor import check
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.writeback import Evidence, failure_scope, learn_operator, narrowed, remodel
@@ -90,3 +94,39 @@ def test_a_grounding_the_world_refused_is_learned_for_every_grounding(planner):
     op = _write_back_after(agent, ("crafting_table", "tree"))
     assert op.name == "learned_approach_1" and not agent.kb.operators["approach"].enabled
     assert not any(isinstance(c, Equals) for c in op.precondition.parts)
+
+
+def _sibling_tasks(agent, failed_args):
+    kb = agent.kb
+    info = make_env(POGOSTICK).reset(seed=0)[1]
+    agent.meet(info)
+    start = facing(agent.detector.state(info), failed_args[0])
+    failure = check(kb, "approach", failed_args, start, start, any_effect=False, reason="")
+    first = StartState.from_info({**info, "facing": failed_args[0]})
+    return kb, start, first, agent.recovery._sibling_tasks(Layout(kb), failure, first, start, (info, info, info))
+
+
+def test_an_executor_that_stands_for_every_approach_is_trained_on_every_target(planner):
+    """Fence, seed 0: trained to face a tree from where it failed, the executor written back
+    for every ``approach`` then failed toward the table on 42 of 100 maps, and toward a tree
+    from the table on 3."""
+    agent = Agent.from_domain(POGOSTICK, planner=planner)
+    kb, start, first, tasks = _sibling_tasks(agent, ("air", "tree"))
+    layout = Layout(kb)
+    targets = sorted(a.split()[1] for a in kb.actions if a.startswith("approach ") and a != "approach tree"
+                     and kb.applicable("approach", ("air", a.split()[1]), start))
+    assert "crafting_table" in targets
+    from_start = [layout.goal(start, kb.apply("approach", ("air", t), start)).vector().tobytes() for t in targets]
+    assert sorted(g.vector().tobytes() for s, g in tasks if s == first) == sorted(from_start)
+    # the plan's own approaches, each from where the plan stands then: toward a tree from the table
+    faced = lambda goal: tuple(np.flatnonzero((goal.at_least > 0) & (goal.targets > 0)))  # noqa: E731
+    later = {(s.facing, faced(g)) for s, g in tasks if s != first}
+    toward = {name: faced(layout.goal(start, facing(start, name))) for name in ("tree", "crafting_table")}
+    assert ("crafting_table", toward["tree"]) in later and ("tree", toward["crafting_table"]) in later
+    assert all(s.inventory.keys() == first.inventory.keys() for s, _ in tasks)  # what the world can set up
+
+
+def test_an_executor_learned_for_one_grounding_is_trained_on_it_alone(planner):
+    agent = Agent.from_domain(POGOSTICK, planner=planner)
+    assert _sibling_tasks(agent, ("tree", "air"))[3] == []  # approach air: no such action, scoped
+
