@@ -27,7 +27,7 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import Diagnosis, diagnose, diagnose_no_plan
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.executors import Session, groundings, lifted_template
+from kb_agent.agent.executors import Session, lifted_template
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.mdp import StartState
 from kb_agent.agent.methods import LearningBudget, Method
@@ -156,7 +156,7 @@ class Recovery:
             return True
         start = StartState.from_info(start_info)
         tasks = (self.store.tasks[name] if refine else
-                 [(start, goal)] + self._sibling_tasks(layout, failure, start, before, infos))
+                 [(start, goal)] + self._sibling_tasks(layout, failure, start, goal, before, infos))
         # an attempt on this failure that fell short left a learner: the next one trains on from it
         unfinished = None if refine else self._unfinished.pop((label, name), None)
         previous = self.store.learned(name).learner if refine else unfinished or self.store.last_learner
@@ -194,7 +194,7 @@ class Recovery:
         self.reporter.emit("learned", format_operator(new))
         return True
 
-    def _sibling_tasks(self, layout: Layout, failure: Failure, start: StartState, before: State,
+    def _sibling_tasks(self, layout: Layout, failure: Failure, start: StartState, failed_goal, before: State,
                        infos: tuple[dict, dict, dict]) -> list:
         """More (start, goal) tasks where the failed operator's executor is one env action
         naming a parameter (``approach {to}``): what RL learns for it stands for every
@@ -204,21 +204,20 @@ class Recovery:
         it in the KB's plan from where the episode began, from the state the plan reaches
         there (toward a tree from the table: 3 of the last 100 maps failed so without it)."""
         executor, op = self.store.get(failure.operator), self.kb.operators[failure.operator]
-        if (template := lifted_template(executor)) is None:
+        if lifted_template(executor) is None:
             return []
         if failure_scope(op, failure.args, executor.actions(failure.args), set(self.kb.actions)):
             return []  # what it learns stands for the failed grounding only (``approach air``)
-        context = sorted({x for atom in before.atoms for x in atom.args})
         steps = [(before, args) for action in sorted(self.kb.actions)
-                 for args in groundings(op, template, action, context) if args != failure.args]
+                 for name, args in self.store.carried_out_by(self.kb, action, before)
+                 if name == failure.operator and args != failure.args]
         like = {**infos[2], "states": {k: v for info in infos for k, v in (info.get("states") or {}).items()}}
         plan = self.gaps.planner.solve(self.kb, init=(state := self.detector.state(infos[0])))
         for step in plan.plan if plan.solved else ():
             if step.operator == failure.operator:
                 steps.append((state, step.args))
             state = self.kb.apply(step.operator, step.args, state)
-        tasks, posed = [], {(start.key(), layout.goal(before, self.kb.apply(failure.operator, failure.args,
-                                                                            before)).vector().tobytes())}
+        tasks, posed = [], {(start.key(), failed_goal.vector().tobytes())}
         for state, args in steps:
             if not self.kb.applicable(failure.operator, args, state):
                 continue

@@ -78,7 +78,7 @@ class ExecutorTrainer:
         evidence, rate, tested = collect_evidence(learner, mdp, episodes, seed=self.seed, threshold=threshold)
         first = episodes
         spent = record.steps + tested
-        while rate < self.budget.success_threshold and spent < total:
+        while rate < threshold and spent < total:
             floor = learner.config.exploration_final_eps
             learner.config = replace(learner.config, total_steps=total - spent, exploration_initial_eps=floor,
                                      min_steps=min(max(ROUND, tested), total - spent))

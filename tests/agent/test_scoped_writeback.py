@@ -103,7 +103,9 @@ def _sibling_tasks(agent, failed_args):
     start = facing(agent.detector.state(info), failed_args[0])
     failure = check(kb, "approach", failed_args, start, start, any_effect=False, reason="")
     first = StartState.from_info({**info, "facing": failed_args[0]})
-    return kb, start, first, agent.recovery._sibling_tasks(Layout(kb), failure, first, start, (info, info, info))
+    layout = Layout(kb)
+    goal = layout.goal(start, kb.apply("approach", failed_args, start))
+    return kb, start, first, agent.recovery._sibling_tasks(layout, failure, first, goal, start, (info, info, info))
 
 
 def test_an_executor_that_stands_for_every_approach_is_trained_on_every_target(planner):
