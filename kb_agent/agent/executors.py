@@ -130,6 +130,7 @@ class LearnedExecutor:
     goal_operator: str  # whose effects are the goal: the initial-domain operator it stands in for
     max_steps: int = 60
     template: tuple[str, ...] = ()
+    first: tuple[str, ...] = ()  # env action templates tried before the policy (see _known_first)
 
     def actions(self, args: tuple[str, ...]) -> list[str]:
         return []  # a policy's actions depend on what it sees
@@ -143,8 +144,24 @@ class LearnedExecutor:
     def run(self, session: Session, args: tuple[str, ...]) -> Outcome:
         layout = Layout(self.kb)
         goal = self.goal(layout, args, session.state)
+        tried = self._known_first(session, args)
+        if goal.reached(layout.feature_values(session.state)):
+            return Outcome(True, tried)
         steps, reached = run_policy(session, self.learner, layout, goal, self.max_steps)
-        return Outcome(reached, steps, "" if reached else "the learned policy did not reach its goal")
+        return Outcome(reached, tried + steps, "" if reached else "the learned policy did not reach its goal")
+
+    def _known_first(self, session: Session, args: tuple[str, ...]) -> int:
+        """The superseded operator's own actions (``first``), where its failure left the world
+        as it was: the learned policy is its repair, for where it is refused, not its
+        replacement where it still works (fence: `approach crafting_table` has a path on most
+        maps; the policy, trained mostly to reach trees behind fences, wandered there, breaking
+        trees and crafting the planks into sticks until no plan was left). Steps taken."""
+        steps = 0
+        for action in ScriptedExecutor(self.kb, self.operator, self.first).actions(args) if self.first else ():
+            if session.done or not session.step(action):
+                break
+            steps += 1
+        return steps
 
 
 def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, max_steps: int) -> tuple[int, bool]:

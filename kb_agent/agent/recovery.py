@@ -31,7 +31,7 @@ from kb_agent.agent.executors import Session, lifted_template
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.mdp import StartState
 from kb_agent.agent.methods import LearningBudget, Method
-from kb_agent.agent.monitor import Failure
+from kb_agent.agent.monitor import Failure, FailureKind
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.rl import ExecutorTrainer, exploration_weights, focus
 from kb_agent.agent.store import ExecutorStore
@@ -238,6 +238,8 @@ class Recovery:
                             self.detector.names.inventory, scope)
         op = learn_operator(self.kb, failed, failure.args, evidence, name, provenance, scope)
         op = op.with_meta(success_rate=round(record.evaluation, 2), learn_steps=record.steps)
+        if failure.kind is FailureKind.PRECONDITION and not scope and executor is not None and executor.template:
+            op = op.with_meta(first=", ".join(executor.template))  # refused, so trying it first costs a step
         self.kb.add_operator(op)
         if scope:
             self.kb.replace_operator(failure.operator, narrowed(failed, scope), provenance)

@@ -49,8 +49,9 @@ class ExecutorStore:
         self.executors[name] = ScriptedExecutor(self.kb, name, (self.kb.operators[name].meta.action,))
 
     def add_learned(self, name: str, learner: Learner, evidence: Evidence, tasks: list) -> None:
+        first = self.kb.operators[name].meta.first
         self.executors[name] = LearnedExecutor(self.kb, name, learner, root_operator(self.kb, name),
-                                               self.episode_steps)
+                                               self.episode_steps, first=tuple(first.split(", ")) if first else ())
         self.evidence[name], self.tasks[name] = evidence, tasks
         self.last_learner = learner
 

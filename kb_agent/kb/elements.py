@@ -113,6 +113,7 @@ class OperatorMeta:
     success_rate: float | None = None  # greedy success of its executor when written back
     learn_steps: int | None = None  # env steps its executor learned for
     executor: str | None = None  # the executor's checkpoint, relative to the domain folder
+    first: str | None = None  # env actions (templates, ", "-joined) tried before a learned policy
 
     def items(self) -> list[tuple[str, int | float | str]]:
         """The facts that are set, in field order."""

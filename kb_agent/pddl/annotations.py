@@ -3,7 +3,7 @@
 Provenance of every element that is not ``initial``, placeholder slot capacities and fills,
 the primitive env actions the agent knows, and operator meta (what a learned operator
 supersedes, the env action an observed one is carried out by, support, success rate,
-executor checkpoint). Any PDDL reader, UP and ENHSP included, sees them as comments.
+executor checkpoint, the env actions its policy is tried after). Any PDDL reader, UP and ENHSP included, sees them as comments.
 Names that may hold spaces (env actions such as ``approach axe``) come last on their line.
 """
 
@@ -49,7 +49,7 @@ def format_annotations(kb: KnowledgeBase, objects: bool) -> list[str]:
             if element.provenance != INITIAL and (kind != "entity" or element.constant):
                 lines.append(f";;@ provenance {kind} {name} {_word(element.provenance)}")
     for name, op in kb.operators.items():
-        lines += [f";;@ meta operator {name} {_word(k)} {_last(_word(v) if k != 'action' else v)}"
+        lines += [f";;@ meta operator {name} {_word(k)} {_last(_word(v) if k not in ('action', 'first') else v)}"
                   for k, v in op.meta.items()]
     return lines
 

@@ -447,3 +447,40 @@ def test_an_attempt_that_fell_short_is_trained_on_by_the_next(planner):
     assert len(calls) == 2 and not any(reached for *_, reached in calls)  # 300 steps: too few for break
     assert calls[0][0] is None and not calls[0][1]
     assert calls[1][0] is calls[0][2] and calls[1][1]
+
+
+class _Asked:
+    """A policy that turns left, and counts how often it was asked."""
+
+    def __init__(self, action: int):
+        self.action, self.asked = action, 0
+
+    def act(self, obs, action_mask=None, greedy=False):
+        self.asked += 1
+        return self.action
+
+
+def test_a_learned_executor_tries_the_operator_it_repairs_first(pogostick_kb):
+    """Written back after the world refused its operator, a learned executor first takes
+    that operator's own actions, and its policy acts only where they did not reach the goal:
+    the repair is for where the known skill is refused (fence: a tree behind fences), not
+    for where it still works (the crafting table in the open)."""
+    from kb_agent.agent.executors import LearnedExecutor
+
+    kb = pogostick_kb
+    session = Session(make_env(POGOSTICK), Detector(kb))
+    session.reset(seed=0)
+    for action in session.info["action_names"]:
+        kb.add_action(action, "initial")
+    policy = _Asked(Layout(kb).action_index["left"])
+    executor = LearnedExecutor(kb, "approach", policy, "approach", max_steps=3, first=("approach {to}",))
+    outcome = executor.run(session, ("air", "crafting_table"))
+    assert outcome.completed and outcome.steps == 1 and policy.asked == 0
+    assert session.info["facing"] == "crafting_table"
+
+    session.reset(seed=0, options={"world": {"tree": 0}})  # nothing to approach: refused, then the policy
+    outcome = executor.run(session, ("air", "tree"))
+    assert not outcome.completed and outcome.steps == 1 + 3 and policy.asked == 3
+    assert [t.action for t in session.transitions[-4:]] == ["approach tree", "left", "left", "left"]
+    plain = LearnedExecutor(kb, "approach", policy, "approach", max_steps=3)  # no `first`: the policy alone
+    assert plain.run(session, ("air", "crafting_table")).steps == 3 and policy.asked == 6
