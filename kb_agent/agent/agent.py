@@ -120,9 +120,10 @@ class Agent:
         self.models.follow(self.kb)
         return session
 
-    def run_episode(self, env, seed: int | None = None, learn: bool = True) -> EpisodeResult:
-        """One task episode: plan, act, and (when ``learn``) recover from failures; without
-        learning, a step that changed the world otherwise than the KB said is replanned from."""
+    def run_episode(self, env, seed: int | None = None, learn: bool = True, surprises: bool = True) -> EpisodeResult:
+        """One task episode: plan, act, and (when ``learn``) recover from failures and (when
+        ``surprises`` too) revise the models a surprise contradicts; without learning, a step
+        that changed the world otherwise than the KB said is replanned from."""
         session = self.start(env, seed)
         episode_start = session.info  # a gap closed by models must be closed from here too
         result = EpisodeResult(False, 0)
@@ -150,7 +151,7 @@ class Agent:
             result.failures.append(failure)
             if not failure.blocking:
                 self.reporter.emit("event", f"unexpected effect of {failure.operator}: {', '.join(failure.unexpected)}")
-                if learn and self.recovery.revise(self.label, failure, session.transitions):
+                if learn and surprises and self.recovery.revise(self.label, failure, session.transitions):
                     result.learned += self.records[-1].operators
                 continue
             if not learn and failure.kind is not FailureKind.PRECONDITION:

@@ -26,7 +26,7 @@ class HERAgent(Agent):
         self.task_executor: Learner | None = None
         self._task_label: str | None = None  # the novelty it last learned for
 
-    def run_episode(self, env, seed: int | None = None, learn: bool = True) -> EpisodeResult:
+    def run_episode(self, env, seed: int | None = None, learn: bool = True, surprises: bool = True) -> EpisodeResult:
         session = self.start(env, seed)
         self.adopt_unknowns(session.info, actions=True)  # what the policy sees needs slots too
         layout = Layout(self.kb)

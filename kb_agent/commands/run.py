@@ -18,6 +18,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=at_least(0), default=0)
     add_budget_arguments(parser)
     parser.add_argument("--episodes", type=at_least(1), default=3, help="task episodes per stage the agent may learn in")
+    parser.add_argument("--confirm-episodes", type=at_least(0), default=20,
+                        help="then, where RL learned an executor, task episodes it is used in (learning on)")
     parser.add_argument("--eval-episodes", type=at_least(1), default=100)
     parser.add_argument("--run-dir", help="where the run is kept (default runs/<domain>-<method>-s<seed>)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
@@ -34,7 +36,8 @@ def run(args: argparse.Namespace) -> int:
     if args.curriculum:
         curriculum = load_curriculum(args.curriculum)
     elif args.domain:
-        curriculum = from_novelties(args.domain, args.novelty, episodes=args.episodes)
+        curriculum = from_novelties(args.domain, args.novelty, episodes=args.episodes,
+                                    confirm=args.confirm_episodes)
     else:
         raise KBAgentError("give a DOMAIN folder (with --novelty NAME ...) or --curriculum FILE")
     config = RunConfig(method=args.method, seed=args.seed, eval_episodes=args.eval_episodes,

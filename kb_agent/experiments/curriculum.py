@@ -9,6 +9,7 @@ on top of those before (they stack, as in the paper: axe, then dynamite, then fi
       - novelty: dynamite
       - novelty: fire
         episodes: 5        # task episodes the agent may learn in (default 3)
+        confirm: 20        # then, if RL learned an executor, episodes it is used in (default 20)
 
 An optional ``sweep:`` block says who runs it and how it is measured (:class:`SweepSpec`);
 ``kb-agent sweep`` reads it, ``kb-agent run`` ignores it, and it is no part of a run's
@@ -33,6 +34,11 @@ class Stage(BaseModel):
     model_config = ConfigDict(extra="forbid")
     novelty: str | None = None  # None: the world as the domain folder describes it
     episodes: int = Field(3, ge=1)
+    # an executor learned by RL passed its greedy test in the MDP posed at its failure, whose
+    # starts are that failure's inventory on new maps; where plans on other maps reach it
+    # (other counts, other sides of the trader) it is put to use in this many more task
+    # episodes, learning on, so that a failure there is refined before the evaluation
+    confirm: int = Field(20, ge=0)
 
     @property
     def label(self) -> str:
@@ -107,11 +113,11 @@ class Curriculum(BaseModel):
         return domain_dir(self.domain)
 
 
-def from_novelties(domain: str | Path, novelties: list[str], episodes: int = 3,
+def from_novelties(domain: str | Path, novelties: list[str], episodes: int = 3, confirm: int = 20,
                    with_initial: bool = True) -> Curriculum:
     """A curriculum of the plain world (optionally) then the novelties in order."""
-    stages = ([Stage(novelty=None, episodes=1)] if with_initial else [])
-    stages += [Stage(novelty=n, episodes=episodes) for n in novelties]
+    stages = ([Stage(novelty=None, episodes=1, confirm=confirm)] if with_initial else [])
+    stages += [Stage(novelty=n, episodes=episodes, confirm=confirm) for n in novelties]
     return Curriculum(domain=str(domain), stages=stages)
 
 

@@ -28,7 +28,7 @@ from kb_agent.agent import Agent, LearningBudget, QuietReporter, agent_class, ge
 from kb_agent.agent.methods import DEFAULT_METHOD
 from kb_agent.errors import KBAgentError
 from kb_agent.files import append_record
-from kb_agent.experiments.curriculum import Curriculum
+from kb_agent.experiments.curriculum import Curriculum, Stage
 from kb_agent.experiments.probes import EPISODE_GIF, film_episode, measure_forgetting, probe_success
 from kb_agent.experiments.rundir import StageResult, claim, finished, load_results, save_knowledge, stage_dir
 
@@ -105,7 +105,7 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
         began = stage_dir(run_dir, index - 1, results[-1].stage) if results else domain
         jump = probe_success(began, make_env(domain, novelties, max_steps=config.max_steps), index, config, probes)
         env = make_env(domain, novelties, max_steps=config.max_steps)
-        result = run_stage(agent, env, index, stage.label, novelties, stage.episodes, config, reporter)
+        result = run_stage(agent, env, index, stage, novelties, config, reporter)
         result.jump_start = jump
         out = stage_dir(run_dir, index, stage.label)
         save_knowledge(agent, out, domain, previous=results[-1] if results else None, result=result)
@@ -154,26 +154,43 @@ class _Shared:
         return self
 
 
-def run_stage(agent: Agent, env, index: int, label: str, novelties: list[str], episodes: int,
-              config: RunConfig, reporter: QuietReporter) -> StageResult:
+def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str], config: RunConfig,
+              reporter: QuietReporter) -> StageResult:
     """Learning episodes (until one succeeds with nothing new to learn, once the novelty has
-    shown itself), then evaluation. Every env step of the learning episodes (and of what
-    they learn in) counts for the stage. A novelty that has not shown itself yet (nothing
-    failed, nothing surprised) may on other maps: two rooms whose first map held every
-    target on the agent's side; the stage's episodes go on."""
+    shown itself; then, if RL learned an executor, ``stage.confirm`` more that use it), then
+    evaluation. Every env step of the learning episodes (and of what they learn in) counts
+    for the stage. A novelty that has not shown itself yet (nothing failed, nothing
+    surprised) may on other maps: two rooms whose first map held every target on the
+    agent's side; the stage's episodes go on."""
     env = StepCounter(env)
+    label = stage.label
     agent.enter_novelty(label)
     start, planner = time.perf_counter(), agent.planner
     counts = (planner.calls, planner.engine_runs, planner.timeouts, planner.seconds)
     before = agent.kb.snapshot()
     first_record = len(agent.records)
     reporter.emit("message", f"\n== stage {index}: {label} (novelties: {', '.join(novelties) or 'none'})")
-    for episode in range(episodes):
-        outcome = agent.run_episode(env, seed=seeds.learning_episode(config.seed, index, episode), learn=True)
-        reporter.emit("event", f"learning episode {episode}: {'success' if outcome.success else 'failure'} "
+
+    def learn(episode: int, kind: str, surprises: bool = True):
+        outcome = agent.run_episode(env, seed=seeds.learning_episode(config.seed, index, episode), learn=True,
+                                    surprises=surprises)
+        reporter.emit("event", f"{kind} episode {episode}: {'success' if outcome.success else 'failure'} "
                       f"in {outcome.steps} steps, learned {outcome.learned or 'nothing'}")
+        return outcome
+
+    for episode in range(stage.episodes):
+        outcome = learn(episode, "learning")
         if outcome.success and not outcome.learned and len(agent.records) > first_record:
             break
+    # confirming episodes put what was learned to use: a failure in them is learned from (an
+    # executor refined where it failed), a surprise that blocks nothing is replanned from, as in
+    # evaluation; a world that moves by itself would otherwise have them all to teach
+    # coincidences as rules (wandering trader seed 4: the trader stepped in front as a plank
+    # was selected, a rule said so, the planner planned with it from where no plank was; 0.00).
+    # The pure-HER baseline's one policy has no plan to be used in, nor anything refined in use
+    if agent.plans and any(r.closed_by == "rl" for r in agent.records[first_record:]):
+        for episode in range(stage.episodes, stage.episodes + stage.confirm):
+            learn(episode, "confirming", surprises=False)
     records = agent.records[first_record:]
     env_steps = env.counts.steps
     successes = sum(agent.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k),

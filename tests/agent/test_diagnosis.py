@@ -81,6 +81,18 @@ def test_an_unexpected_beneficial_effect_is_reported_not_blocking(planner):
     assert not any(f.blocking for f in result.failures)
 
 
+def test_a_surprise_is_learned_from_only_where_surprises_are_asked_for(planner):
+    """Learning on, a surprise revises the models; in a confirming episode (``surprises``
+    off) it is replanned from, as learning off: what the episode is for is failures."""
+    env = make_env(POGOSTICK, ["double_logs"])
+    for surprises, learns in ((False, False), (True, True)):
+        agent = Agent.from_domain(POGOSTICK, planner=planner)
+        agent.enter_novelty("double_logs")
+        result = agent.run_episode(env, seed=1, learn=True, surprises=surprises)
+        assert result.success and ("break", FailureKind.UNEXPECTED_EFFECT) in {(f.operator, f.kind) for f in result.failures}
+        assert bool(result.learned) is learns, result.learned
+
+
 def test_new_entities_without_failure_are_still_seen(planner):
     agent = Agent.from_domain(POGOSTICK, planner=planner)
     _, info = make_env(POGOSTICK, ["chest"]).reset(seed=0)

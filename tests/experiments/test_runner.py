@@ -53,10 +53,10 @@ def test_learning_episodes_go_on_until_the_novelty_has_shown_itself(tmp_path, mo
     learning = []
     real = Agent.run_episode
 
-    def counted(self, env, seed=None, learn=True):
+    def counted(self, env, seed=None, learn=True, surprises=True):
         if learn:
             learning.append(self.label)
-        return real(self, env, seed=seed, learn=learn)
+        return real(self, env, seed=seed, learn=learn, surprises=surprises)
 
     monkeypatch.setattr(Agent, "run_episode", counted)
     curriculum = from_novelties(POGOSTICK, ["chest", "axe_to_break"], episodes=3)
@@ -163,3 +163,32 @@ def test_a_diagnosis_reads_as_one_sentence():
                                  "new actions: approach axe, select axe")
     assert diagnosis_line({"operator": None, "args": [], "kind": None, "unknown": {"entities": ["pine"]}}) == \
         "diagnosis: no plan; new entities: pine"
+
+
+def test_an_executor_learned_by_rl_is_put_to_use_before_the_evaluation(tmp_path, monkeypatch):
+    """An RL executor passed its greedy test from its failure's starts only; plans on other
+    maps reach it otherwise (trade at arm's length, seed 0: 9 of 100 evaluation maps failed
+    where its MDP's greedy test passed 99 of 100). A stage where RL learned one runs
+    ``confirm`` more learning episodes, on maps of their own, that learn from failures but
+    replan from surprises; one closed without RL does not.
+    (double_logs surprises in its first episode, so its second ends the learning episodes.)"""
+    from kb_agent import seeds
+    from kb_agent.agent import Agent
+    from kb_agent.agent.records import LearningRecord
+
+    played, real = [], Agent.run_episode
+
+    def watched(self, env, seed=None, learn=True, surprises=True):
+        if learn and self.label == "double_logs":
+            played.append((seed, surprises))
+            if rl and len(played) == 1:  # as if RL had closed a gap here
+                self.recovery.records.append(LearningRecord("double_logs", "break", None, 0, 0, True, 0.0, []))
+        return real(self, env, seed=seed, learn=learn, surprises=surprises)
+
+    monkeypatch.setattr(Agent, "run_episode", watched)
+    curriculum = from_novelties(POGOSTICK, ["double_logs"], episodes=2, confirm=3)
+    for rl, episodes in ((True, 2 + 3), (False, 2)):
+        played.clear()
+        run_curriculum(curriculum, CONFIG, tmp_path / str(rl))
+        # the confirming ones replan from a surprise, as the evaluation does, and learn from failures
+        assert played == [(seeds.learning_episode(0, 1, k), k < 2) for k in range(episodes)]
