@@ -56,6 +56,8 @@ class ExecutorTrainer:
                                seed=seed, previous=previous if transfer or refine else None)
         if refine and "exploration_initial_eps" not in self.budget.overrides:
             learner.config = replace(learner.config, exploration_initial_eps=REFINE_EPSILON)
+        if refine and previous is not None and hasattr(learner, "take_replay"):
+            learner.take_replay(previous)
         progress = self.reporter.learning(label, self.budget.total_steps)
         callback = progress if stop is None else (lambda p: progress(p) is not False and not stop(p.steps))
         try:

@@ -230,6 +230,20 @@ class DQN:
         return ReplayBuffer(self.config.buffer_size, self.input_dim, self.n_actions, self.rng,
                             success_share=self.config.success_share)
 
+    def take_replay(self, other: object) -> None:
+        """Start from a copy of ``other``'s replay: a learner trained on from ``other``'s
+        weights keeps the transitions those were learned from, so what it learns from a new
+        start does not crowd out what it knew (an empty replay of the new tasks' episodes
+        alone drifted: a planting executor refined after one failure then failed on 3 of 100
+        maps it had passed)."""
+        if type(other) is type(self) and len(other.buffer):
+            # the arrays, not what the buffer was told of its env (HER's reward function is
+            # a method of the old MDP; `learn` tells it the new one)
+            memo = {id(other.buffer.rng): self.rng}
+            if hasattr(other.buffer, "compute_reward"):
+                memo[id(other.buffer.compute_reward)] = None
+            self.buffer = copy.deepcopy(other.buffer, memo)
+
     def _begin(self, env: gym.Env) -> None:
         """Hook called at the start of `learn`, once the env has been checked."""
         self.buffer.episode_length = 0  # an episode cut short by the last call is no episode

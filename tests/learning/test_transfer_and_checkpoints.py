@@ -23,6 +23,23 @@ def trained(fast_config) -> HER:
     return learner
 
 
+def test_a_learner_trained_on_can_keep_the_replay_it_learned_from(trained, fast_config):
+    """A refined executor keeps its old transitions (a copy: the old learner's stay its own),
+    not the old env's reward function, and samples them with its own random stream."""
+    successor = HER(fast_config(HERConfig, seed=2), obs_dim=4, goal_dim=4, n_actions=4)
+    assert len(successor.buffer) == 0 < len(trained.buffer)
+    successor.take_replay(trained)
+    assert len(successor.buffer) == len(trained.buffer)
+    assert np.array_equal(successor.buffer.observations, trained.buffer.observations)
+    assert successor.buffer.observations is not trained.buffer.observations
+    assert successor.buffer.rng is successor.rng and successor.buffer.compute_reward is None
+    successor.learn(BitFlipEnv(4))  # learn tells the buffer its new env's reward
+    assert successor.buffer.compute_reward is not None and len(successor.buffer) > len(trained.buffer)
+    other = DQN(fast_config(), obs_dim=8, n_actions=4)
+    other.take_replay(trained)  # another kind of learner: nothing to take
+    assert len(other.buffer) == 0
+
+
 def test_transfer_copies_weights_into_a_new_learner(trained, fast_config):
     successor = HER(fast_config(HERConfig, seed=2), obs_dim=4, goal_dim=4, n_actions=4)
     assert not np.allclose(successor.q_values(OBS), trained.q_values(OBS))
