@@ -56,6 +56,17 @@ class StartState:
         return options
 
 
+def task_key(task: tuple[StartState | None, Goal]) -> tuple:
+    """What tells two (start, goal) tasks apart."""
+    start, goal = task
+    return (start.key() if start else None, goal.vector().tobytes())
+
+
+def merge_tasks(*lists) -> list:
+    """The tasks of every list, each once, in order."""
+    return list({task_key(task): task for tasks in lists for task in tasks}.values())
+
+
 class ExecutorMDP(gym.Env):
     """A goal-conditioned env over a world env, in the KB's slot layout."""
 

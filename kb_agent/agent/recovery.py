@@ -29,7 +29,7 @@ from kb_agent.agent.diagnosis import Diagnosis, diagnose, diagnose_no_plan
 from kb_agent.agent.encoding import Layout
 from kb_agent.agent.executors import Session, lifted_template
 from kb_agent.agent.inquiry import Inquiry
-from kb_agent.agent.mdp import StartState
+from kb_agent.agent.mdp import StartState, merge_tasks, task_key
 from kb_agent.agent.methods import LearningBudget, Method
 from kb_agent.agent.monitor import Failure, FailureKind
 from kb_agent.agent.reporter import QuietReporter
@@ -155,8 +155,9 @@ class Recovery:
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True
         start = StartState.from_info(start_info)
-        tasks = (self.store.tasks[name] if refine else
-                 [(start, goal)] + self._sibling_tasks(layout, failure, start, goal, before, infos))
+        tasks = [(start, goal)] + self._sibling_tasks(layout, failure, start, goal, before, infos)
+        if refine:  # on what it was trained on, and on where it has now failed (dropped by 893e059)
+            tasks = merge_tasks(self.store.tasks[name], tasks)
         # an attempt on this failure that fell short left a learner: the next one trains on from it
         unfinished = None if refine else self._unfinished.pop((label, name), None)
         previous = self.store.learned(name).learner if refine else unfinished or self.store.last_learner
@@ -217,13 +218,13 @@ class Recovery:
             if step.operator == failure.operator:
                 steps.append((state, step.args))
             state = self.kb.apply(step.operator, step.args, state)
-        tasks, posed = [], {(start.key(), failed_goal.vector().tobytes())}
+        tasks, posed = [], {task_key((start, failed_goal))}
         for state, args in steps:
             if not self.kb.applicable(failure.operator, args, state):
                 continue
             goal = layout.goal(state, self.kb.apply(failure.operator, args, state))
             task = StartState.from_info(self.detector.info(state, like)) if state != before else start
-            if (goal.at_least.any() or goal.at_most.any()) and (key := (task.key(), goal.vector().tobytes())) not in posed:
+            if (goal.at_least.any() or goal.at_most.any()) and (key := task_key((task, goal))) not in posed:
                 posed.add(key)
                 tasks.append((task, goal))
         return tasks

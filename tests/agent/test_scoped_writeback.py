@@ -132,3 +132,45 @@ def test_an_executor_learned_for_one_grounding_is_trained_on_it_alone(planner):
     agent = Agent.from_domain(POGOSTICK, planner=planner)
     assert _sibling_tasks(agent, ("tree", "air"))[3] == []  # approach air: no such action, scoped
 
+
+
+class _Captured(Exception):
+    pass
+
+
+def test_a_refinement_trains_on_where_the_executor_failed_and_on_what_it_learned_from(planner):
+    """An executor learned in this novelty that fails from a new state is refined on its old
+    tasks and on that state. 893e059 dropped the new one: each refinement trained on the old
+    tasks alone, and the start it had failed from was never practised (the wide saplings, seed
+    4: refined in a confirming episode, then 3 of 100 evaluation maps failed)."""
+    from kb_agent.agent import LearningBudget
+
+    agent = Agent.from_domain(POGOSTICK, method="rapid_dqn", planner=planner,
+                              budget=LearningBudget(total_steps=300, action_models=False))
+    op = _write_back_after(agent, ("crafting_table", "tree"))
+    kb, layout = agent.kb, Layout(agent.kb)
+    info = make_env(POGOSTICK).reset(seed=0)[1]
+    old_start = StartState.from_info({**info, "facing": "crafting_table"})
+    at_table = facing(agent.detector.state(info), "crafting_table")
+    old = (old_start, layout.goal(at_table, kb.apply("approach", ("crafting_table", "tree"), at_table)))
+    agent.store.tasks[op.name] = [old]
+    here = {**info, "facing": "air"}
+    before = agent.detector.state(here)
+    failure = check(kb, "approach", ("air", "tree"), before, before, any_effect=False, reason="")
+    failure = replace(failure, operator=op.name)
+    seen = []
+
+    def train(label, attempt, layout, tasks, env, previous, transfer, weights, stop=None, refine=False):
+        seen.append((tasks, refine))
+        raise _Captured
+
+    agent.trainer.train = train
+    try:
+        agent.recovery.recover("fire", failure, (here, here, here), make_env(POGOSTICK))
+    except _Captured:
+        pass
+    (tasks, refine), = seen
+    assert refine
+    starts = [start.facing for start, _ in tasks]
+    assert starts[0] == "crafting_table" and "air" in starts  # the old task kept, the new failure added
+    assert len({(s.key(), g.vector().tobytes()) for s, g in tasks}) == len(tasks)
