@@ -12,13 +12,13 @@ from __future__ import annotations
 import itertools
 import re
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Iterator, Protocol
+from typing import TYPE_CHECKING, Any, Callable, Iterator, Protocol
 
 import gymnasium as gym
 
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout
-from kb_agent.kb import KnowledgeBase, Operator, State
+from kb_agent.kb import FluentRef, KnowledgeBase, Operator, State
 
 if TYPE_CHECKING:
     from kb_agent.agent.action_models import TransitionLog
@@ -71,6 +71,39 @@ class Session:
         if self.log is not None:
             self.log.add(action, before, after)
         return True
+
+
+@dataclass(frozen=True)
+class Reserve:
+    """What a learned executor leaves for the rest of the plan: the least amount of each
+    fluent that the KB's plan from its step on needs (``Recovery._reserve``). An env action
+    the KB says takes one of them below that amount, from at or above it, is held back while
+    the policy acts (in its MDP too). The operator's effects are the policy's goal, and a
+    policy rewarded for them alone spends on the way what the plan needs next (the narrow
+    saplings, seed 0: planting beside the trader, the policy crafted the pogo stick's planks
+    into sticks on 3 of 100 evaluation maps, and no plan was left)."""
+
+    keep: tuple[tuple[FluentRef, float], ...] = ()
+
+    def __bool__(self) -> bool:
+        return bool(self.keep)
+
+    def text(self) -> str | None:
+        """The operator meta's form: ``inventory plank 2, world tree 1``."""
+        return ", ".join(" ".join([ref.fluent, *ref.args, f"{amount:g}"]) for ref, amount in self.keep) or None
+
+    @classmethod
+    def parse(cls, text: str | None) -> Reserve:
+        keep = []
+        for part in (text or "").split(", "):
+            if part.strip():
+                symbol, *args, amount = part.split()
+                keep.append((FluentRef(symbol, tuple(args)), float(amount)))
+        return cls(tuple(keep))
+
+    def broken(self, before: State, after: State) -> bool:
+        """Whether going from ``before`` to ``after`` takes a kept fluent below its amount."""
+        return any((after.values.get(ref) or 0) < amount <= (before.values.get(ref) or 0) for ref, amount in self.keep)
 
 
 @dataclass
@@ -131,6 +164,7 @@ class LearnedExecutor:
     max_steps: int = 60
     template: tuple[str, ...] = ()
     first: tuple[str, ...] = ()  # env action templates tried before the policy (see _known_first)
+    hold: Callable[[State], set[str]] | None = None  # env actions held back in a state (see Reserve)
 
     def actions(self, args: tuple[str, ...]) -> list[str]:
         return []  # a policy's actions depend on what it sees
@@ -147,7 +181,7 @@ class LearnedExecutor:
         tried = self._known_first(session, args)
         if goal.reached(layout.feature_values(session.state)):
             return Outcome(True, tried)
-        steps, reached = run_policy(session, self.learner, layout, goal, self.max_steps)
+        steps, reached = run_policy(session, self.learner, layout, goal, self.max_steps, self.hold)
         return Outcome(reached, tried + steps, "" if reached else "the learned policy did not reach its goal")
 
     def _known_first(self, session: Session, args: tuple[str, ...]) -> int:
@@ -164,9 +198,11 @@ class LearnedExecutor:
         return steps
 
 
-def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, max_steps: int) -> tuple[int, bool]:
+def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, max_steps: int,
+               hold: Callable[[State], set[str]] | None = None) -> tuple[int, bool]:
     """Act greedily with a learned policy until the goal holds, the episode ends or
-    ``max_steps`` pass; returns (steps taken, goal reached)."""
+    ``max_steps`` pass, never taking what ``hold`` holds back; returns (steps taken, goal
+    reached)."""
     dead_ends, cycles = DeadEnds(), Cycles()
     for step in range(max_steps + 1):
         state = session.state
@@ -178,12 +214,19 @@ def run_policy(session: Session, learner: Learner, layout: Layout, goal: Goal, m
         obs = {"observation": layout.observation(session.obs, session.info, values),
                "desired_goal": goal.vector(), "achieved_goal": goal.achieved(values)}
         mask = cycles.mask(obs, dead_ends.mask(obs, layout.action_mask(session.info["action_names"])))
+        if hold is not None:
+            mask = held_back(mask, layout, hold(state))
         action = learner.act(obs, action_mask=mask, greedy=True)
         cycles.took(obs, action)
         session.step(layout.actions[action])
         if not session.info["action_effect"]:
             dead_ends.add(obs, action)
     return max_steps, False
+
+
+def held_back(mask, layout: Layout, actions: set[str]):
+    """``mask`` with the env ``actions`` masked too, unless that leaves nothing."""
+    return _without(mask, sorted(layout.action_index[a] for a in actions if a in layout.action_index))
 
 
 def _without(mask, actions):

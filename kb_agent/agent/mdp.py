@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 import gymnasium as gym
 import numpy as np
@@ -21,7 +21,8 @@ import numpy as np
 from kb_agent.agent.archive import Archive, Entry
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout, compute_reward
-from kb_agent.agent.executors import DeadEnds
+from kb_agent.agent.executors import DeadEnds, held_back
+from kb_agent.kb import State
 
 
 RECENT = 20  # real episodes whose outcomes set the practice share
@@ -74,7 +75,8 @@ class ExecutorMDP(gym.Env):
 
     def __init__(self, world: gym.Env, layout: Layout, detector: Detector,
                  tasks: list[tuple[StartState | None, Goal]], max_steps: int = 50, seed: int = 0,
-                 hindsight_subgoals: bool = True, return_share: float = 0.0, log=None, new: set[str] = frozenset()):
+                 hindsight_subgoals: bool = True, return_share: float = 0.0, log=None, new: set[str] = frozenset(),
+                 hold: Callable[[State], set[str]] | None = None):
         if not tasks:
             raise ValueError("an ExecutorMDP needs at least one (start, goal) task")
         self.world, self.layout, self.detector = world, layout, detector
@@ -87,6 +89,8 @@ class ExecutorMDP(gym.Env):
         self.return_share = return_share
         self._outcomes: deque[bool] = deque(maxlen=RECENT)  # the last real episodes: solved or not
         self.log = log  # a TransitionLog: every step is evidence for action models too
+        self.hold = hold  # env actions held back in a state, as where the executor runs (executors.Reserve)
+        self._held: dict[State, set[str]] = {}  # the KB does not change while an MDP trains
         self._state = None
         self._input: dict | None = None  # the last observation, where a no-op is masked
         self.archive = Archive(set(new), detector.names.facing, detector.names.inventory)
@@ -116,6 +120,10 @@ class ExecutorMDP(gym.Env):
         encoded = {"observation": self.layout.observation(obs, info, values), "achieved_goal": achieved,
                    "desired_goal": desired}
         mask = self._dead_ends.mask(encoded, self.layout.action_mask(info["action_names"]))
+        if self.hold is not None:
+            if state not in self._held:
+                self._held[state] = self.hold(state)
+            mask = held_back(mask, self.layout, self._held[state])
         return encoded, {"is_success": success, "action_mask": mask, "world": info, "state": state}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):

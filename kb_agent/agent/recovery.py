@@ -27,7 +27,7 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import Diagnosis, diagnose, diagnose_no_plan
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.executors import Session, lifted_template
+from kb_agent.agent.executors import Reserve, Session, lifted_template
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.mdp import StartState, merge_tasks, task_key
 from kb_agent.agent.methods import LearningBudget, Method
@@ -165,9 +165,11 @@ class Recovery:
                             self.budget.model_check_every) if self.budget.action_models else None)
         weights = exploration_weights(layout, self.kb, self.budget.exploration_boost,
                                       focus(self.kb, self.store, failure))
+        reserve = self._reserve(failure, before)
         learner, result, mdp = self.trainer.train(label, len(self.records), layout, tasks, env, previous,
                                                   transfer=self.method.transfer, weights=weights, stop=check,
-                                                  refine=refine or unfinished is not None)
+                                                  refine=refine or unfinished is not None,
+                                                  hold=self.store.holding(reserve, {name, root}))
         if check is not None and check.closed:
             self.store.last_learner = learner  # what it learned still seeds the next executor (TL)
             self._record_models(label, name, diagnosis, check.closed, result.steps, result.episodes, started,
@@ -186,14 +188,35 @@ class Recovery:
                                "the KB is left as it was")
             return False
         if refine:
+            self.kb.set_operator_meta(name, keep=reserve.text())
             self.store.retrain(name, learner, evidence, tasks)
             new = remodel(self.kb, name, failure.args, self.store.evidence[name],
                           success_rate=round(record.evaluation, 2))
         else:
-            new = self._write_back(label, failure, learner, evidence, tasks, record)
+            new = self._write_back(label, failure, learner, evidence, tasks, record, reserve)
         record.operators = [new.name]
         self.reporter.emit("learned", format_operator(new))
         return True
+
+    def _reserve(self, failure: Failure, before: State) -> Reserve:
+        """What the executor must leave for the plan: for each fluent, the least amount at
+        ``before`` from which the failed step and the KB's plan after it still apply, by the
+        KB's own model (with less, that plan breaks: the pogo stick's planks crafted into
+        sticks on the way). Nothing where no plan follows."""
+        step = (failure.operator, tuple(failure.args))
+        plan = self.gaps.planner.solve(self.kb, init=self.kb.apply(*step, before))
+        if not plan.solved:
+            return Reserve()
+        steps = [step] + [(s.operator, tuple(s.args)) for s in plan.plan]
+        keep = []
+        for ref, value in sorted(before.values.items(), key=str):
+            if not value or value != int(value):
+                continue
+            least = next((m for m in range(int(value) + 1)
+                          if self.kb.simulate(steps, before.with_changes(values={ref: m}))[1] is None), 0)
+            if least:
+                keep.append((ref, float(least)))
+        return Reserve(tuple(keep))
 
     def _sibling_tasks(self, layout: Layout, failure: Failure, start: StartState, failed_goal, before: State,
                        infos: tuple[dict, dict, dict]) -> list:
@@ -230,7 +253,7 @@ class Recovery:
         return tasks
 
     def _write_back(self, label: str, failure: Failure, learner: Learner, evidence: Evidence, tasks,
-                    record: LearningRecord):
+                    record: LearningRecord, reserve: Reserve = Reserve()):
         provenance, failed = Provenance("learned", label), self.kb.operators[failure.operator]
         executor = self.store.get(failure.operator)
         script = executor.actions(failure.args) if executor is not None else []
@@ -238,7 +261,7 @@ class Recovery:
         name = learned_name(self.kb, failure.operator, failure.args, failure.before,
                             self.detector.names.inventory, scope)
         op = learn_operator(self.kb, failed, failure.args, evidence, name, provenance, scope)
-        op = op.with_meta(success_rate=round(record.evaluation, 2), learn_steps=record.steps)
+        op = op.with_meta(success_rate=round(record.evaluation, 2), learn_steps=record.steps, keep=reserve.text())
         if failure.kind is FailureKind.PRECONDITION and not scope and executor is not None and executor.template:
             op = op.with_meta(first=", ".join(executor.template))  # refused, so trying it first costs a step
         self.kb.add_operator(op)

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Iterator
 
 from kb_agent.agent.executors import (
-    Executor, LearnedExecutor, ScriptedExecutor, groundings, scripted_executors,
+    Executor, LearnedExecutor, Reserve, ScriptedExecutor, groundings, scripted_executors,
 )
 from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.errors import KBAgentError
@@ -49,15 +49,19 @@ class ExecutorStore:
         self.executors[name] = ScriptedExecutor(self.kb, name, (self.kb.operators[name].meta.action,))
 
     def add_learned(self, name: str, learner: Learner, evidence: Evidence, tasks: list) -> None:
-        first = self.kb.operators[name].meta.first
-        self.executors[name] = LearnedExecutor(self.kb, name, learner, root_operator(self.kb, name),
-                                               self.episode_steps, first=tuple(first.split(", ")) if first else ())
+        """A learned operator's executor; what it must leave for the plan is its meta ``keep``."""
+        meta, root = self.kb.operators[name].meta, root_operator(self.kb, name)
+        self.executors[name] = LearnedExecutor(self.kb, name, learner, root, self.episode_steps,
+                                               first=tuple(meta.first.split(", ")) if meta.first else (),
+                                               hold=self.holding(Reserve.parse(meta.keep), {name, root}))
         self.evidence[name], self.tasks[name] = evidence, tasks
         self.last_learner = learner
 
     def retrain(self, name: str, learner: Learner, evidence: Evidence, tasks: list) -> None:
-        """A learned executor trained on: its new policy, tasks and successful runs."""
-        self.learned(name).learner = learner
+        """A learned executor trained on: its new policy, tasks, successful runs and reserve."""
+        executor = self.learned(name)
+        executor.learner = learner
+        executor.hold = self.holding(Reserve.parse(self.kb.operators[name].meta.keep), {name, executor.goal_operator})
         self.tasks[name] = tasks
         for start, end in evidence.runs:
             self.evidence[name].add(start, end)
@@ -86,6 +90,20 @@ class ExecutorStore:
             executor = self.executors.get(name)
             if executor is not None and len(executor.template) == 1:
                 yield from ((name, args) for args in groundings(op, executor.template[0], action, context))
+
+    def holding(self, reserve: Reserve, spare: set[str]):
+        """What a policy with ``reserve`` holds back in a state: the env actions that carry out,
+        by the KB, an applicable operator (not one of ``spare``, the executor's own) taking
+        something kept below its amount. None when nothing is kept."""
+        if not reserve:
+            return None
+
+        def hold(state: State) -> set[str]:
+            return {action for action in self.kb.actions
+                    if any(name not in spare and self.kb.applicable(name, args, state)
+                           and reserve.broken(state, self.kb.apply(name, args, state))
+                           for name, args in self.carried_out_by(self.kb, action, state))}
+        return hold
 
     # --- on disk -----------------------------------------------------------------------
 

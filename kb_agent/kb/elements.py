@@ -114,6 +114,7 @@ class OperatorMeta:
     learn_steps: int | None = None  # env steps its executor learned for
     executor: str | None = None  # the executor's checkpoint, relative to the domain folder
     first: str | None = None  # env actions (templates, ", "-joined) tried before a learned policy
+    keep: str | None = None  # what its executor leaves for the rest of the plan ("fluent arg.. amount", ", "-joined)
 
     def items(self) -> list[tuple[str, int | float | str]]:
         """The facts that are set, in field order."""

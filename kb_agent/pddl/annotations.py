@@ -49,7 +49,7 @@ def format_annotations(kb: KnowledgeBase, objects: bool) -> list[str]:
             if element.provenance != INITIAL and (kind != "entity" or element.constant):
                 lines.append(f";;@ provenance {kind} {name} {_word(element.provenance)}")
     for name, op in kb.operators.items():
-        lines += [f";;@ meta operator {name} {_word(k)} {_last(_word(v) if k not in ('action', 'first') else v)}"
+        lines += [f";;@ meta operator {name} {_word(k)} {_last(_word(v) if k not in ('action', 'first', 'keep') else v)}"
                   for k, v in op.meta.items()]
     return lines
 

@@ -434,8 +434,8 @@ def test_an_attempt_that_fell_short_is_trained_on_by_the_next(planner):
                               budget=LearningBudget(total_steps=300, action_models=False))
     calls, train = [], agent.trainer.train
 
-    def spy(label, attempt, layout, tasks, env, previous, transfer, weights, stop=None, refine=False):
-        learner, result, mdp = train(label, attempt, layout, tasks, env, previous, transfer, weights, stop, refine)
+    def spy(label, attempt, layout, tasks, env, previous, transfer, weights, stop=None, refine=False, **kw):
+        learner, result, mdp = train(label, attempt, layout, tasks, env, previous, transfer, weights, stop, refine, **kw)
         calls.append((previous, refine, learner, result.reached))
         return learner, result, mdp
 

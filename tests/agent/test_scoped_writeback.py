@@ -13,7 +13,8 @@ import numpy as np
 
 from kb_agent.agent import Agent
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.mdp import StartState
+from kb_agent.agent.executors import Reserve
+from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import check
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.writeback import Evidence, failure_scope, learn_operator, narrowed, remodel
@@ -160,7 +161,7 @@ def test_a_refinement_trains_on_where_the_executor_failed_and_on_what_it_learned
     failure = replace(failure, operator=op.name)
     seen = []
 
-    def train(label, attempt, layout, tasks, env, previous, transfer, weights, stop=None, refine=False):
+    def train(label, attempt, layout, tasks, env, previous, transfer, weights, stop=None, refine=False, **_):
         seen.append((tasks, refine))
         raise _Captured
 
@@ -174,3 +175,42 @@ def test_a_refinement_trains_on_where_the_executor_failed_and_on_what_it_learned
     starts = [start.facing for start, _ in tasks]
     assert starts[0] == "crafting_table" and "air" in starts  # the old task kept, the new failure added
     assert len({(s.key(), g.vector().tobytes()) for s, g in tasks}) == len(tasks)
+
+
+def test_an_executor_leaves_what_the_rest_of_the_plan_needs(planner):
+    """The reserve is what the failed step and the KB's plan after it need, by the KB's own
+    model; an env action that, by the KB, takes a kept amount below it is held back, in the
+    MDP the executor learns in and where it runs, and nothing else is."""
+    agent = Agent.from_domain(POGOSTICK, planner=planner)
+    kb, inv = agent.kb, lambda item: FluentRef("inventory", (item,))
+    info = make_env(POGOSTICK).reset(seed=0)[1]
+    agent.meet(info)
+    held = {inv("plank"): 2, inv("stick"): 4, inv("tree_tap"): 1, inv("tree_log"): 3, FluentRef("world", ("tree",)): 1}
+    before = facing(agent.detector.state(info), "air").with_changes(values=held)
+    failure = check(kb, "approach", ("air", "tree"), before, before, any_effect=False, reason="")
+    reserve = agent.recovery._reserve(failure, before)
+    kept = dict(reserve.keep)
+    # the pogo stick's planks and sticks, the tap for its rubber, the tree the tap and the
+    # approach need, the table it is crafted at
+    assert kept == {inv("plank"): 2, inv("stick"): 4, inv("tree_tap"): 1, FluentRef("world", ("tree",)): 1,
+                    FluentRef("world", ("crafting_table",)): 1}
+    assert Reserve.parse(reserve.text()) == reserve
+
+    hold = agent.store.holding(reserve, {"approach"})
+    at_table = facing(before, "crafting_table")
+    assert "craft_stick" in hold(at_table)  # 2 planks -> 0, the pogo stick's
+    assert "craft_plank" not in hold(at_table)  # logs are not kept: nothing after needs them
+    assert "break" in hold(facing(before, "tree"))  # the last tree, which the tap needs
+    assert hold(at_table.with_changes(values={inv("plank"): 6})) == {"craft_tree_tap"}  # planks 6 -> 4 kept; a stick not
+    assert agent.store.holding(Reserve(), {"approach"}) is None
+
+    layout = Layout(kb)
+    start = StartState.from_info({**info, "facing": "crafting_table",
+                                  "inventory": {**info["inventory"], "plank": 2, "stick": 4, "tree_tap": 1}})
+    goal = layout.goal(before, kb.apply("approach", ("air", "tree"), before))
+    mdp = ExecutorMDP(make_env(POGOSTICK), layout, agent.detector, [(start, goal)], max_steps=5, seed=0, hold=hold)
+    _, out = mdp.reset(seed=0)
+    assert out["world"]["facing"] == "crafting_table" and out["world"]["inventory"]["plank"] == 2
+    assert not out["action_mask"][layout.action_index["craft_stick"]]
+    free = ExecutorMDP(make_env(POGOSTICK), layout, agent.detector, [(start, goal)], max_steps=5, seed=0)
+    assert free.reset(seed=0)[1]["action_mask"][layout.action_index["craft_stick"]]

@@ -60,13 +60,15 @@ def test_provenance_slots_meta_and_disabled_operators_survive(pogostick_kb):
     kb.fill_placeholder("action", "approach axe", "diagnosis:axe_to_break")
     kb.disable_operator("break", "learned:axe_to_break")
     learned = replace(kb.operators["craft_plank"], name="learned_plank_1", provenance="learned:axe_to_break")
-    kb.add_operator(learned.with_meta(support=12, success_rate=0.99, first="approach {to}, break"))
+    kb.add_operator(learned.with_meta(support=12, success_rate=0.99, first="approach {to}, break",
+                                      keep="inventory plank 2, world tree 1"))
     text = format_domain(kb)
     assert ";;| (:action break" in text and ";;@ provenance operator learned_plank_1" in text
     again = round_trip(kb)
     assert again == kb, str(kb.diff(again))
     assert again.operators["learned_plank_1"].meta == OperatorMeta(support=12, success_rate=0.99,
-                                                                   first="approach {to}, break")
+                                                                   first="approach {to}, break",
+                                                                   keep="inventory plank 2, world tree 1")
 
 
 def test_unmodelled_sections_are_carried_through_verbatim():
