@@ -2,7 +2,11 @@
 
 Episodes reset the world to new seeded maps with a failure state's inventory, selected
 item, faced entity, entity counts and entity states (as far as the world allows); when an
-executor failed from several states, each episode draws one of them (with its own goal). The goal
+executor failed from several states, each episode draws one of them (with its own goal). A
+start may instead be reached as the task reaches it: a new map, then the steps of the KB's
+plan up to the failed one, each carried out by its executor (``StartState.prefix``, run by the
+``reach`` the MDP is given), so the executor also meets the places the task's own plans lead
+to, not only maps drawn round a faced entity. The goal
 is the failed operator's expected effects; the reward is the relaxed HER reward (0 when the
 goal holds, -1 otherwise). An action that did nothing is masked until the observation changes, so
 an episode never spends itself repeating a no-op. Observations, goals and actions use the KB's placeholder
@@ -12,7 +16,7 @@ layout, so their sizes are fixed across novelties.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 import gymnasium as gym
@@ -37,6 +41,9 @@ class StartState:
     facing: str | None
     world: dict[str, int]
     states: dict[str, list[str]] = field(default_factory=dict)
+    # reached on a new map by these steps (operator, args) of the KB's plan, each carried out
+    # by its executor, where that leads to this state; else set up by the reset options
+    prefix: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
     @classmethod
     def from_info(cls, info: dict[str, Any]) -> StartState:
@@ -46,7 +53,8 @@ class StartState:
     def key(self) -> tuple:
         """A hashable summary, for counting visits."""
         return (tuple(sorted((k, v) for k, v in self.inventory.items() if v)), self.selected, self.facing,
-                tuple(sorted(self.world.items())), tuple(sorted((k, tuple(v)) for k, v in self.states.items())))
+                tuple(sorted(self.world.items())), tuple(sorted((k, tuple(v)) for k, v in self.states.items())),
+                self.prefix)
 
     def options(self) -> dict[str, Any]:
         options: dict[str, Any] = {"inventory": self.inventory, "world": self.world, "states": self.states}
@@ -76,7 +84,8 @@ class ExecutorMDP(gym.Env):
     def __init__(self, world: gym.Env, layout: Layout, detector: Detector,
                  tasks: list[tuple[StartState | None, Goal]], max_steps: int = 50, seed: int = 0,
                  hindsight_subgoals: bool = True, return_share: float = 0.0, log=None, new: set[str] = frozenset(),
-                 hold: Callable[[State], set[str]] | None = None):
+                 hold: Callable[[State], set[str]] | None = None,
+                 reach: Callable[[gym.Env, tuple, int], tuple | None] | None = None):
         if not tasks:
             raise ValueError("an ExecutorMDP needs at least one (start, goal) task")
         self.world, self.layout, self.detector = world, layout, detector
@@ -91,6 +100,7 @@ class ExecutorMDP(gym.Env):
         self.log = log  # a TransitionLog: every step is evidence for action models too
         self.hold = hold  # env actions held back in a state, as where the executor runs (executors.Reserve)
         self._held: dict[State, set[str]] = {}  # the KB does not change while an MDP trains
+        self.reach = reach  # (world, prefix, seed) -> (obs, info) where the prefix's steps ran, or None
         self._state = None
         self._input: dict | None = None  # the last observation, where a no-op is masked
         self.archive = Archive(set(new), detector.names.facing, detector.names.inventory)
@@ -135,11 +145,21 @@ class ExecutorMDP(gym.Env):
         self._dead_ends = DeadEnds()
         world_seed = int(self._rng.integers(2**31 - 1))
         start, self.goal = self._draw_start()
-        obs, info = self.world.reset(seed=world_seed, options=start.options() if start else None)
+        obs, info = self._reset_world(start, world_seed)
         self._world_actions = {name: i for i, name in enumerate(info["action_names"])}
         encoded, out = self._encode(obs, info)
         self._state, self._input = out["state"], encoded
         return encoded, out
+
+    def _reset_world(self, start: StartState | None, seed: int):
+        """The world at ``start`` on a new map: through its prefix where it has one and that
+        leads there (every step of it an env step, counted as any other), else by the
+        reset options."""
+        if start is not None and start.prefix and self.reach is not None:
+            reached = self.reach(self.world, start.prefix, seed)
+            if reached is not None and replace(StartState.from_info(reached[1]), prefix=start.prefix) == start:
+                return reached
+        return self.world.reset(seed=seed, options=start.options() if start else None)
 
     def _draw_start(self) -> tuple[StartState | None, Goal]:
         self._from = None

@@ -20,6 +20,7 @@ One failure, top to bottom (:meth:`Recovery.recover`):
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 from kb_agent.agent.action_models import ModelCheck, ModelGaps, TransitionLog
 from kb_agent.agent.action_models.closing import explains, observed
@@ -41,6 +42,8 @@ from kb_agent.agent.writeback import (
 from kb_agent.kb import KnowledgeBase, Provenance, State
 from kb_agent.learning import Learner
 from kb_agent.pddl import format_operator
+
+PREFIX_STEPS = 1_000  # a start's prefix ends at the world's own step limit well before this
 
 
 class Recovery:
@@ -155,7 +158,8 @@ class Recovery:
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True
         start = StartState.from_info(start_info)
-        tasks = [(start, goal)] + self._sibling_tasks(layout, failure, start, goal, before, infos)
+        tasks = [(start, goal)] + self._as_reached(failure, start, goal, infos[0]) + \
+            self._sibling_tasks(layout, failure, start, goal, before, infos)
         if refine:  # on what it was trained on, and on where it has now failed (dropped by 893e059)
             tasks = merge_tasks(self.store.tasks[name], tasks)
         # an attempt on this failure that fell short left a learner: the next one trains on from it
@@ -169,7 +173,7 @@ class Recovery:
         learner, result, mdp = self.trainer.train(label, len(self.records), layout, tasks, env, previous,
                                                   transfer=self.method.transfer, weights=weights, stop=check,
                                                   refine=refine or unfinished is not None,
-                                                  hold=self.store.holding(reserve, {name, root}))
+                                                  hold=self.store.holding(reserve, {name, root}), reach=self._reach)
         if check is not None and check.closed:
             self.store.last_learner = learner  # what it learned still seeds the next executor (TL)
             self._record_models(label, name, diagnosis, check.closed, result.steps, result.episodes, started,
@@ -217,6 +221,34 @@ class Recovery:
             if least:
                 keep.append((ref, float(least)))
         return Reserve(tuple(keep))
+
+    def _as_reached(self, failure: Failure, start: StartState, goal, episode_start: dict) -> list:
+        """The failed task as the task reaches it: on new maps, the steps of the KB's plan from
+        where the episode began up to the failed one, each carried out by its executor
+        (:meth:`_reach`). A map drawn round a faced entity seldom has what the plans' own paths
+        lead to (trade at arm's length, seed 2: ending beside the trader with the crafting
+        table where the learned way out stepped, on 3 of 100 evaluation maps; never met in
+        training)."""
+        plan = self.gaps.planner.solve(self.kb, init=self.detector.state(episode_start))
+        steps: list[tuple[str, tuple[str, ...]]] = []
+        for step in plan.plan if plan.solved else ():
+            if step.operator == failure.operator and tuple(step.args) == tuple(failure.args):
+                return [(replace(start, prefix=tuple(steps)), goal)] if steps else []
+            if self.store.get(step.operator) is None:
+                return []
+            steps.append((step.operator, tuple(step.args)))
+        return []
+
+    def _reach(self, world, prefix: tuple, seed: int):
+        """``world`` reset to a new map and ``prefix``'s steps carried out there by their
+        executors, as a task episode would; (obs, info), or None where one fell short."""
+        session = Session(world, self.detector, max_steps=PREFIX_STEPS)
+        session.reset(seed=seed)
+        for operator, args in prefix:
+            executor = self.store.get(operator)
+            if executor is None or not executor.run(session, args).completed or session.done:
+                return None
+        return session.obs, session.info
 
     def _sibling_tasks(self, layout: Layout, failure: Failure, start: StartState, failed_goal, before: State,
                        infos: tuple[dict, dict, dict]) -> list:

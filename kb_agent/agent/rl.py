@@ -39,7 +39,8 @@ class ExecutorTrainer:
 
     def train(self, label: str, attempt: int, layout: Layout, tasks, env, previous: Learner | None,
               transfer: bool, weights: np.ndarray | None, stop: Callable[[int], bool] | None = None,
-              refine: bool = False, hold: Callable | None = None) -> tuple[Learner, LearnResult, ExecutorMDP]:
+              refine: bool = False, hold: Callable | None = None,
+              reach: Callable | None = None) -> tuple[Learner, LearnResult, ExecutorMDP]:
         """A learner trained on an MDP of ``tasks`` ((start, goal) pairs) until the threshold,
         the budget, or ``stop(steps)`` says a check closed the gap. With ``transfer`` it starts
         from ``previous``'s weights. ``refine``: ``previous`` is this executor, failed from a new
@@ -48,11 +49,12 @@ class ExecutorTrainer:
         the captured call: two of its three tasks solved greedily before, 0.05 training
         success after 6,000 steps, and 0.00 after 133,000 in the run); from 0.3, 0.90 after
         9,200 steps, the new task solved 53 times. ``hold``: the env actions held back in a state
-        (the executor's ``Reserve``), as where it will run."""
+        (the executor's ``Reserve``), as where it will run; ``reach`` carries a start's prefix out
+        on a new map (:class:`ExecutorMDP`)."""
         seed = self.seed + attempt
         mdp = ExecutorMDP(copy.deepcopy(env), layout, self.detector, tasks, max_steps=self.budget.episode_steps,
                           seed=seed, return_share=self.budget.return_share, log=self.log,
-                          new=new_things(self.kb, label), hold=hold)
+                          new=new_things(self.kb, label), hold=hold, reach=reach)
         learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
                                seed=seed, previous=previous if transfer or refine else None)
         if refine and "exploration_initial_eps" not in self.budget.overrides:

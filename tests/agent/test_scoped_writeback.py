@@ -214,3 +214,41 @@ def test_an_executor_leaves_what_the_rest_of_the_plan_needs(planner):
     assert not out["action_mask"][layout.action_index["craft_stick"]]
     free = ExecutorMDP(make_env(POGOSTICK), layout, agent.detector, [(start, goal)], max_steps=5, seed=0)
     assert free.reset(seed=0)[1]["action_mask"][layout.action_index["craft_stick"]]
+
+
+def test_the_failed_task_is_also_posed_as_the_kbs_plan_reaches_it(planner):
+    """Besides the failure's state set up on new maps, RL practises it as the task reaches it:
+    on each new map, the plan's steps from the episode's start up to the failed one, each
+    carried out by its executor; where they lead elsewhere, the reset options set it up."""
+    agent = Agent.from_domain(POGOSTICK, planner=planner)
+    kb = agent.kb
+    env = make_env(POGOSTICK)
+    info = env.reset(seed=0)[1]
+    agent.meet(info)
+    plan = planner.solve(kb, init=agent.detector.state(info))
+    assert plan.solved
+    k = next(i for i, step in enumerate(plan.plan) if step.operator == "craft_plank")
+    assert k >= 2
+    for step in plan.plan[:k]:
+        for action in agent.store.get(step.operator).actions(step.args):
+            _, _, _, _, at = env.step(info["action_names"].index(action))
+    before = agent.detector.state(at)
+    failure = check(kb, "craft_plank", (), before, before, any_effect=False, reason="")
+    layout = Layout(kb)
+    start, goal = StartState.from_info(at), layout.goal(before, kb.apply("craft_plank", (), before))
+    (task, same), = agent.recovery._as_reached(failure, start, goal, info)
+    assert same is goal and replace(task, prefix=()) == start
+    assert task.prefix == tuple((step.operator, tuple(step.args)) for step in plan.plan[:k])
+    assert agent.recovery._as_reached(failure, start, goal, at) == []  # the failed step comes first
+
+    world = make_env(POGOSTICK)
+    mdp = ExecutorMDP(world, layout, agent.detector, [(task, goal)], max_steps=5, seed=1, reach=agent.recovery._reach)
+    for seed in range(3):
+        _, out = mdp.reset(seed=seed)
+        assert replace(StartState.from_info(out["world"]), prefix=task.prefix) == task
+        assert world.unwrapped.steps == len(task.prefix)  # reached by the plan's steps, each an env step
+    elsewhere = replace(task, inventory={**task.inventory, "stick": 3})  # the plan's steps give no sticks
+    mdp = ExecutorMDP(world, layout, agent.detector, [(elsewhere, goal)], max_steps=5, seed=1,
+                      reach=agent.recovery._reach)
+    _, out = mdp.reset(seed=0)
+    assert out["world"]["inventory"]["stick"] == 3 and world.unwrapped.steps == 0
