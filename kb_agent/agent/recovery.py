@@ -158,8 +158,12 @@ class Recovery:
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True
         start = StartState.from_info(start_info)
-        tasks = [(start, goal)] + self._as_reached(failure, start, goal, infos[0]) + \
-            self._sibling_tasks(layout, failure, start, goal, before, infos)
+        # the KB's plan from where the episode began: where the failed task sits in it, and the
+        # failed operator's other steps in it
+        plan = self.gaps.planner.solve(self.kb, init=self.detector.state(infos[0]))
+        plan = plan.plan if plan.solved else []
+        tasks = [(start, goal)] + self._as_reached(failure, start, goal, plan) + \
+            self._sibling_tasks(layout, failure, start, goal, before, infos, plan)
         if refine:  # on what it was trained on, and on where it has now failed (dropped by 893e059)
             tasks = merge_tasks(self.store.tasks[name], tasks)
         # an attempt on this failure that fell short left a learner: the next one trains on from it
@@ -222,16 +226,15 @@ class Recovery:
                 keep.append((ref, float(least)))
         return Reserve(tuple(keep))
 
-    def _as_reached(self, failure: Failure, start: StartState, goal, episode_start: dict) -> list:
+    def _as_reached(self, failure: Failure, start: StartState, goal, plan: list) -> list:
         """The failed task as the task reaches it: on new maps, the steps of the KB's plan from
         where the episode began up to the failed one, each carried out by its executor
         (:meth:`_reach`). A map drawn round a faced entity seldom has what the plans' own paths
         lead to (trade at arm's length, seed 2: ending beside the trader with the crafting
         table where the learned way out stepped, on 3 of 100 evaluation maps; never met in
-        training)."""
-        plan = self.gaps.planner.solve(self.kb, init=self.detector.state(episode_start))
+        training). ``plan``: the KB's plan from where the episode began."""
         steps: list[tuple[str, tuple[str, ...]]] = []
-        for step in plan.plan if plan.solved else ():
+        for step in plan:
             if step.operator == failure.operator and tuple(step.args) == tuple(failure.args):
                 return [(replace(start, prefix=tuple(steps)), goal)] if steps else []
             if self.store.get(step.operator) is None:
@@ -251,7 +254,7 @@ class Recovery:
         return session.obs, session.info
 
     def _sibling_tasks(self, layout: Layout, failure: Failure, start: StartState, failed_goal, before: State,
-                       infos: tuple[dict, dict, dict]) -> list:
+                       infos: tuple[dict, dict, dict], plan: list) -> list:
         """More (start, goal) tasks where the failed operator's executor is one env action
         naming a parameter (``approach {to}``): what RL learns for it stands for every
         grounding, so it is trained on each, not on the failed one alone (fence, seed 0:
@@ -268,8 +271,8 @@ class Recovery:
                  for name, args in self.store.carried_out_by(self.kb, action, before)
                  if name == failure.operator and args != failure.args]
         like = {**infos[2], "states": {k: v for info in infos for k, v in (info.get("states") or {}).items()}}
-        plan = self.gaps.planner.solve(self.kb, init=(state := self.detector.state(infos[0])))
-        for step in plan.plan if plan.solved else ():
+        state = self.detector.state(infos[0])
+        for step in plan:
             if step.operator == failure.operator:
                 steps.append((state, step.args))
             state = self.kb.apply(step.operator, step.args, state)

@@ -53,7 +53,7 @@ class ExecutorStore:
         meta, root = self.kb.operators[name].meta, root_operator(self.kb, name)
         self.executors[name] = LearnedExecutor(self.kb, name, learner, root, self.episode_steps,
                                                first=tuple(meta.first.split(", ")) if meta.first else (),
-                                               hold=self.holding(Reserve.parse(meta.keep), {name, root}))
+                                               hold=self._hold(name, root))
         self.evidence[name], self.tasks[name] = evidence, tasks
         self.last_learner = learner
 
@@ -61,7 +61,7 @@ class ExecutorStore:
         """A learned executor trained on: its new policy, tasks, successful runs and reserve."""
         executor = self.learned(name)
         executor.learner = learner
-        executor.hold = self.holding(Reserve.parse(self.kb.operators[name].meta.keep), {name, executor.goal_operator})
+        executor.hold = self._hold(name, executor.goal_operator)
         self.tasks[name] = tasks
         for start, end in evidence.runs:
             self.evidence[name].add(start, end)
@@ -104,6 +104,10 @@ class ExecutorStore:
                            and reserve.broken(state, self.kb.apply(name, args, state))
                            for name, args in self.carried_out_by(self.kb, action, state))}
         return hold
+
+    def _hold(self, name: str, root: str):
+        """What a learned operator's executor holds back: its meta ``keep``, its own operators spared."""
+        return self.holding(Reserve.parse(self.kb.operators[name].meta.keep), {name, root})
 
     # --- on disk -----------------------------------------------------------------------
 

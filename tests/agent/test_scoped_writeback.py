@@ -106,7 +106,8 @@ def _sibling_tasks(agent, failed_args):
     first = StartState.from_info({**info, "facing": failed_args[0]})
     layout = Layout(kb)
     goal = layout.goal(start, kb.apply("approach", failed_args, start))
-    return kb, start, first, agent.recovery._sibling_tasks(layout, failure, first, goal, start, (info, info, info))
+    plan = agent.planner.solve(kb, init=agent.detector.state(info)).plan
+    return kb, start, first, agent.recovery._sibling_tasks(layout, failure, first, goal, start, (info, info, info), plan)
 
 
 def test_an_executor_that_stands_for_every_approach_is_trained_on_every_target(planner):
@@ -236,10 +237,11 @@ def test_the_failed_task_is_also_posed_as_the_kbs_plan_reaches_it(planner):
     failure = check(kb, "craft_plank", (), before, before, any_effect=False, reason="")
     layout = Layout(kb)
     start, goal = StartState.from_info(at), layout.goal(before, kb.apply("craft_plank", (), before))
-    (task, same), = agent.recovery._as_reached(failure, start, goal, info)
+    (task, same), = agent.recovery._as_reached(failure, start, goal, plan.plan)
     assert same is goal and replace(task, prefix=()) == start
     assert task.prefix == tuple((step.operator, tuple(step.args)) for step in plan.plan[:k])
-    assert agent.recovery._as_reached(failure, start, goal, at) == []  # the failed step comes first
+    from_here = planner.solve(kb, init=before).plan
+    assert agent.recovery._as_reached(failure, start, goal, from_here) == []  # the failed step comes first
 
     world = make_env(POGOSTICK)
     mdp = ExecutorMDP(world, layout, agent.detector, [(task, goal)], max_steps=5, seed=1, reach=agent.recovery._reach)
