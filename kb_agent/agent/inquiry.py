@@ -32,6 +32,7 @@ covering learner excludes every counter-example.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.action_models.closing import Gate, ModelGaps, explains, observed
@@ -41,7 +42,9 @@ from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import diagnose
 from kb_agent.agent.doubts import next_doubt
-from kb_agent.agent.executors import ScriptedExecutor, Session, lifted_template, template_match, template_params
+from kb_agent.agent.executors import (
+    ScriptedExecutor, Session, groundings, lifted_template, template_match, template_params,
+)
 from kb_agent.agent.luck import Luck, Misses
 from kb_agent.agent.methods import LearningBudget
 from kb_agent.agent.monitor import Failure, check
@@ -50,7 +53,7 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.agent.roles import next_probe, run_probe
-from kb_agent.kb import Equals, FluentRef, KnowledgeBase, Or, Provenance, State
+from kb_agent.kb import And, Atom, Equals, FluentRef, KnowledgeBase, Or, Provenance, State, conjuncts, walk
 from kb_agent.planning import Planner
 
 REPLAN_EVERY = 5  # experiments between plans when the models did not change (the state did)
@@ -153,9 +156,9 @@ class Inquiry:
         # a chance outcome of an action the KB models is a miss to replan on; of one it does
         # not (stepping, whose outcome hangs on where the agent is), there is nothing to learn
         modelled, new = self.curiosity.modelled(self.kb, self.log.actions())[0], self.curiosity.new()
-        families = self._families()
-        suspected = suspicions(self.log, self.log.chance & modelled,
-                               {FluentRef(names.world, (e,)) for e in new & set(self.kb.entities)}, families)
+        families, entities = self._families(), new & set(self.kb.entities)
+        suspected = suspicions(self.log, self.log.chance & modelled, {FluentRef(names.world, (e,)) for e in entities},
+                               families, self._foreseen(families, entities))
         self._spared = {op: scopes for op, args in (failing or {}).items() if (scopes := self._scopes(op, args))}
         self._gates = {op: gate for op in sorted(set(families.values())) if (gate := self._gated(op, families, suspected))}
         return self.gaps.trial(failed, provenance, self._spared, self._gates, min_support=1, anchored=(names.facing,),
@@ -180,6 +183,23 @@ class Inquiry:
         answered = tuple({f"?{k}": v for k, v in template_match(template, a).items()} for a in actions)
         return Gate(Or((*(Equals(f"?{name}", condition.feature.args[0]) for name in shown), condition.formula())),
                     answered)
+
+    def _foreseen(self, families: dict[str, str], new: set[str]):
+        """Whether the lifted operator an env action's family carries out says, by what it
+        needs apart from the new things (a gate on them is what is being learned, not what
+        was known), that the action could not work in a state: ``select plank`` with no
+        plank carried."""
+        universe = self.kb.universe()
+
+        def foreseen(action: str, state: State) -> bool:
+            op = self.kb.operators.get(families.get(action, ""))
+            if op is None:
+                return False
+            known = replace(op, precondition=And(tuple(c for c in conjuncts(op.precondition) if not _names(c) & new)))
+            context = sorted({x for atom in state.atoms for x in atom.args})
+            template = self.store.get(op.name).template[0]
+            return not any(known.applicable(args, state, universe) for args in groundings(op, template, action, context))
+        return foreseen
 
     def _families(self) -> dict[str, str]:
         """Env action -> the operator whose one-action template with a parameter carries it
@@ -274,3 +294,13 @@ class Inquiry:
             scopes.append(scope)
         return tuple(dict(t) for t in dict.fromkeys(tuple(sorted(s.items())) for s in scopes))
 
+
+def _names(formula) -> set[str]:
+    """The entities a formula names (in atoms, counts and equalities)."""
+    names: set[str] = set()
+    for node in walk(formula):
+        if isinstance(node, (Atom, FluentRef)):
+            names.update(node.args)
+        elif isinstance(node, Equals):
+            names.update((node.left, node.right))
+    return names

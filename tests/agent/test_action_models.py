@@ -276,3 +276,26 @@ def test_a_world_before_the_novelty_without_its_entity_suspects_nothing():
     log.add(action, broken, approached(broken))  # in the novelty, with every fence gone: a suspect
     assert {a: str(c) for a, c in suspicions(log, [], {fence}, {action: "approach"}).items()} == {
         action: "(<= (world fence) 0)"}
+
+
+def test_a_failure_the_kb_foresaw_suspects_nothing():
+    """Fence, seed 2: ``select plank`` did nothing wherever no plank was carried, each time
+    while fences stood, and worked once they were all broken. The KB's ``select`` needs the
+    item carried, so those misses say nothing of fences; read as evidence, they gated every
+    select on the fences gone, and the select rules learned under that gate lost their count."""
+    fence, plank, action = FluentRef("world", ("fence",)), FluentRef("inventory", ("plank",)), "select plank"
+    holding = lambda item, planks, fences: State(  # noqa: E731
+        frozenset({Atom("holding", (item,))}), {plank: planks, fence: fences})
+    selected = lambda s: State(frozenset({Atom("holding", ("plank",))}), s.values)  # noqa: E731
+    log = TransitionLog()
+    log.start_era("fence")
+    for fences in (16, 14, 12):
+        log.add(action, holding("air", 0, fences), holding("air", 0, fences))
+    log.add(action, holding("air", 4, 0), selected(holding("air", 4, 0)))
+    families = {action: "select"}
+    assert {a: str(c) for a, c in suspicions(log, [], {fence}, families).items()} == {action: "(<= (world fence) 0)"}
+    carried = lambda a, s: s.values[plank] >= 1  # noqa: E731
+    assert suspicions(log, [], {fence}, families, foreseen=lambda a, s: not carried(a, s)) == {}
+    log.add(action, holding("air", 2, 9), holding("air", 2, 9))  # a plank carried, fences up, and no select
+    assert {a: str(c) for a, c in suspicions(log, [], {fence}, families, foreseen=lambda a, s: not carried(a, s)
+                                             ).items()} == {action: "(<= (world fence) 0)"}

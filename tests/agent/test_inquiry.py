@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from kb_agent.agent import Agent, LearningBudget
 from kb_agent.agent.agent import REPLANS
 from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.monitor import FailureKind
+from kb_agent.kb import And, Compare, Entity, Equals, FluentRef, Num, Or, conjuncts
 from kb_agent.pddl import format_operator, read_dir
 from kb_agent.world import make_env
 
@@ -296,3 +299,27 @@ def test_a_gate_answers_the_narrowing_of_a_target_it_explains(planner):
     assert "(not (= ?to tree))" not in approach and "(or (= ?to door) (<= (world door) 0))" in approach
     assert all(r.steps == 0 for r in agent.records)  # no RL
     assert all(agent.run_episode(env, seed=seeds.evaluation_episode(2, 1, k), learn=False).success for k in range(3))
+
+
+def test_a_miss_the_kbs_operator_foresaw_is_foreseen_whatever_its_gate(planner):
+    """``select plank`` with no plank carried did nothing, as the KB's ``select`` says: a
+    foreseen miss, no evidence of what the novelty blocks. With a plank carried it is not,
+    even where a gate on the new entity (the fences up) says the select could not work: the
+    gate is what is being learned, not what was known."""
+    agent = Agent.from_domain("pogostick", method="infogain", planner=planner)
+    info = make_env("pogostick").reset(seed=0)[1]
+    agent.meet(info)
+    inquiry, kb = agent.recovery.inquiry, agent.kb
+    kb.add_entity(Entity("fence", "physobj", constant=True))
+    state = agent.detector.state(info)
+    plank, fences = FluentRef("inventory", ("plank",)), FluentRef("world", ("fence",))
+    foreseen = inquiry._foreseen({"select plank": "select"}, {"fence"})
+    assert foreseen("select plank", state.with_changes(values={plank: 0}))
+    assert not foreseen("select plank", state.with_changes(values={plank: 2}))
+    select = kb.operators["select"]
+    gate = Or((Equals("?item", "fence"), Compare("<=", fences, Num(0))))
+    kb.replace_operator("select", replace(select, precondition=And((*conjuncts(select.precondition), gate))))
+    fenced = state.with_changes(values={plank: 2, fences: 3})
+    assert not kb.applicable("select", ("air", "plank"), fenced)  # the gate shuts it
+    assert not inquiry._foreseen({"select plank": "select"}, {"fence"})("select plank", fenced)
+    assert inquiry._foreseen({"select plank": "select"}, set())("select plank", fenced)  # as a known need, it is

@@ -126,7 +126,8 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
 
 
 def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
-               families: Mapping[str, str]) -> dict[str, Condition]:
+               families: Mapping[str, str],
+               foreseen: Callable[[str, State], bool] | None = None) -> dict[str, Condition]:
     """Per env action, the condition its rules start from, if any: the suspect's presence
     test (:func:`covering.suspect_condition`) that held where the action worked and nowhere
     it failed in this novelty: for a chance action, where it was blocked; for another, where
@@ -141,7 +142,10 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
     floor). The other actions of its family take the same, but those naming the suspect's
     entity (``approach door``: how the door is reached). What blocked one
     approach is the safe guess for all of them: the tree behind the door is approached after
-    the door is broken, not missed on the way."""
+    the door is broken, not missed on the way. A failure the KB ``foreseen`` (action, state)
+    is no evidence either way: ``select plank`` with no plank carried did nothing as the
+    KB's ``select`` says, and such misses, all seen while fences stood, made fences the
+    reason selects fail."""
     found: dict[str, Condition] = {}
     chance = set(by_chance)
     for action in log.actions():
@@ -149,7 +153,8 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
             continue  # a lifted operator's action only: where its outcome hangs on what the KB cannot see
         effective = log.effective.get(action) or {}
         failed = (log.blocked if action in chance else log.ineffective).get(action) or {}
-        failed = {state: seen for state, seen in failed.items() if seen.era == log.era and state not in effective}
+        failed = {state: seen for state, seen in failed.items() if seen.era == log.era and state not in effective
+                  and not (foreseen is not None and foreseen(action, state))}
         if not effective or not failed:
             continue
         table = {**effective, **failed}
