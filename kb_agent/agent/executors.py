@@ -76,7 +76,7 @@ class Session:
 @dataclass(frozen=True)
 class Reserve:
     """What a learned executor leaves for the rest of the plan: the least amount of each
-    fluent that the KB's plan from its step on needs (``Recovery._reserve``). An env action
+    fluent that the KB's plan from its step on needs (``Practice.reserve``). An env action
     the KB says takes one of them below that amount, from at or above it, is held back while
     the policy acts (in its MDP too). The operator's effects are the policy's goal, and a
     policy rewarded for them alone spends on the way what the plan needs next (the narrow

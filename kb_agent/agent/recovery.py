@@ -9,7 +9,8 @@ One failure, top to bottom (:meth:`Recovery.recover`):
    budget is spent;
 3. otherwise **close the gap with action models** if the planner can, from every state the
    gap must be closed from (:mod:`kb_agent.agent.action_models`), or **learn an executor by
-   RL** (:mod:`kb_agent.agent.rl`), asking the models again on a schedule while it learns;
+   RL** (:mod:`kb_agent.agent.rl`) on the tasks :mod:`kb_agent.agent.practice` poses, asking
+   the models again on a schedule while it learns;
 4. **write back** the learned executor as an operator (:mod:`kb_agent.agent.writeback`), or
    refine the one it was, or leave the KB as it was when learning fell short. It stands for
    every grounding of the failed operator, or only for the failed one's arguments where they
@@ -20,7 +21,6 @@ One failure, top to bottom (:meth:`Recovery.recover`):
 from __future__ import annotations
 
 import time
-from dataclasses import replace
 
 from kb_agent.agent.action_models import ModelCheck, ModelGaps, TransitionLog
 from kb_agent.agent.action_models.closing import explains, observed
@@ -28,10 +28,11 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import Diagnosis, diagnose, diagnose_no_plan
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.executors import Reserve, Session, lifted_template
+from kb_agent.agent.executors import Reserve, Session
 from kb_agent.agent.inquiry import Inquiry
-from kb_agent.agent.mdp import StartState, merge_tasks, task_key
+from kb_agent.agent.mdp import StartState, merge_tasks
 from kb_agent.agent.methods import LearningBudget, Method
+from kb_agent.agent.practice import Practice
 from kb_agent.agent.monitor import Failure, FailureKind
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.rl import ExecutorTrainer, exploration_weights, focus
@@ -43,9 +44,6 @@ from kb_agent.kb import KnowledgeBase, Provenance, State
 from kb_agent.learning import Learner
 from kb_agent.pddl import format_operator
 
-PREFIX_STEPS = 1_000  # a start's prefix ends at the world's own step limit well before this
-
-
 class Recovery:
     """Closes the gap a failed operator opened (see the module docstring)."""
 
@@ -55,6 +53,7 @@ class Recovery:
         self.kb, self.detector, self.store, self.models, self.gaps = kb, detector, store, models, gaps
         self.trainer, self.inquiry, self.method = trainer, inquiry, method
         self.budget, self.reporter = budget, reporter
+        self.practice = Practice(kb, detector, store, gaps.planner)
         self.records: list[LearningRecord] = []
         # (novelty, operator) -> the learner of an attempt that fell short: nothing it learned is
         # lost (crowded saplings: 0.85 and then 0.93 training success in two 5,000-step attempts)
@@ -157,13 +156,7 @@ class Recovery:
         if self.budget.action_models and not escalate and (used := self.gaps.close(name, states, observed)):
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True
-        start = StartState.from_info(start_info)
-        # the KB's plan from where the episode began: where the failed task sits in it, and the
-        # failed operator's other steps in it
-        plan = self.gaps.planner.solve(self.kb, init=self.detector.state(infos[0]))
-        plan = plan.plan if plan.solved else []
-        tasks = [(start, goal)] + self._as_reached(failure, start, goal, plan) + \
-            self._sibling_tasks(layout, failure, start, goal, before, infos, plan)
+        tasks = self.practice.tasks(layout, failure, StartState.from_info(start_info), goal, before, infos)
         if refine:  # on what it was trained on, and on where it has now failed (dropped by 893e059)
             tasks = merge_tasks(self.store.tasks[name], tasks)
         # an attempt on this failure that fell short left a learner: the next one trains on from it
@@ -173,11 +166,11 @@ class Recovery:
                             self.budget.model_check_every) if self.budget.action_models else None)
         weights = exploration_weights(layout, self.kb, self.budget.exploration_boost,
                                       focus(self.kb, self.store, failure))
-        reserve = self._reserve(failure, before)
+        reserve = self.practice.reserve(failure, before)
         learner, result, mdp = self.trainer.train(label, len(self.records), layout, tasks, env, previous,
                                                   transfer=self.method.transfer, weights=weights, stop=check,
                                                   refine=refine or unfinished is not None,
-                                                  hold=self.store.holding(reserve, {name, root}), reach=self._reach)
+                                                  hold=self.store.holding(reserve, {name, root}), reach=self.practice.reach)
         if check is not None and check.closed:
             self.store.last_learner = learner  # what it learned still seeds the next executor (TL)
             self._record_models(label, name, diagnosis, check.closed, result.steps, result.episodes, started,
@@ -205,87 +198,6 @@ class Recovery:
         record.operators = [new.name]
         self.reporter.emit("learned", format_operator(new))
         return True
-
-    def _reserve(self, failure: Failure, before: State) -> Reserve:
-        """What the executor must leave for the plan: for each fluent, the least amount at
-        ``before`` from which the failed step and the KB's plan after it still apply, by the
-        KB's own model (with less, that plan breaks: the pogo stick's planks crafted into
-        sticks on the way). Nothing where no plan follows."""
-        step = (failure.operator, tuple(failure.args))
-        plan = self.gaps.planner.solve(self.kb, init=self.kb.apply(*step, before))
-        if not plan.solved:
-            return Reserve()
-        steps = [step] + [(s.operator, tuple(s.args)) for s in plan.plan]
-        keep = []
-        for ref, value in sorted(before.values.items(), key=str):
-            if not value or value != int(value):
-                continue
-            least = next((m for m in range(int(value) + 1)
-                          if self.kb.simulate(steps, before.with_changes(values={ref: m}))[1] is None), 0)
-            if least:
-                keep.append((ref, float(least)))
-        return Reserve(tuple(keep))
-
-    def _as_reached(self, failure: Failure, start: StartState, goal, plan: list) -> list:
-        """The failed task as the task reaches it: on new maps, the steps of the KB's plan from
-        where the episode began up to the failed one, each carried out by its executor
-        (:meth:`_reach`). A map drawn round a faced entity seldom has what the plans' own paths
-        lead to (trade at arm's length, seed 2: ending beside the trader with the crafting
-        table where the learned way out stepped, on 3 of 100 evaluation maps; never met in
-        training). ``plan``: the KB's plan from where the episode began."""
-        steps: list[tuple[str, tuple[str, ...]]] = []
-        for step in plan:
-            if step.operator == failure.operator and tuple(step.args) == tuple(failure.args):
-                return [(replace(start, prefix=tuple(steps)), goal)] if steps else []
-            if self.store.get(step.operator) is None:
-                return []
-            steps.append((step.operator, tuple(step.args)))
-        return []
-
-    def _reach(self, world, prefix: tuple, seed: int):
-        """``world`` reset to a new map and ``prefix``'s steps carried out there by their
-        executors, as a task episode would; (obs, info), or None where one fell short."""
-        session = Session(world, self.detector, max_steps=PREFIX_STEPS)
-        session.reset(seed=seed)
-        for operator, args in prefix:
-            executor = self.store.get(operator)
-            if executor is None or not executor.run(session, args).completed or session.done:
-                return None
-        return session.obs, session.info
-
-    def _sibling_tasks(self, layout: Layout, failure: Failure, start: StartState, failed_goal, before: State,
-                       infos: tuple[dict, dict, dict], plan: list) -> list:
-        """More (start, goal) tasks where the failed operator's executor is one env action
-        naming a parameter (``approach {to}``): what RL learns for it stands for every
-        grounding, so it is trained on each, not on the failed one alone (fence, seed 0:
-        trained to face a tree from where it failed, the executor then failed on 42 of 100
-        maps). They are the operator's other groundings from where it failed, and every step of
-        it in the KB's plan from where the episode began, from the state the plan reaches
-        there (toward a tree from the table: 3 of the last 100 maps failed so without it)."""
-        executor, op = self.store.get(failure.operator), self.kb.operators[failure.operator]
-        if lifted_template(executor) is None:
-            return []
-        if failure_scope(op, failure.args, executor.actions(failure.args), set(self.kb.actions)):
-            return []  # what it learns stands for the failed grounding only (``approach air``)
-        steps = [(before, args) for action in sorted(self.kb.actions)
-                 for name, args in self.store.carried_out_by(self.kb, action, before)
-                 if name == failure.operator and args != failure.args]
-        like = {**infos[2], "states": {k: v for info in infos for k, v in (info.get("states") or {}).items()}}
-        state = self.detector.state(infos[0])
-        for step in plan:
-            if step.operator == failure.operator:
-                steps.append((state, step.args))
-            state = self.kb.apply(step.operator, step.args, state)
-        tasks, posed = [], {task_key((start, failed_goal))}
-        for state, args in steps:
-            if not self.kb.applicable(failure.operator, args, state):
-                continue
-            goal = layout.goal(state, self.kb.apply(failure.operator, args, state))
-            task = StartState.from_info(self.detector.info(state, like)) if state != before else start
-            if (goal.at_least.any() or goal.at_most.any()) and (key := task_key((task, goal))) not in posed:
-                posed.add(key)
-                tasks.append((task, goal))
-        return tasks
 
     def _write_back(self, label: str, failure: Failure, learner: Learner, evidence: Evidence, tasks,
                     record: LearningRecord, reserve: Reserve = Reserve()):

@@ -107,7 +107,7 @@ def _sibling_tasks(agent, failed_args):
     layout = Layout(kb)
     goal = layout.goal(start, kb.apply("approach", failed_args, start))
     plan = agent.planner.solve(kb, init=agent.detector.state(info)).plan
-    return kb, start, first, agent.recovery._sibling_tasks(layout, failure, first, goal, start, (info, info, info), plan)
+    return kb, start, first, agent.recovery.practice.siblings(layout, failure, first, goal, start, (info, info, info), plan)
 
 
 def test_an_executor_that_stands_for_every_approach_is_trained_on_every_target(planner):
@@ -189,7 +189,7 @@ def test_an_executor_leaves_what_the_rest_of_the_plan_needs(planner):
     held = {inv("plank"): 2, inv("stick"): 4, inv("tree_tap"): 1, inv("tree_log"): 3, FluentRef("world", ("tree",)): 1}
     before = facing(agent.detector.state(info), "air").with_changes(values=held)
     failure = check(kb, "approach", ("air", "tree"), before, before, any_effect=False, reason="")
-    reserve = agent.recovery._reserve(failure, before)
+    reserve = agent.recovery.practice.reserve(failure, before)
     kept = dict(reserve.keep)
     # the pogo stick's planks and sticks, the tap for its rubber, the tree the tap and the
     # approach need, the table it is crafted at
@@ -237,20 +237,20 @@ def test_the_failed_task_is_also_posed_as_the_kbs_plan_reaches_it(planner):
     failure = check(kb, "craft_plank", (), before, before, any_effect=False, reason="")
     layout = Layout(kb)
     start, goal = StartState.from_info(at), layout.goal(before, kb.apply("craft_plank", (), before))
-    (task, same), = agent.recovery._as_reached(failure, start, goal, plan.plan)
+    (task, same), = agent.recovery.practice.as_reached(failure, start, goal, plan.plan)
     assert same is goal and replace(task, prefix=()) == start
     assert task.prefix == tuple((step.operator, tuple(step.args)) for step in plan.plan[:k])
     from_here = planner.solve(kb, init=before).plan
-    assert agent.recovery._as_reached(failure, start, goal, from_here) == []  # the failed step comes first
+    assert agent.recovery.practice.as_reached(failure, start, goal, from_here) == []  # the failed step comes first
 
     world = make_env(POGOSTICK)
-    mdp = ExecutorMDP(world, layout, agent.detector, [(task, goal)], max_steps=5, seed=1, reach=agent.recovery._reach)
+    mdp = ExecutorMDP(world, layout, agent.detector, [(task, goal)], max_steps=5, seed=1, reach=agent.recovery.practice.reach)
     for seed in range(3):
         _, out = mdp.reset(seed=seed)
         assert replace(StartState.from_info(out["world"]), prefix=task.prefix) == task
         assert world.unwrapped.steps == len(task.prefix)  # reached by the plan's steps, each an env step
     elsewhere = replace(task, inventory={**task.inventory, "stick": 3})  # the plan's steps give no sticks
     mdp = ExecutorMDP(world, layout, agent.detector, [(elsewhere, goal)], max_steps=5, seed=1,
-                      reach=agent.recovery._reach)
+                      reach=agent.recovery.practice.reach)
     _, out = mdp.reset(seed=0)
     assert out["world"]["inventory"]["stick"] == 3 and world.unwrapped.steps == 0
