@@ -10,6 +10,7 @@ from __future__ import annotations
 import html
 import json
 import os
+import warnings
 from pathlib import Path
 
 from kb_agent.experiments.probes import EPISODE_GIF
@@ -120,17 +121,21 @@ def closed_line(d: dict) -> str:
     return f"closed {how}: {learned}"
 
 
-def _curriculum_series(results: list[StageResult]) -> tuple[list[tuple[int, float]], list[tuple[int, str]]]:
+def _curriculum_series(results: list[StageResult]) -> tuple[list[tuple[int, float]], list[tuple[int, str]],
+                                                             list[tuple[int, float]]]:
     """One run's success against env steps since its first novelty, stage after stage: the RL
-    learner's training success while a stage is learned (0 while it is not), then the stage's
-    evaluation; and where each stage began."""
-    points, starts, offset = [], [], 0
+    learner's training success while a stage is learned by RL (from 0), unknown (NaN) while a
+    stage is closed without it (experiments and planning measure no success rate), then the
+    stage's evaluation; where each stage began; and each stage's evaluation, where it ended."""
+    points, starts, evaluations, offset = [], [], [], 0
     for r in (r for r in results if r.index > 0):
         starts.append((offset, r.stage))
-        points += [(offset, 0.0)] + [(offset + x, y) for x, y in joined(r.curves) if x < r.env_steps]
+        curve = [(offset + x, y) for x, y in joined(r.curves) if x < r.env_steps]
+        points += [(offset, 0.0 if curve else float("nan"))] + curve
         offset += r.env_steps
         points.append((offset, r.eval_success))
-    return points, starts
+        evaluations.append((offset, r.eval_success))
+    return points, starts, evaluations
 
 
 def _held(points: list[tuple[int, float]], grid):
@@ -144,16 +149,18 @@ def _held(points: list[tuple[int, float]], grid):
 def _plot_curriculum(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     """The whole curriculum as one curve per method: the median over seeds of success against
     env steps since the first novelty (each seed's curve holds its last evaluation once it is
-    done), shaded between the seeds' lowest and highest; ticks where each seed's stages began."""
+    done), shaded over the middle half of seeds; ticks where each seed's stages began, stars at
+    each stage's evaluation."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
     import numpy as np
 
     methods = list(dict.fromkeys(results[0].method for results in runs.values() if results))
     series = {m: [_curriculum_series(res) for res in runs.values() if res and res[0].method == m] for m in methods}
-    ends = [pts[-1][0] for found in series.values() for pts, _ in found if pts]
+    ends = [pts[-1][0] for found in series.values() for pts, _, _ in found if pts]
     if not ends:
         return None
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -161,22 +168,29 @@ def _plot_curriculum(runs: dict[str, list[StageResult]], path: Path) -> Path | N
     grid = np.unique(np.concatenate([np.linspace(0, max(ends), 400), np.geomspace(1, max(ends) + 1, 400) - 1]))
     for k, method in enumerate(methods):
         colour = colours[k % len(colours)]
-        found = [(pts, starts) for pts, starts in series[method] if pts]
-        ys = np.array([_held(pts, grid) for pts, _ in found])
-        ax.step(grid, np.median(ys, axis=0), where="post", color=colour, lw=1.2, label=f"{method} (n={len(found)})")
-        if len(found) > 1:
-            ax.fill_between(grid, *np.percentile(ys, QUARTILES, axis=0), step="post", color=colour, alpha=0.2, lw=0)
-        for _, starts in found:
+        found = [run for run in series[method] if run[0]]
+        ys = np.array([_held(pts, grid) for pts, _, _ in found])
+        with warnings.catch_warnings():  # a grid point no seed measured stays unknown
+            warnings.simplefilter("ignore", RuntimeWarning)
+            ax.step(grid, np.nanmedian(ys, axis=0), where="post", color=colour, lw=1.2,
+                    label=f"{method} (n={len(found)})")
+            if len(found) > 1:
+                ax.fill_between(grid, *np.nanpercentile(ys, QUARTILES, axis=0), step="post", color=colour,
+                                alpha=0.2, lw=0)
+        for _, starts, evaluations in found:
             for x, _ in starts[1:]:
                 ax.axvline(x, ymin=0, ymax=0.04, color=colour, lw=0.8)
-    first = next(starts for found in series.values() for _, starts in found if starts)
+            ax.scatter(*zip(*evaluations), marker="*", s=50, color=colour, edgecolors="black", linewidths=0.4,
+                       zorder=3)
+    first = next(starts for found in series.values() for _, starts, _ in found if starts)
     ax.set_title("the whole curriculum: " + " -> ".join(stage for _, stage in first), fontsize=9)
     ax.set_xscale("symlog", linthresh=100)
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda x, _: f"{x:,.0f}"))
     ax.set_xlim(0, max(ends) * 1.05)
     ax.set_ylim(-0.02, 1.05)
     ax.axhline(0.99, color="grey", lw=0.6, ls="--")
     ax.set_xlabel("env steps since the first novelty (ticks: where each seed's next stage began)")
-    ax.set_ylabel("success")
+    ax.set_ylabel("success (line: training, star: evaluation)")
     ax.legend(fontsize=7, loc="lower right", title=BAND, title_fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
