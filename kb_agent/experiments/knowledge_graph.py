@@ -36,26 +36,69 @@ def knowledge_graph(kb: KnowledgeBase, hide: tuple[str, ...] = ()) -> nx.DiGraph
         graph.add_node(name, kind="operator", enabled=op.enabled, origin=op.provenance.origin)
         lowered = {a for e in op.effects if isinstance(e, NumericEffect) and e.op == "decrease"
                    for a in e.fluent.args}
-        for thing in _named(op.precondition) - set(hide):
+        for thing in sorted(_named(op.precondition) - set(hide)):  # sorted: one drawing whatever the hash seed
             graph.add_node(thing, kind="thing")
             graph.add_edge(thing, name, role="consumes" if thing in lowered else "needs")
         for effect in op.effects:
             if (isinstance(effect, NumericEffect) and effect.op in ("increase", "assign")) or isinstance(effect, Add):
-                for thing in _named(effect.fluent if isinstance(effect, NumericEffect) else effect.atom) - set(hide):
+                for thing in sorted(_named(effect.fluent if isinstance(effect, NumericEffect) else effect.atom)
+                                    - set(hide)):
                     graph.add_node(thing, kind="thing")
                     graph.add_edge(name, thing, role="gives")
     return graph
 
 
 def _layers(graph: nx.DiGraph, held: set[str] = frozenset()) -> dict[str, int]:
-    """Each node's distance from what the world holds at the start (``held``) and the things
-    nothing gives, for a left-to-right drawing from raw things to the goal (a cycle, trees
-    felled for saplings that grow trees, starts where the world has some)."""
+    """Each node's layer for a left-to-right drawing from raw things to the goal: the longest
+    path to it from what the world holds at the start (``held``) and the things nothing
+    gives, so that an operator stands right of everything it needs (the pogo stick's craft
+    after the planks and sticks, not beside the table). Edges that close a cycle (trees
+    felled for saplings that grow trees, a craft that needs what it gives) are left out, as
+    a depth-first search from the sources meets them."""
     sources = [n for n, d in graph.nodes(data=True) if d["kind"] == "thing" and (n in held or not any(
         graph.nodes[p].get("enabled", False) for p in graph.predecessors(n)))] or list(graph)[:1]
-    depth = nx.multi_source_dijkstra_path_length(graph, sources) if sources else {}
-    last = max(depth.values(), default=0) + 1
-    return {n: depth.get(n, last) for n in graph}
+    forward = nx.DiGraph()
+    forward.add_nodes_from(graph)
+    state: dict[str, int] = {}  # 1: on the search's path, 2: done
+    for root in [*sources, *graph]:
+        if root in state:
+            continue
+        state[root], stack = 1, [(root, iter(graph.successors(root)))]
+        while stack:
+            node, children = stack[-1]
+            child = next(children, None)
+            if child is None:
+                state[node] = 2
+                stack.pop()
+            elif child not in state:
+                forward.add_edge(node, child)
+                state[child] = 1
+                stack.append((child, iter(graph.successors(child))))
+            elif state[child] == 2:
+                forward.add_edge(node, child)  # a cross or forward edge; one to the path closes a cycle
+    layer: dict[str, int] = {}
+    for node in nx.topological_sort(forward):
+        layer[node] = max((layer[p] + 1 for p in forward.predecessors(node)), default=0)
+    return layer
+
+
+def _ordered_layers(graph: nx.DiGraph) -> dict[int, list[str]]:
+    """The nodes of each layer, top to bottom in the order that crosses fewest edges by the
+    barycentre heuristic (Sugiyama's: each node at the mean place of its neighbours in the
+    layers left of it, a node with none keeping its place), two sweeps; ties in the graph's
+    order, so one KB gives one drawing (a layer handed over by name is a set: hash order)."""
+    layers: dict[int, list[str]] = {}
+    for node, layer in graph.nodes(data="layer"):
+        layers.setdefault(layer, []).append(node)
+    layers = dict(sorted(layers.items()))
+    for _ in range(2):
+        place: dict[str, float] = {}
+        for nodes in layers.values():
+            mine = {n: i / max(len(nodes) - 1, 1) for i, n in enumerate(nodes)}
+            known = {n: [place[m] for m in nx.all_neighbors(graph, n) if m in place] for n in nodes}
+            nodes.sort(key=lambda n: sum(known[n]) / len(known[n]) if known[n] else mine[n])
+            place.update({n: i / max(len(nodes) - 1, 1) for i, n in enumerate(nodes)})
+    return layers
 
 
 def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None = None, title: str = "",
@@ -81,9 +124,9 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
                                                                                   for a in atom.args}
     for node, layer in _layers(graph, held - set(hide)).items():
         graph.nodes[node]["layer"] = layer
-    pos = nx.multipartite_layout(graph, subset_key="layer", align="vertical", scale=1.0)
-    fig, ax = plt.subplots(figsize=(max(8, 1.8 * (1 + max(nx.get_node_attributes(graph, "layer").values(),
-                                                                          default=1))), 7))
+    pos = nx.multipartite_layout(graph, subset_key=_ordered_layers(graph), align="vertical", scale=1.0)
+    fig, ax = plt.subplots(figsize=(max(8, 1.4 * (1 + max(nx.get_node_attributes(graph, "layer").values(),
+                                                                          default=1))), 6))
 
     def colour(node: str, data: dict) -> str:
         if data["kind"] == "thing":
@@ -104,7 +147,12 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
                                edge_color=edge_colour, style=style, arrows=True, arrowsize=12, node_size=800)
         nx.draw_networkx_edges(graph, pos, edgelist=edges_gone, ax=ax, edge_color="#e06666", style="dashed",
                                arrows=True, arrowsize=12, node_size=800)
-    nx.draw_networkx_labels(graph, pos, ax=ax, font_size=7)
+    # labels over the edges, on a white ground: an operator's below its node, where no arrow ends
+    things = {n for n, d in nodes if d["kind"] == "thing"}
+    nx.draw_networkx_labels(graph.subgraph(things), pos, ax=ax, font_size=7)
+    for node in (n for n in graph if n not in things):
+        ax.annotate(node, pos[node], xytext=(0, -11), textcoords="offset points", ha="center", va="top",
+                    fontsize=7, bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.85, "pad": 0.6})
     ax.set_title(title or "what the KB's operators need (dotted), consume (solid) and give (green)", fontsize=10)
     ax.axis("off")
     legend = [("known thing", "#d9d9d9"), ("new thing", "#f4a259"), ("operator", "#9fc5e8"),
