@@ -216,7 +216,7 @@ class Agent:
 
     def execute(self, session: Session, plan: PlanResult, learn: bool = True) -> tuple[Failure | None, dict]:
         """Run the plan's operators in turn; the first failure and the info it started from."""
-        for step in plan.plan:
+        for i, step in enumerate(plan.plan):
             executor = self.store.get(step.operator)
             if executor is None:
                 raise KBAgentError(f"operator {step.operator!r} has no executor: add it to agent.yaml's executors")
@@ -224,7 +224,11 @@ class Agent:
             if not executor.can_start(step.args, before):
                 return None, start_info  # the state is not what the plan assumed: replan
             first = len(session.transitions)
-            outcome = executor.run(session, step.args)
+            if self.store.learned(step.operator) is not None:  # it keeps what the plan's rest needs
+                rest = [(s.operator, tuple(s.args)) for s in plan.plan[i + 1:]]
+                outcome = executor.run(session, step.args, self.store.keeping(step.operator, tuple(step.args), rest))
+            else:
+                outcome = executor.run(session, step.args)
             failure = self.monitor(step.operator, step.args, before, session, outcome, session.transitions[first:],
                                    learn)
             if len(actions := executor.actions(step.args)) == 1:  # scripted and observed steps

@@ -175,13 +175,18 @@ class LearnedExecutor:
     def goal(self, layout: Layout, args: tuple[str, ...], state: State) -> Goal:
         return layout.goal(state, self.kb.apply(self.goal_operator, args, state))
 
-    def run(self, session: Session, args: tuple[str, ...]) -> Outcome:
+    def run(self, session: Session, args: tuple[str, ...],
+            keeping: Callable[[State], set[str]] | None = None) -> Outcome:
+        """The known actions first, then the policy until the goal holds; ``keeping``: what the
+        plan the step is part of holds back, besides the reserve (``ExecutorStore.keeping``)."""
         layout = Layout(self.kb)
         goal = self.goal(layout, args, session.state)
         tried = self._known_first(session, args)
         if goal.reached(layout.feature_values(session.state)):
             return Outcome(True, tried)
-        steps, reached = run_policy(session, self.learner, layout, goal, self.max_steps, self.hold)
+        holds = [h for h in (self.hold, keeping) if h is not None]
+        hold = None if not holds else holds[0] if len(holds) == 1 else (lambda s: set().union(*(h(s) for h in holds)))
+        steps, reached = run_policy(session, self.learner, layout, goal, self.max_steps, hold)
         return Outcome(reached, tried + steps, "" if reached else "the learned policy did not reach its goal")
 
     def _known_first(self, session: Session, args: tuple[str, ...]) -> int:

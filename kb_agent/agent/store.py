@@ -105,6 +105,30 @@ class ExecutorStore:
                            for name, args in self.carried_out_by(self.kb, action, state))}
         return hold
 
+    def keeping(self, name: str, args: tuple[str, ...], rest: list[tuple[str, tuple[str, ...]]]):
+        """What a learned executor run as a step of a plan holds back besides its reserve: the
+        env actions that carry out, by the KB, an applicable operator (not its own) after which
+        the plan's ``rest`` (its steps after this one) no longer applies from where the step's
+        effects leave it, where it did before. The reserve is read once, where the executor
+        was learned, and keeps nothing there was none of (fence, seed 2: the planks crafted
+        on the way to the second tree, spent into sticks by a policy that could not find that
+        tree); the plan it runs in says what it needs from here. None without a rest."""
+        if not rest:
+            return None
+        spare = {name, root_operator(self.kb, name)}
+
+        def follows(state: State) -> bool:
+            return self.kb.simulate(rest, self.kb.apply(name, args, state))[1] is None
+
+        def hold(state: State) -> set[str]:
+            if not follows(state):
+                return set()  # the plan no longer holds from here: the agent replans after this step
+            return {action for action in self.kb.actions
+                    if any(other not in spare and self.kb.applicable(other, given, state)
+                           and not follows(self.kb.apply(other, given, state))
+                           for other, given in self.carried_out_by(self.kb, action, state))}
+        return hold
+
     def _hold(self, name: str, root: str):
         """What a learned operator's executor holds back: its meta ``keep``, its own operators spared."""
         return self.holding(Reserve.parse(self.kb.operators[name].meta.keep), {name, root})

@@ -217,6 +217,24 @@ def test_an_executor_leaves_what_the_rest_of_the_plan_needs(planner):
     assert free.reset(seed=0)[1]["action_mask"][layout.action_index["craft_stick"]]
 
 
+def test_an_executor_run_in_a_plan_keeps_what_the_plans_rest_needs(planner):
+    """Run as a step of a plan, an executor also holds back the env actions after which, by
+    the KB, the plan's rest no longer applies from where the step leaves it: the planks the
+    pogo stick needs, which no reserve kept where there were none. Planks to spare are free,
+    and a plan already broken keeps nothing; with no rest, nothing is kept."""
+    agent = Agent.from_domain(POGOSTICK, planner=planner)
+    inv = lambda item: FluentRef("inventory", (item,))  # noqa: E731
+    info = make_env(POGOSTICK).reset(seed=0)[1]
+    agent.meet(info)
+    state = facing(agent.detector.state(info), "air").with_changes(
+        values={inv("plank"): 2, inv("stick"): 4, inv("rubber"): 1})
+    hold = agent.store.keeping("approach", ("air", "crafting_table"), [("craft_pogo_stick", ())])
+    assert "craft_stick" in hold(state)  # 2 planks -> 0: the pogo stick's
+    assert "craft_stick" not in hold(state.with_changes(values={inv("plank"): 4}))
+    assert hold(state.with_changes(values={inv("rubber"): 0})) == set()  # no rubber: the rest fails anyway
+    assert agent.store.keeping("approach", ("air", "crafting_table"), []) is None
+
+
 def test_the_failed_task_is_also_posed_as_the_kbs_plan_reaches_it(planner):
     """Besides the failure's state set up on new maps, RL practises it as the task reaches it:
     on each new map, the plan's steps from the episode's start up to the failed one, each
