@@ -49,9 +49,9 @@ def knowledge_graph(kb: KnowledgeBase, hide: tuple[str, ...] = ()) -> nx.DiGraph
 
 
 def _layers(graph: nx.DiGraph, held: set[str] = frozenset()) -> dict[str, int]:
-    """Each node's layer for a left-to-right drawing from raw things to the goal: the longest
+    """Each node's layer for a drawing from raw things to the goal: the longest
     path to it from what the world holds at the start (``held``) and the things nothing
-    gives, so that an operator stands right of everything it needs (the pogo stick's craft
+    gives, so that an operator stands after everything it needs (the pogo stick's craft
     after the planks and sticks, not beside the table). Edges that close a cycle (trees
     felled for saplings that grow trees, a craft that needs what it gives) are left out, as
     a depth-first search from the sources meets them."""
@@ -124,9 +124,12 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
                                                                                   for a in atom.args}
     for node, layer in _layers(graph, held - set(hide)).items():
         graph.nodes[node]["layer"] = layer
-    pos = nx.multipartite_layout(graph, subset_key=_ordered_layers(graph), align="vertical", scale=1.0)
-    fig, ax = plt.subplots(figsize=(max(8, 1.4 * (1 + max(nx.get_node_attributes(graph, "layer").values(),
-                                                                          default=1))), 6))
+    layers = _ordered_layers(graph)
+    # top to bottom, a layer a row: a recipe's chain is long and narrow, and reads down the page
+    pos = {n: (x, -y) for n, (x, y) in nx.multipartite_layout(graph, subset_key=layers, align="horizontal",
+                                                              scale=1.0).items()}
+    widest = max((len(nodes) for nodes in layers.values()), default=1)
+    fig, ax = plt.subplots(figsize=(max(7.0, 2.7 * widest), max(4.0, 0.72 * len(layers))))
 
     def colour(node: str, data: dict) -> str:
         if data["kind"] == "thing":
@@ -147,11 +150,11 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
                                edge_color=edge_colour, style=style, arrows=True, arrowsize=12, node_size=800)
         nx.draw_networkx_edges(graph, pos, edgelist=edges_gone, ax=ax, edge_color="#e06666", style="dashed",
                                arrows=True, arrowsize=12, node_size=800)
-    # labels over the edges, on a white ground: an operator's below its node, where no arrow ends
+    # labels over the edges, on a white ground: an operator's beside its node, where no arrow ends
     things = {n for n, d in nodes if d["kind"] == "thing"}
     nx.draw_networkx_labels(graph.subgraph(things), pos, ax=ax, font_size=7)
     for node in (n for n in graph if n not in things):
-        ax.annotate(node, pos[node], xytext=(0, -11), textcoords="offset points", ha="center", va="top",
+        ax.annotate(node, pos[node], xytext=(10, 0), textcoords="offset points", ha="left", va="center",
                     fontsize=7, bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.85, "pad": 0.6})
     ax.set_title(title or "what the KB's operators need (dotted), consume (solid) and give (green)", fontsize=10)
     ax.axis("off")
@@ -159,7 +162,7 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
               ("new operator", "#8fce8f"), ("disabled by this stage", "#e06666")]
     for label, face in legend:
         ax.scatter([], [], color=face, label=label, s=80, edgecolors="#555555")
-    ax.legend(loc="lower left", fontsize=7, frameon=False)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=5, fontsize=7, frameon=False)  # below: no node under it
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
