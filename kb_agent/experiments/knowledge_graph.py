@@ -101,6 +101,14 @@ def _ordered_layers(graph: nx.DiGraph) -> dict[int, list[str]]:
     return layers
 
 
+def positions(graph: nx.DiGraph) -> tuple[dict[str, tuple[float, float]], dict[int, list[str]]]:
+    """Where each node of a graph with ``layer`` set is drawn, top to bottom, a layer a row (a
+    recipe's chain is long and narrow, and reads down the page), and the rows."""
+    layers = _ordered_layers(graph)
+    placed = nx.multipartite_layout(graph, subset_key=layers, align="horizontal", scale=1.0)
+    return {n: (float(x), -float(y)) for n, (x, y) in placed.items()}, layers
+
+
 def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None = None, title: str = "",
                    hide: tuple[str, ...] = ("air",)) -> Path:
     """A PNG of ``kb``'s graph: what ``previous`` did not have is highlighted (new things
@@ -124,10 +132,7 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
                                                                                   for a in atom.args}
     for node, layer in _layers(graph, held - set(hide)).items():
         graph.nodes[node]["layer"] = layer
-    layers = _ordered_layers(graph)
-    # top to bottom, a layer a row: a recipe's chain is long and narrow, and reads down the page
-    pos = {n: (x, -y) for n, (x, y) in nx.multipartite_layout(graph, subset_key=layers, align="horizontal",
-                                                              scale=1.0).items()}
+    pos, layers = positions(graph)
     widest = max((len(nodes) for nodes in layers.values()), default=1)
     fig, ax = plt.subplots(figsize=(max(7.0, 2.7 * widest), max(4.0, 0.72 * len(layers))))
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from kb_agent.cli import main
-from kb_agent.experiments.knowledge_graph import draw_knowledge, knowledge_graph
+from kb_agent.experiments.knowledge_graph import _layers, draw_knowledge, knowledge_graph, positions
 from kb_agent.pddl import read_dir
 from kb_agent.pddl.writer import write
 
@@ -28,3 +28,20 @@ def test_inspect_draws_each_stage_with_what_it_disabled(tmp_path):
         assert png.read_bytes()[:4] == b"\x89PNG"
     drawn = draw_knowledge(after, tmp_path / "one.png", before)
     assert drawn.stat().st_size > 10_000
+
+
+def test_the_recipe_is_drawn_in_order_top_to_bottom():
+    """An operator's layer is after everything it needs (the pogo stick's craft after the
+    planks and sticks it consumes, not beside the table), a layer a row from the top, each
+    row in the graph's order where nothing else decides (a layer given to networkx by name
+    is a set, whose order moved with the hash seed)."""
+    graph = knowledge_graph(read_dir("pogostick"), hide=("air",))
+    layer = _layers(graph, {"tree", "crafting_table"})
+    assert layer["tree"] < layer["break"] < layer["tree_log"] < layer["craft_plank"] < layer["plank"]
+    assert layer["stick"] < layer["craft_pogo_stick"] < layer["pogo_stick"]
+    assert all(layer[u] < layer[v] for u, v in graph.edges if not (graph.has_edge(v, u)))
+    for node, k in layer.items():
+        graph.nodes[node]["layer"] = k
+    pos, rows = positions(graph)
+    assert all(pos[n][1] > pos[m][1] for n in graph for m in graph if layer[n] < layer[m])  # top to bottom
+    assert [n for row in rows.values() for n in row if n in ("tree", "crafting_table")] == ["tree", "crafting_table"]
