@@ -288,13 +288,24 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
                     parts.append(f"<img src='{html.escape(os.path.relpath(path, out.parent))}' style='{style}' "
                                  f"alt='{image}'>")
             diagnoses, shown = folder / "diagnoses.json", set()
+            # the same failure closed the same way again (a rule refined by a second surprise): one line, counted
+            said: list[list] = []
             for d in json.loads(diagnoses.read_text()) if diagnoses.is_file() else []:
-                parts.append(f"<p>{html.escape(diagnosis_line(d))}</p>")
-                if closed := closed_line(d):
-                    parts.append(f"<p class='closed'>&rarr; {html.escape(closed)}</p>")
                 learned = d.get("closed", {}).get("learned", {})
-                parts += [f"<pre>{html.escape(text)}</pre>" for name, text in learned.items() if name not in shown]
+                fresh = {name: text for name, text in learned.items() if name not in shown}
                 shown |= set(learned)
+                line = (diagnosis_line(d), closed_line(d))
+                if said and said[-1][0] == line:
+                    said[-1][1] += 1
+                    said[-1][2].update(fresh)
+                else:
+                    said.append([line, 1, fresh])
+            for (diagnosed, closed), times, fresh in said:
+                again = f" ({times} times)" if times > 1 else ""
+                parts.append(f"<p>{html.escape(diagnosed)}{again}</p>")
+                if closed:
+                    parts.append(f"<p class='closed'>&rarr; {html.escape(closed)}</p>")
+                parts += [f"<pre>{html.escape(text)}</pre>" for text in fresh.values()]
         if results:
             final = stage_dir(run_dir, results[-1].index, results[-1].stage) / "domain.pddl"
             if final.is_file():
