@@ -40,6 +40,13 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     assert (tmp_path / "curriculum_curve.png").is_file()
     # forgetting: the final KB (two logs a tree) back in the world before the novelty
     assert json.loads((tmp_path / "forgetting.json").read_text()) == {"00_initial": 1.0}
+    # a surprise met twice and closed the same way both times is one line, counted
+    surprise = {"operator": "break", "args": [], "kind": "unexpected_effect",
+                "closed": {"by": "surprise", "steps": 0, "experiments": 0, "learned": {"observed_break_1": "(rule)"}}}
+    (knowledge / "diagnoses.json").write_text(json.dumps([surprise, surprise, {**surprise, "kind": "precondition"}]))
+    page = write_report([tmp_path], tmp_path / "report.html").read_text()
+    assert page.count("diagnosis: (break) failed, unexpected effect (2 times)") == 1
+    assert page.count("diagnosis: (break) failed, precondition") == 1 and page.count("(rule)") == 1
 
 
 def test_learning_episodes_go_on_until_the_novelty_has_shown_itself(tmp_path, monkeypatch):
