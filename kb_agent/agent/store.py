@@ -112,21 +112,35 @@ class ExecutorStore:
         effects leave it, where it did before. The reserve is read once, where the executor
         was learned, and keeps nothing there was none of (fence, seed 2: the planks crafted
         on the way to the second tree, spent into sticks by a policy that could not find that
-        tree); the plan it runs in says what it needs from here. None without a rest."""
+        tree); the plan it runs in says what it needs from here. The step's effects are applied
+        to the state the action leaves, so a fact faced or held on the way that the effects do
+        not undo counts too (reading counts alone, trade at arm's length seed 3 fell back from
+        0.99 to 0.97). None without a rest; each state is judged once (the KB does not change
+        while a policy runs)."""
         if not rest:
             return None
-        spare = {name, root_operator(self.kb, name)}
+        kb, universe = self.kb, self.kb.universe()
+        spare = {name, root_operator(kb, name)}
+        step, steps = kb.operators[name], [(kb.operators[other], tuple(given)) for other, given in rest]
 
         def follows(state: State) -> bool:
-            return self.kb.simulate(rest, self.kb.apply(name, args, state))[1] is None
+            now = step.apply(tuple(args), state, universe)
+            for op, given in steps:
+                if not op.applicable(given, now, universe):
+                    return False
+                now = op.apply(given, now, universe)
+            return True
+
+        judged: dict[State, set[str]] = {}
 
         def hold(state: State) -> set[str]:
-            if not follows(state):
-                return set()  # the plan no longer holds from here: the agent replans after this step
-            return {action for action in self.kb.actions
-                    if any(other not in spare and self.kb.applicable(other, given, state)
-                           and not follows(self.kb.apply(other, given, state))
-                           for other, given in self.carried_out_by(self.kb, action, state))}
+            if state not in judged:
+                judged[state] = set() if not follows(state) else {  # a rest already broken keeps nothing
+                    action for action in kb.actions
+                    if any(other not in spare and (op := kb.operators[other]).applicable(given, state, universe)
+                           and not follows(op.apply(given, state, universe))
+                           for other, given in self.carried_out_by(kb, action, state))}
+            return judged[state]
         return hold
 
     def _hold(self, name: str, root: str):
