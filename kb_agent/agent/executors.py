@@ -185,7 +185,7 @@ class LearnedExecutor:
         if goal.reached(layout.feature_values(session.state)):
             return Outcome(True, tried)
         holds = [h for h in (self.hold, keeping) if h is not None]
-        hold = None if not holds else holds[0] if len(holds) == 1 else (lambda s: set().union(*(h(s) for h in holds)))
+        hold = (lambda state: set().union(*(h(state) for h in holds))) if holds else None
         steps, reached = run_policy(session, self.learner, layout, goal, self.max_steps, hold)
         return Outcome(reached, tried + steps, "" if reached else "the learned policy did not reach its goal")
 

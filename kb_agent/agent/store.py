@@ -97,13 +97,7 @@ class ExecutorStore:
         something kept below its amount. None when nothing is kept."""
         if not reserve:
             return None
-
-        def hold(state: State) -> set[str]:
-            return {action for action in self.kb.actions
-                    if any(name not in spare and self.kb.applicable(name, args, state)
-                           and reserve.broken(state, self.kb.apply(name, args, state))
-                           for name, args in self.carried_out_by(self.kb, action, state))}
-        return hold
+        return lambda state: self._breaking(state, spare, reserve.broken, self.kb.universe())
 
     def keeping(self, name: str, args: tuple[str, ...], rest: list[tuple[str, tuple[str, ...]]]):
         """What a learned executor run as a step of a plan holds back besides its reserve: the
@@ -134,14 +128,20 @@ class ExecutorStore:
         judged: dict[State, set[str]] = {}
 
         def hold(state: State) -> set[str]:
-            if state not in judged:
-                judged[state] = set() if not follows(state) else {  # a rest already broken keeps nothing
-                    action for action in kb.actions
-                    if any(other not in spare and (op := kb.operators[other]).applicable(given, state, universe)
-                           and not follows(op.apply(given, state, universe))
-                           for other, given in self.carried_out_by(kb, action, state))}
+            if state not in judged:  # a rest already broken keeps nothing
+                judged[state] = self._breaking(state, spare, lambda _, after: not follows(after), universe) \
+                    if follows(state) else set()
             return judged[state]
         return hold
+
+    def _breaking(self, state: State, spare: set[str], breaks, universe) -> set[str]:
+        """The env actions that carry out, by the KB, an operator applicable in ``state`` (not
+        one of ``spare``, the executor's own) whose outcome ``breaks(state, after)`` says breaks
+        what the executor keeps: the one loop of :meth:`holding` and :meth:`keeping`."""
+        return {action for action in self.kb.actions
+                if any(name not in spare and (op := self.kb.operators[name]).applicable(args, state, universe)
+                       and breaks(state, op.apply(args, state, universe))
+                       for name, args in self.carried_out_by(self.kb, action, state))}
 
     def _hold(self, name: str, root: str):
         """What a learned operator's executor holds back: its meta ``keep``, its own operators spared."""
