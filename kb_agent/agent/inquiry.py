@@ -190,15 +190,17 @@ class Inquiry:
         was known), that the action could not work in a state: ``select plank`` with no
         plank carried."""
         universe = self.kb.universe()
+        known = {name: (replace(op, precondition=And(tuple(c for c in conjuncts(op.precondition)
+                                                              if not _names(c) & new))),
+                        self.store.get(name).template[0])
+                 for name in set(families.values()) if (op := self.kb.operators.get(name)) is not None}
 
         def foreseen(action: str, state: State) -> bool:
-            op = self.kb.operators.get(families.get(action, ""))
-            if op is None:
+            if families.get(action) not in known:
                 return False
-            known = replace(op, precondition=And(tuple(c for c in conjuncts(op.precondition) if not _names(c) & new)))
+            op, template = known[families[action]]
             context = sorted({x for atom in state.atoms for x in atom.args})
-            template = self.store.get(op.name).template[0]
-            return not any(known.applicable(args, state, universe) for args in groundings(op, template, action, context))
+            return not any(op.applicable(args, state, universe) for args in groundings(op, template, action, context))
         return foreseen
 
     def _families(self) -> dict[str, str]:
