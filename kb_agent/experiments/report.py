@@ -8,6 +8,7 @@ side by side when several runs are given.
 from __future__ import annotations
 
 import html
+import itertools
 import json
 import os
 import warnings
@@ -288,24 +289,19 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
                     parts.append(f"<img src='{html.escape(os.path.relpath(path, out.parent))}' style='{style}' "
                                  f"alt='{image}'>")
             diagnoses, shown = folder / "diagnoses.json", set()
-            # the same failure closed the same way again (a rule refined by a second surprise): one line, counted
-            said: list[list] = []
+            said = []  # ((the diagnosis, how it was closed), the PDDL it learned not shown above)
             for d in json.loads(diagnoses.read_text()) if diagnoses.is_file() else []:
                 learned = d.get("closed", {}).get("learned", {})
-                fresh = {name: text for name, text in learned.items() if name not in shown}
+                said.append(((diagnosis_line(d), closed_line(d)), [t for n, t in learned.items() if n not in shown]))
                 shown |= set(learned)
-                line = (diagnosis_line(d), closed_line(d))
-                if said and said[-1][0] == line:
-                    said[-1][1] += 1
-                    said[-1][2].update(fresh)
-                else:
-                    said.append([line, 1, fresh])
-            for (diagnosed, closed), times, fresh in said:
-                again = f" ({times} times)" if times > 1 else ""
+            # the same failure closed the same way again (a rule refined by a second surprise): one line, counted
+            for (diagnosed, closed), group in itertools.groupby(said, key=lambda entry: entry[0]):
+                group = list(group)
+                again = f" ({len(group)} times)" if len(group) > 1 else ""
                 parts.append(f"<p>{html.escape(diagnosed)}{again}</p>")
                 if closed:
                     parts.append(f"<p class='closed'>&rarr; {html.escape(closed)}</p>")
-                parts += [f"<pre>{html.escape(text)}</pre>" for text in fresh.values()]
+                parts += [f"<pre>{html.escape(text)}</pre>" for _, fresh in group for text in fresh]
         if results:
             final = stage_dir(run_dir, results[-1].index, results[-1].stage) / "domain.pddl"
             if final.is_file():
