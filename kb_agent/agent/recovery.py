@@ -44,6 +44,7 @@ from kb_agent.kb import KnowledgeBase, Provenance, State
 from kb_agent.learning import Learner
 from kb_agent.pddl import format_operator
 
+
 class Recovery:
     """Closes the gap a failed operator opened (see the module docstring)."""
 
