@@ -1,9 +1,11 @@
 """Plan with a real planner: the KB as PDDL through unified-planning, ENHSP by default.
 
 This package is the only place that imports unified_planning. Every call has a wall-clock
-timeout (UP's reading and grounding, the JVM and the search all count: see ``up_bridge``),
+timeout (UP's reading and grounding, the JVM and the search all count: see ``backends``),
 returns a typed :class:`PlanResult` instead of raising for planner outcomes, and goes
-through a plan cache keyed by the PDDL text, so asking twice starts no second JVM.
+through a plan cache keyed by the PDDL text, so asking twice asks the engine once. Before
+the engine, the KB's relaxed reachability answers "unsolvable" where it proves it
+(:mod:`kb_agent.kb.reachability`): a goal no operator can reach costs no search.
 """
 
 from __future__ import annotations
@@ -11,24 +13,22 @@ from __future__ import annotations
 import hashlib
 import json
 import re
-import shutil
-import subprocess
 import time
+from collections import Counter
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
 from kb_agent.kb import KnowledgeBase, State
+from kb_agent.kb.reachability import refutation
 from kb_agent.pddl import format_domain, format_problem, metric_functions
-from kb_agent.planning import up_bridge
+from kb_agent.planning.backends import PlanningBackend, backend_for
+from kb_agent.planning.engines import java_problem, profile
 from kb_agent.planning.projection import held_static
 from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
-from kb_agent.planning.up_bridge import searches
 
-JAVA_ENGINES = ("enhsp", "enhsp-opt", "enhsp-any")
 TIMED_SECTIONS = (":durative-action", ":process", ":event")  # where (total-time) means something
-JAVA_FIX = ("install Java 17+, e.g. 'apt-get install -y openjdk-17-jre-headless' (Debian/Ubuntu) "
-            "or 'brew install openjdk@17' (macOS)")
 
 
 @dataclass
@@ -73,26 +73,11 @@ def uncommented(text: str) -> str:
 _COMMENT = re.compile(r";[^\n]*")
 
 
-def java_problem() -> str | None:
-    """Why Java cannot run ENHSP here, or None when it can."""
-    if shutil.which("java") is None:
-        return f"java not found on PATH; the ENHSP planner needs Java 17+: {JAVA_FIX}"
-    try:
-        out = subprocess.run(["java", "-version"], capture_output=True, text=True, timeout=20).stderr
-    except (OSError, subprocess.TimeoutExpired) as err:
-        return f"java does not run ({err}): {JAVA_FIX}"
-    version = out.split('"')[1] if '"' in out else ""
-    major = version.split(".")[1] if version.startswith("1.") else version.split(".")[0]
-    if not major.isdigit() or int(major) < 17:
-        return f"java {version or '?'} found, the ENHSP planner needs Java 17+: {JAVA_FIX}"
-    return None
-
-
 class Planner:
     """A one-shot planner over a KnowledgeBase.
 
     ``timeout`` is a wall-clock limit per engine call. A call that times out is made again
-    with the engine's next search (``up_bridge.SEARCHES``: a plateau that traps one rarely
+    with the engine's next search (its profile's ``searches``: a plateau that traps one rarely
     traps all). With ``patience`` above the timeout, when every search timed out, the first
     is run again with twice the limit, until it answers or the limit reaches ``patience``:
     what the agent learns then does not depend on how busy the machine was (a problem the
@@ -102,20 +87,31 @@ class Planner:
     answer if the full model confirms it; the projection is planned first from then on for
     the same domain. Not for an optimal engine: its plan of the projection need not be optimal.
 
+    ``engine`` is any one-shot planner UP has; ``backend`` how it is run (None: the warm JVM
+    where the engine's profile allows it, see :mod:`kb_agent.planning.backends`). Calls are
+    counted by ``purpose`` (what the caller planned for: :meth:`purpose`).
+
     >>> planner = Planner(engine="enhsp", timeout=10)  # doctest: +SKIP
     >>> result = planner.solve(kb)                      # doctest: +SKIP
     """
 
     def __init__(self, engine: str = "enhsp", timeout: float = 10.0, cache: PlanCache | None = None,
-                 patience: float | None = None, retry_timeouts: bool = True):
+                 patience: float | None = None, retry_timeouts: bool = True,
+                 backend: PlanningBackend | str | None = None):
         if timeout <= 0:
             raise ValueError("the planner timeout must be positive")
         self.engine, self.timeout = engine, float(timeout)
+        self.profile = profile(engine)
+        self.backend = backend if hasattr(backend, "solve") else backend_for(engine, backend)
         self.patience = max(self.timeout, float(patience or 0.0))
         self.cache = cache if cache is not None else PlanCache()
         self.calls = 0  # plans asked for (cached answers included)
         self.engine_runs = self.timeouts = 0  # calls to the engine; of them, calls that timed out
+        self.refuted = 0  # plans asked for that the relaxation proved unsolvable, no engine asked
         self.seconds = 0.0  # wall time spent in engine calls
+        self.asked: Counter[str] = Counter()  # plans asked for, by purpose
+        self.searched: Counter[str] = Counter()  # of them, those the engine was asked for
+        self._purpose = "plan"
         self._java_checked: str | None | bool = False
         # False: a problem that timed out times out again without a run (a probe's hundred
         # episodes must not each wait out a problem no plan comes for); kept apart from the
@@ -124,6 +120,15 @@ class Planner:
         self._timed_out: set[str] = set()
         self._projecting: set[str] = set()  # domains whose projection answered where they timed out
 
+    @contextmanager
+    def purpose(self, name: str) -> Iterator[None]:
+        """Count the calls made inside as made for ``name`` (plan, replan, recovery, evaluation ...)."""
+        before, self._purpose = self._purpose, name
+        try:
+            yield
+        finally:
+            self._purpose = before
+
     def solve(self, kb: KnowledgeBase, init: State | None = None) -> PlanResult:
         """A plan for the KB's task, from ``init`` when given (the KB is not changed). A metric
         UP cannot take is left out of the problem text, and the result warns that it was."""
@@ -131,9 +136,9 @@ class Planner:
         start = kb.task.init if init is None else init
         domain, problem = format_domain(kb), format_problem(kb, init, metric=warning is None)
         # an optimal engine's answer on the projection need not be optimal on the model
-        projecting = not self.engine.endswith("-opt")
+        projecting = not self.profile.optimal
         alternative = (lambda: self._projected(kb, problem, start)) if projecting else None
-        result = self.solve_text(domain, problem, kb, alternative)
+        result = self.solve_text(domain, problem, kb, alternative, refute=lambda: refutation(kb, start))
         if result.solved:
             result = replace(result, plan=shortened(kb, start, result.plan))
         return result if warning is None else replace(result, warnings=(warning, *result.warnings))
@@ -146,10 +151,7 @@ class Planner:
         if projection is None:
             return None
         projected, static = projection
-        self.engine_runs += 1
-        status, steps, _ = up_bridge.solve(format_domain(projected), problem, self.engine, self.timeout,
-                                           searches(self.engine)[0])
-        self.timeouts += status is PlanStatus.TIMEOUT
+        status, steps, _ = self._engine(format_domain(projected), problem, self.timeout, self.profile.searches[0])
         plan = tuple(PlanStep(*_kb_names(kb, name, args)) for name, args in steps)
         if status is not PlanStatus.SOLVED or not kb.validate_plan([(s.operator, s.args) for s in plan], start):
             return None
@@ -157,20 +159,31 @@ class Planner:
         return PlanResult(status, plan, self.engine, warnings=(note,))
 
     def solve_text(self, domain: str, problem: str, kb: KnowledgeBase,
-                   alternative: Callable[[], PlanResult | None] | None = None) -> PlanResult:
+                   alternative: Callable[[], PlanResult | None] | None = None,
+                   refute: Callable[[], str | None] | None = None) -> PlanResult:
         """Plan for PDDL text whose names are ``kb``'s (used to map the plan back).
 
-        ``alternative`` is asked when the engine timed out at the patience, and first of all
-        for a domain where it answered so before; its plan, when it gives one, is the answer."""
+        ``refute``, asked before the engine, says why no plan exists where it can prove it
+        (the answer is then UNSOLVABLE with that reason). ``alternative`` is asked when the
+        engine timed out at the patience, and first of all for a domain where it answered so
+        before; its plan, when it gives one, is the answer."""
         self.calls += 1
-        engine = " | ".join((self.engine, *searches(self.engine)))  # other searches, other answers
+        self.asked[self._purpose] += 1
+        # other searches or another backend may answer otherwise: each has its own entries
+        engine = " | ".join((self.engine, self.backend.name, *self.profile.searches))
         key = hashlib.sha256("\0".join((engine, uncommented(domain), uncommented(problem))).encode()).hexdigest()
         cached = self.cache.get(key)
         if cached is not None:
             return replace(cached, seconds=0.0, cached=True)
         if key in self._timed_out:
             return PlanResult(PlanStatus.TIMEOUT, (), self.engine, 0.0, "timed out before on this problem", cached=True)
-        result = self._run(domain, problem, kb, alternative)
+        reason = refute() if refute is not None else None
+        if reason is not None:
+            self.refuted += 1
+            result = PlanResult(PlanStatus.UNSOLVABLE, (), self.engine, 0.0, reason)
+        else:
+            self.searched[self._purpose] += 1
+            result = self._run(domain, problem, kb, alternative)
         if result.status is PlanStatus.TIMEOUT and not self.retry_timeouts:
             self._timed_out.add(key)
         if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
@@ -180,7 +193,7 @@ class Planner:
     def _run(self, domain: str, problem: str, kb: KnowledgeBase,
              alternative: Callable[[], PlanResult | None] | None = None) -> PlanResult:
         """Ask the engine (after the one Java check), within ``self.timeout`` s of wall clock."""
-        if self.engine in JAVA_ENGINES:
+        if self.profile.needs_java:
             if self._java_checked is False:
                 self._java_checked = java_problem()
             if self._java_checked:
@@ -191,6 +204,13 @@ class Planner:
         self.seconds += seconds
         return replace(result, seconds=seconds)
 
+    def _engine(self, domain: str, problem: str, limit: float, search: str):
+        """One engine run by the backend, counted."""
+        self.engine_runs += 1
+        answer = self.backend.solve(domain, problem, self.engine, limit, search)
+        self.timeouts += answer[0] is PlanStatus.TIMEOUT
+        return answer
+
     def _search(self, domain: str, problem: str, kb: KnowledgeBase,
                 alternative: Callable[[], PlanResult | None] | None) -> PlanResult:
         """The portfolio, then the patience, then ``alternative`` (first of all where it
@@ -200,18 +220,14 @@ class Planner:
         found = alternative() if asked else None
         if found is not None:
             return found
-        limit, portfolio = self.timeout, searches(self.engine)
+        limit, portfolio = self.timeout, self.profile.searches
         for search in portfolio:  # each search once within the timeout
-            self.engine_runs += 1
-            status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, search)
+            status, steps, message = self._engine(domain, problem, limit, search)
             if status is not PlanStatus.TIMEOUT:
                 break
-            self.timeouts += 1
         while status is PlanStatus.TIMEOUT and limit < self.patience:  # then the first, with more time
             limit = min(2 * limit, self.patience)
-            self.engine_runs += 1
-            status, steps, message = up_bridge.solve(domain, problem, self.engine, limit, portfolio[0])
-            self.timeouts += status is PlanStatus.TIMEOUT
+            status, steps, message = self._engine(domain, problem, limit, portfolio[0])
         if status is PlanStatus.TIMEOUT and alternative is not None and not asked:
             found = alternative()
             if found is not None:

@@ -3,53 +3,72 @@
 UP runs in one persistent worker process (:mod:`kb_agent.planning.worker`, started on first
 use, importing UP once), so the timeout is a wall-clock limit on everything a call does: UP
 reading and grounding the PDDL, the JVM starting, ENHSP searching. This module is what runs
-in it: UP's reader, the engine, and the engine's answer as a status.
+in it: UP's reader and writer, the engine (started per call through UP, or ENHSP kept warm
+in the worker's JVM, :mod:`kb_agent.planning.jvm`), and the engine's answer as a status.
 """
 
 from __future__ import annotations
 
 import io
+import os
 import re
 import tempfile
+import time
 import warnings
 from multiprocessing.connection import Connection
 from pathlib import Path
 
+from kb_agent.planning.engines import profile
 from kb_agent.planning.result import PlanStatus
-from kb_agent.planning.worker import READY, Worker
+from kb_agent.planning.worker import DIED, READY, Worker
 
+Answer = tuple[PlanStatus, list, str]  # (status, [(action name, (arg, ...)), ...], message)
 _UNSOLVABLE = ("UNSOLVABLE_PROVEN", "UNSOLVABLE_INCOMPLETELY")
 # lines by which a crashed JVM or engine announces itself (ENHSP logs some exceptions and exits 0)
 _CRASH = re.compile(r"Exception in thread|java\.lang\.|\bError:|^[\w.$]+(Exception|Error)\b")
 
 
-def solve(domain: str, problem: str, engine: str, timeout: float, search: str = "") -> tuple[PlanStatus, list, str]:
-    """(status, [(action name, (arg, ...)), ...], message) for PDDL text, within ``timeout`` s,
-    by one of the engine's ``searches`` ("": its default)."""
-    return _WORKER.solve((domain, problem, engine, timeout, search), timeout)
+def solve(domain: str, problem: str, engine: str, timeout: float, search: str = "", warm: bool = False) -> Answer:
+    """The engine's answer for PDDL text, within ``timeout`` s, by one of the engine's
+    ``searches`` ("": its default); ``warm``: in the worker's JVM, not a JVM of its own.
+
+    ENHSP ends its JVM (``System.exit``) on some inputs it cannot parse; a warm worker dies
+    with it, and the request is asked again with a JVM of its own, whose output says why."""
+    start = time.perf_counter()
+    answer = _WORKER.solve(("warm" if warm else "up", domain, problem, engine, timeout, search), timeout)
+    left = timeout - (time.perf_counter() - start)
+    if warm and answer[0] is PlanStatus.ERROR and answer[2].startswith(DIED) and left > 0:
+        return _WORKER.solve(("up", domain, problem, engine, left, search), left)
+    return answer
 
 
 def _serve(fd: int, scratch: str) -> None:
     """The worker's loop: UP imported once, then one answer per request on the socket ``fd``.
 
     Its temporary files (ours and UP's) go to ``scratch``, which the caller removes when it
-    stops the worker.
+    stops the worker. After an answer that left the JVM suspect, the worker ends (the caller
+    starts another for the next request).
     """
+    from kb_agent.planning import jvm
+
     tempfile.tempdir = scratch
     conn = Connection(fd)
     _quiet_environment()
     conn.send(READY)
-    while True:
+    while not jvm.broken():
         try:
             conn.send(_answer(conn.recv()))
         except (EOFError, OSError):  # the caller is gone
             return
 
 
-def _answer(request: tuple) -> tuple[PlanStatus, list, str]:
-    """:func:`solve_here` for one request; UP's own failure is an answer too (the worker lives on)."""
+def _answer(request: tuple) -> Answer:
+    """The answer to one request; UP's own failure is an answer too (the worker lives on)."""
+    kind, *args = request
     try:
-        return solve_here(*request)
+        return (solve_warm_here if kind == "warm" else solve_here)(*args)
+    except _Refused as refusal:
+        return refusal.answer
     except Exception as err:
         return PlanStatus.ERROR, [], _one_line(f"unified-planning failed: {type(err).__name__}: {err}")
 
@@ -66,42 +85,17 @@ def _quiet_environment():
     return env
 
 
-# ENHSP's searches, tried in turn on a timeout (a portfolio, as planning competitions run):
-# greedy best-first with the MRP heuristic (complete: no helpful-action pruning), then with
-# helpful-action pruning (incomplete: its "unsolvable" is not believed), then with hadd.
-# UP's default (hadd) alone searched over 5 minutes, lost on a plateau, on a learned fire
-# model sat-hmrp solves in 4 s; on another, sat-hmrp ran past 100 s where sat-hmrph and
-# sat-hadd answered in about 1 s: which one a plateau traps depends on the order the actions
-# are ground in. Their plans may hold steps that change nothing the goal needs (a select on
-# a plateau): the planner drops them (see planner.shortened).
-SEARCHES = {"enhsp": ("-planner sat-hmrp", "-planner sat-hmrph", "-planner sat-hadd")}
-INCOMPLETE = {"-planner sat-hmrph"}
-
-
-def searches(engine: str) -> tuple[str, ...]:
-    """The engine's searches in the order they are tried ("": the engine's own default)."""
-    return SEARCHES.get(engine, ("",))
-
-
-def solve_here(domain: str, problem: str, engine: str, timeout: float,
-               search: str = "") -> tuple[PlanStatus, list, str]:
-    """What :func:`solve` returns, computed in this process (the worker's side of it)."""
+def solve_here(domain: str, problem: str, engine: str, timeout: float, search: str = "") -> Answer:
+    """What :func:`solve` returns, computed in this process by UP's engine (a process per call)."""
     import unified_planning.exceptions as up_errors
-    from unified_planning.io import PDDLReader
     from unified_planning.shortcuts import OneshotPlanner
 
     env = _quiet_environment()
-    planners = [n for n in env.factory.engines if env.factory.engine(n).is_oneshot_planner()]
-    if engine not in planners:
-        return PlanStatus.UNAVAILABLE, [], (f"no planning engine {engine!r} in unified-planning; "
-                                            f"the engines it has: {', '.join(planners)}")
+    _check_engine(env, engine)
     tmp, domain_path, problem_path = write_temp(domain, problem)
     with tmp, warnings.catch_warnings():
         warnings.simplefilter("ignore")  # UP warns about reused names; the outcome says it all
-        try:
-            up_problem = PDDLReader(env).parse_problem(str(domain_path), str(problem_path))
-        except Exception as err:  # UP's reader raises many kinds; all mean "UP cannot read this"
-            return PlanStatus.UNSUPPORTED, [], _one_line(f"unified-planning cannot read the PDDL: {err}")
+        up_problem = _read(env, domain_path, problem_path)
         try:
             params = {"params": search} if search else {}
             with OneshotPlanner(name=engine, problem_kind=up_problem.kind, params=params) as planner:
@@ -112,10 +106,74 @@ def solve_here(domain: str, problem: str, engine: str, timeout: float,
             return PlanStatus.UNSUPPORTED, [], _one_line(f"engine {engine!r} cannot handle this problem: {err}")
         except FileNotFoundError as err:  # java itself missing at call time
             return PlanStatus.UNAVAILABLE, [], f"planner could not start: {err}"
-    status, steps, message = _outcome(result, engine)
-    if status is PlanStatus.UNSOLVABLE and search in INCOMPLETE:
+    return _believed(_outcome(result, engine), engine, search)
+
+
+def solve_warm_here(domain: str, problem: str, engine: str, timeout: float, search: str = "") -> Answer:
+    """What :func:`solve_here` returns, with the engine's command run in this process's JVM
+    (:mod:`kb_agent.planning.jvm`): UP reads the text and writes the engine's files as it does
+    for its own call, the engine is asked with the very command UP would run, and its plan
+    file is read back by UP. An engine whose command is not ``java -jar`` runs as UP runs it."""
+    from unified_planning.engines import LogLevel, LogMessage, PlanGenerationResult
+    from unified_planning.io import PDDLWriter
+
+    from kb_agent.planning import jvm
+
+    env = _quiet_environment()
+    _check_engine(env, engine)
+    up_engine = env.factory.engine(engine)(params=search or None)
+    tmp, domain_path, problem_path = write_temp(domain, problem)
+    with tmp, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        up_problem = _read(env, domain_path, problem_path)
+        writer = PDDLWriter(up_problem, up_engine._needs_requirements, up_engine._rewrite_bool_assignments)
+        folder = Path(tmp.name)
+        files = [str(folder / name) for name in ("engine-domain.pddl", "engine-problem.pddl", "plan.txt")]
+        writer.write_domain(files[0])
+        writer.write_problem(files[1])
+        command = up_engine._get_cmd(*files)
+        if command[:2] != ["java", "-jar"]:
+            return solve_here(domain, problem, engine, timeout, search)
+        ran = jvm.run_main(command[2], command[3:])
+        plan = up_engine._plan_from_file(up_problem, files[2], writer.get_item_named) \
+            if os.path.isfile(files[2]) else None
+    logs = [LogMessage(LogLevel.INFO, ran.out), LogMessage(LogLevel.ERROR, "\n".join(filter(None, (ran.thrown, ran.err))))]
+    status = up_engine._result_status(up_problem, plan, 1 if ran.thrown else 0, logs)
+    result = PlanGenerationResult(status, plan, engine_name=up_engine.name, log_messages=logs)
+    return _believed(_outcome(result, engine), engine, search)
+
+
+class _Refused(Exception):
+    """A request answered before any engine runs (``answer`` says why)."""
+
+    def __init__(self, status: PlanStatus, message: str):
+        super().__init__(message)
+        self.answer: Answer = (status, [], message)
+
+
+def _check_engine(env, engine: str) -> None:
+    """Refused as UNAVAILABLE where UP has no one-shot planner of that name."""
+    planners = [n for n in env.factory.engines if env.factory.engine(n).is_oneshot_planner()]
+    if engine not in planners:
+        raise _Refused(PlanStatus.UNAVAILABLE, f"no planning engine {engine!r} in unified-planning; "
+                                               f"the engines it has: {', '.join(planners)}")
+
+
+def _read(env, domain_path: Path, problem_path: Path):
+    """UP's problem from the files; refused as UNSUPPORTED where UP cannot read them."""
+    from unified_planning.io import PDDLReader
+
+    try:
+        return PDDLReader(env).parse_problem(str(domain_path), str(problem_path))
+    except Exception as err:  # UP's reader raises many kinds; all mean "UP cannot read this"
+        raise _Refused(PlanStatus.UNSUPPORTED, _one_line(f"unified-planning cannot read the PDDL: {err}")) from None
+
+
+def _believed(answer: Answer, engine: str, search: str) -> Answer:
+    """The answer, where an incomplete search's "no plan" (it prunes) is only a timeout."""
+    if answer[0] is PlanStatus.UNSOLVABLE and search in profile(engine).incomplete:
         return PlanStatus.TIMEOUT, [], f"{search} found no plan (it prunes, so that proves nothing)"
-    return status, steps, message
+    return answer
 
 
 def _outcome(result, engine: str) -> tuple[PlanStatus, list, str]:

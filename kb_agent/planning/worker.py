@@ -25,6 +25,7 @@ from pathlib import Path
 from kb_agent.planning.result import PlanStatus
 
 READY = "ready"  # the worker's first message: UP is imported and it takes requests
+DIED = "the planner process died"  # how an answer begins when the worker ended mid-request
 
 
 class Worker:
@@ -64,6 +65,8 @@ class Worker:
 
     def _answer(self, request: tuple, deadline: float) -> tuple[PlanStatus, list, str]:
         """Start the worker if need be, send the request, wait for the answer until ``deadline``."""
+        if self._process is not None and self._process.poll() is not None:
+            self.stop()  # it ended between requests (after an answer that left its JVM suspect)
         if self._process is None:
             self._start()
         try:
@@ -78,7 +81,7 @@ class Worker:
                 return PlanStatus.TIMEOUT, [], ""
             return self._conn.recv()
         except (EOFError, OSError):  # the worker died (a crash of UP itself, or killed from outside)
-            return PlanStatus.ERROR, [], f"the planner process died (exit code {self.stop()})"
+            return PlanStatus.ERROR, [], f"{DIED} (exit code {self.stop()})"
 
     def _start(self) -> None:
         """Start the worker in a session of its own, on one end of a socket pair."""

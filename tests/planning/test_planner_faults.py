@@ -18,7 +18,7 @@ import pytest
 from kb_agent.cli import main
 from kb_agent.pddl import read, read_dir
 from kb_agent.planning import Planner, PlanStatus, up_bridge
-from kb_agent.planning.up_bridge import searches
+from kb_agent.planning.engines import profile
 from kb_agent.planning.result import EXIT_STATUS
 from tests.conftest import FIXTURES, POGOSTICK, ROOT
 
@@ -38,7 +38,12 @@ NEGATED_FORALL = ("""(define (domain negated-forall)
 START_ACTION = ("""(define (domain switch) (:requirements :strips) (:predicates (on))
   (:action start :parameters () :precondition (not (on)) :effect (on)))""",
                 """(define (problem switch-1) (:domain switch) (:init) (:goal (on)))""")
-# nothing achieves the key: ENHSP proves it at grounding
+# the switch is either on or off: reachable each, relaxed, so only the engine's search proves it
+CONTRADICTION = ("""(define (domain toggle) (:requirements :strips :negative-preconditions) (:predicates (on) (off))
+  (:action flip :parameters () :precondition (off) :effect (and (on) (not (off)))))""",
+                 """(define (problem toggle-1) (:domain toggle) (:init (off)) (:goal (and (on) (off))))""")
+# nothing achieves the key: the relaxation proves it, before any engine
+
 LOCKED = ("""(define (domain locked) (:requirements :strips) (:predicates (open) (key))
   (:action unlock :parameters () :precondition (key) :effect (open)))""",
           """(define (problem locked-1) (:domain locked) (:init) (:goal (open)))""")
@@ -74,18 +79,22 @@ def _stat(pid: int) -> list[str]:
         return []
 
 
-def engine_alive(pid: int) -> bool:
-    """Whether ``pid`` is still a running (not zombie) ENHSP java process."""
+# where each backend's engine runs: a java process of its own, or the worker that hosts the JVM
+ENGINE_MARK = {"up": b"enhsp", "warm": b"_serve"}
+
+
+def engine_alive(pid: int, mark: bytes = b"enhsp") -> bool:
+    """Whether ``pid`` is still a running (not zombie) process whose command line holds ``mark``."""
     try:
         cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
     except OSError:
         return False
-    return b"enhsp" in cmdline and _stat(pid)[:1] not in ([], ["Z"])
+    return mark in cmdline and _stat(pid)[:1] not in ([], ["Z"])
 
 
-def engines_below(root: int) -> set[int]:
-    """The running ENHSP processes that descend from process ``root`` (other runs' are not ours)."""
-    engines = {int(e.name) for e in Path("/proc").iterdir() if e.name.isdigit() and engine_alive(int(e.name))}
+def engines_below(root: int, mark: bytes = b"enhsp") -> set[int]:
+    """The running engine processes that descend from process ``root`` (other runs' are not ours)."""
+    engines = {int(e.name) for e in Path("/proc").iterdir() if e.name.isdigit() and engine_alive(int(e.name), mark)}
     return {pid for pid in engines if root in _ancestors(pid)}
 
 
@@ -98,24 +107,24 @@ def _ancestors(pid: int) -> list[int]:
     return chain
 
 
-def all_gone(pids: set[int], within: float = 1.0) -> bool:
+def all_gone(pids: set[int], within: float = 1.0, mark: bytes = b"enhsp") -> bool:
     """Whether every process of ``pids`` has ended, allowing ``within`` s for SIGKILL to land."""
     end = time.monotonic() + within
-    while any(engine_alive(p) for p in pids) and time.monotonic() < end:
+    while any(engine_alive(p, mark) for p in pids) and time.monotonic() < end:
         time.sleep(0.02)
-    return not any(engine_alive(p) for p in pids)
+    return not any(engine_alive(p, mark) for p in pids)
 
 
 class EngineWatch:
-    """Collects the ENHSP processes below ``root`` while the block runs (polled every 20 ms)."""
+    """Collects the engine processes below ``root`` while the block runs (polled every 20 ms)."""
 
-    def __init__(self, root: int):
-        self.root, self.seen, self._done = root, set(), threading.Event()
+    def __init__(self, root: int, mark: bytes = b"enhsp"):
+        self.root, self.mark, self.seen, self._done = root, mark, set(), threading.Event()
         self._thread = threading.Thread(target=self._poll, daemon=True)
 
     def _poll(self) -> None:
         while not self._done.wait(0.02):
-            self.seen |= engines_below(self.root)
+            self.seen |= engines_below(self.root, self.mark)
 
     def __enter__(self) -> EngineWatch:
         self._thread.start()
@@ -144,29 +153,35 @@ def test_the_timeout_bounds_ups_own_reading_and_grounding(tmp_path, warm_worker)
     result = Planner(timeout=2).solve(kb)
     elapsed = time.perf_counter() - start
     assert result.status is PlanStatus.TIMEOUT
-    tries = len(searches("enhsp"))  # each search of the portfolio gets the timeout
+    tries = len(profile("enhsp").searches)  # each search of the portfolio gets the timeout
     assert 2 * tries <= elapsed < 2 * tries + 3, elapsed
     assert TIMEOUT_MESSAGE.fullmatch(result.message), result.message
 
 
 @needs_proc
-def test_a_timeout_kills_the_engine_and_the_next_call_plans(tmp_path, warm_worker):
+@pytest.mark.parametrize("backend", ["up", "warm"])
+def test_a_timeout_kills_the_engine_and_the_next_call_plans(backend, tmp_path, warm_worker):
+    """A deadline kills the engine: ENHSP's own java (up), or the worker hosting the JVM (warm)."""
     kb = read(*write_pddl(tmp_path, ticks(10)))
-    with EngineWatch(root=os.getpid()) as watch:
-        result = Planner(timeout=2).solve(kb)
+    with EngineWatch(root=os.getpid(), mark=ENGINE_MARK[backend]) as watch:
+        result = Planner(timeout=2, backend=backend).solve(kb)
     assert result.status is PlanStatus.TIMEOUT and TIMEOUT_MESSAGE.fullmatch(result.message), result.message
-    assert watch.seen, "ENHSP never ran: the test proved nothing"
-    assert all_gone(watch.seen), f"ENHSP left running: {watch.seen}"
+    assert watch.seen, "the engine never ran: the test proved nothing"
+    # a worker still starting when the deadline passed is kept (it has run nothing), idle
+    worker = up_bridge._WORKER
+    kept = {worker._process.pid} if worker._process is not None and not worker._ready else set()
+    assert all_gone(watch.seen - kept, mark=ENGINE_MARK[backend]), f"the engine left running: {watch.seen}"
     counters = read_dir(FIXTURES[[p.name for p in FIXTURES].index("counters")])
-    assert Planner(timeout=30).solve(counters).solved  # a fresh worker, started on demand
+    assert Planner(timeout=30, backend=backend).solve(counters).solved  # a fresh worker, started on demand
 
 
 @needs_proc
-def test_a_python_that_exits_mid_solve_leaves_no_engine(tmp_path):
+@pytest.mark.parametrize("backend", ["up", "warm"])
+def test_a_python_that_exits_mid_solve_leaves_no_engine(backend, tmp_path):
     paths = write_pddl(tmp_path, ticks(10))
     script = ("import threading, sys; from kb_agent.pddl import read; from kb_agent.planning import Planner; "
               f"kb = read({paths[0]!r}, {paths[1]!r}); "
-              "threading.Thread(target=Planner(timeout=60).solve, args=(kb,), daemon=True).start(); "
+              f"threading.Thread(target=Planner(timeout=60, backend={backend!r}).solve, args=(kb,), daemon=True).start(); "
               "sys.stdin.readline()")  # ends, planning, when the test says so
     # only the worker's atexit hook stops this java: the worker itself waits for UP's 60 s
     child = subprocess.Popen([sys.executable, "-c", script], cwd=ROOT, stdin=subprocess.PIPE, text=True)
@@ -174,13 +189,13 @@ def test_a_python_that_exits_mid_solve_leaves_no_engine(tmp_path):
         engines, end = set(), time.monotonic() + 20
         while not engines and time.monotonic() < end and child.poll() is None:
             time.sleep(0.05)
-            engines = engines_below(child.pid)
-        assert engines, "ENHSP never started in the child"
+            engines = engines_below(child.pid, ENGINE_MARK[backend])
+        assert engines, "the engine never started in the child"
         child.communicate("\n", timeout=20)
     finally:
         child.kill()
     assert child.returncode == 0
-    assert all_gone(engines), f"ENHSP left running after its Python exited: {engines}"
+    assert all_gone(engines, mark=ENGINE_MARK[backend]), f"the engine left running after its Python exited: {engines}"
 
 
 def test_a_java_exception_in_the_engine_is_an_error_with_its_first_line(tmp_path):
@@ -235,7 +250,8 @@ def test_each_outcome_exits_with_its_status(command, status, monkeypatch, capsys
 
 @pytest.mark.parametrize("case, argv, timeout, code, line", [
     ("solved", [str(POGOSTICK)], "30", 0, r"plan length \d+, planning time .*"),
-    ("unsolvable", LOCKED, "30", 1, r"unsolvable: the planner found no plan: the goal cannot be reached"),
+    ("unsolvable", CONTRADICTION, "30", 1, r"unsolvable: the planner found no plan: the goal cannot be reached"),
+    ("relaxed", LOCKED, "30", 1, r"unsolvable: relaxed-unreachable: \(open\)"),
     # a loaded machine may stop it before the search, and says at which stage
     ("timeout", ticks(10), "1.5", 3, r"timeout: no plan within the 1\.5 s timeout \(stopped after 1\.\d\d s(; [a-z ]+)?\)"),
     ("unavailable", ["--engine", "nope", str(POGOSTICK)], "30", 4, r"unavailable: no planning engine 'nope' .*"),

@@ -65,7 +65,7 @@ def _engine(answers: dict[bool, tuple]):
     ``answers[projected]``, telling the projection by its text (break leaves the trees be)."""
     calls = []
 
-    def solve(domain, problem, engine, timeout, search=""):
+    def solve(domain, problem, engine, timeout, search="", warm=False):
         projected = "(decrease (world tree) 1)" not in domain
         calls.append(projected)
         return answers[projected]
@@ -131,10 +131,10 @@ def test_enhsp_plans_the_projection_of_a_plateau_of_learned_counts(monkeypatch):
 
     real = up_bridge.solve
 
-    def lost_on_the_model(domain, problem, engine, timeout, search=""):
+    def lost_on_the_model(domain, problem, engine, timeout, search="", warm=False):
         if "(decrease (world fence) 1)" in domain:
             return PlanStatus.TIMEOUT, [], ""
-        return real(domain, problem, engine, timeout, search)
+        return real(domain, problem, engine, timeout, search, warm)
 
     monkeypatch.setattr("kb_agent.planning.up_bridge.solve", lost_on_the_model)
     kb = read_dir(PLATEAU)
