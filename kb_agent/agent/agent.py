@@ -133,14 +133,15 @@ class Agent:
         for _ in range(REPLANS if learn else EVAL_REPLANS):
             if session.info["is_success"] or session.done:
                 break
-            plan = self.plan(session.state)
+            with self.planner.purpose("evaluation" if not learn else "replan" if result.plans else "plan"):
+                plan = self.plan(session.state)
             result.plans += 1
             if not plan.solved:
                 if self.adopt_unknowns(session.info):
                     continue
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
                 self.reporter.emit("event", result.events[-1])
-                if learn and self.recovery.no_plan(self.label, session, episode_start):
+                if learn and self._recovering(self.recovery.no_plan, self.label, session, episode_start):
                     result.learned += self.records[-1].operators
                     continue
                 break
@@ -151,7 +152,8 @@ class Agent:
             result.failures.append(failure)
             if not failure.blocking:
                 self.reporter.emit("event", f"unexpected effect of {failure.operator}: {', '.join(failure.unexpected)}")
-                if learn and surprises and self.recovery.revise(self.label, failure, session.transitions):
+                if learn and surprises and self._recovering(self.recovery.revise, self.label, failure,
+                                                            session.transitions):
                     result.learned += self.records[-1].operators
                 continue
             if not learn and failure.kind is not FailureKind.PRECONDITION:
@@ -170,8 +172,9 @@ class Agent:
             if again and learn:  # what was learned from it did not hold: a loop, escalated to RL
                 self.reporter.emit("event", f"{failure.operator} failed again as before: RL takes over")
             records = len(self.records)
-            if not learn or not self.recovery.recover(self.label, failure, (episode_start, start_info, session.info),
-                                                      env, session, escalate=again):
+            if not learn or not self._recovering(self.recovery.recover, self.label, failure,
+                                                 (episode_start, start_info, session.info), env, session,
+                                                 escalate=again):
                 break
             result.learned += [name for r in self.records[records:] for name in r.operators]
         result.success, result.steps = bool(session.info["is_success"]), session.steps
@@ -190,6 +193,11 @@ class Agent:
                 if not any(template_match(template, a) is not None for a in info["action_names"]):
                     raise KBAgentError(f"agent.yaml [executors.{name}]: {template!r} names no action of the "
                                        f"world; its actions are {', '.join(info['action_names'])}")
+
+    def _recovering(self, step, *args, **kwargs):
+        """``step(*args, **kwargs)`` with its planner calls counted as recovery's."""
+        with self.planner.purpose("recovery"):
+            return step(*args, **kwargs)
 
     def plan(self, state: State) -> PlanResult:
         """A plan from ``state`` to the task goal (cached: an unchanged KB costs no JVM)."""

@@ -16,7 +16,8 @@ class QuietReporter:
         self.events: list[tuple[str, Any]] = []
 
     def emit(self, kind: str, payload: Any) -> None:
-        self.events.append((kind, payload))
+        if kind != "progress":  # a heartbeat of wall time, not an event of the run
+            self.events.append((kind, payload))
 
     def learning(self, label: str, total_steps: int):
         """A progress callback for a learner (returns True: go on)."""
@@ -53,6 +54,8 @@ class Reporter(QuietReporter):
             self.console.print(f"[yellow]{kind}[/] {payload}")
         elif kind == "message":
             self.console.print(payload)
+        elif kind == "progress" and self.console.is_terminal:
+            self.console.print(f"[dim]{payload}[/]")
 
     def learning(self, label: str, total_steps: int):
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn

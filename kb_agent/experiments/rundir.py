@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 import shutil
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -46,11 +46,18 @@ class StageResult:
     planner_engine_runs: int = 0
     planner_timeouts: int = 0
     planner_seconds: float = 0.0
+    # plans asked for by purpose (plan, replan, recovery, evaluation); of them, those the engine
+    # was asked for (the rest came from the cache or were proved unsolvable by the relaxation,
+    # planner_refuted), which depends on what an earlier run left in the plan cache
+    planner_asked: dict[str, int] = field(default_factory=dict)
+    planner_searched: dict[str, int] = field(default_factory=dict)
+    planner_refuted: int = 0
     # success right after the novelty, before any learning: the KB the stage began with (a
     # fresh agent loaded from it), on the stage's evaluation maps, learning off
     jump_start: float | None = None
 
-    MACHINE_DEPENDENT = ("wall_time", "planner_engine_runs", "planner_timeouts", "planner_seconds")
+    MACHINE_DEPENDENT = ("wall_time", "planner_engine_runs", "planner_timeouts", "planner_seconds",
+                         "planner_searched", "planner_refuted")
 
 
 def stage_dir(run_dir: Path, index: int, label: str) -> Path:

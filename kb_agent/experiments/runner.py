@@ -16,7 +16,9 @@ is evaluated, learning off, on ``eval_episodes`` fresh seeds.
 from __future__ import annotations
 
 import json
+import threading
 import time
+from collections import Counter
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -137,6 +139,41 @@ def check_run(curriculum: Curriculum, config: RunConfig) -> None:
     probe.meet(envs[0].reset(seed=config.seed)[1])
 
 
+class _Shared:
+    """A mutable count that a deep copy shares instead of copying."""
+
+    def __init__(self) -> None:
+        self.steps = 0
+
+    def __deepcopy__(self, memo) -> _Shared:
+        return self
+
+
+class Heartbeat:
+    """While a stage runs, a progress line every ``every`` s (its phase, planner calls, env
+    steps, elapsed time), so a stage that plans or experiments for long is not silent."""
+
+    def __init__(self, reporter, label: str, planner, counter: _Shared, every: float = 5.0):
+        self.reporter, self.label, self.planner, self.counter, self.every = reporter, label, planner, counter, every
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._beat, daemon=True)
+
+    def __enter__(self) -> Heartbeat:
+        self._calls, self._start = self.planner.calls, time.perf_counter()
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+
+    def _beat(self) -> None:
+        while not self._stop.wait(self.every):
+            self.reporter.emit("progress", f"  stage {self.label}: {self.planner.current_purpose}, "
+                               f"{self.planner.calls - self._calls} planner calls, "
+                               f"{self.counter.steps:,} env steps, {time.perf_counter() - self._start:.0f} s")
+
+
 class StepCounter(gym.Wrapper):
     """Counts every step taken in an env, and in every copy of it (an executor's MDP deep-copies
     the world): the stage's honest count, whoever took the step."""
@@ -148,16 +185,6 @@ class StepCounter(gym.Wrapper):
     def step(self, action):
         self.counts.steps += 1
         return self.env.step(action)
-
-
-class _Shared:
-    """A mutable count that a deep copy shares instead of copying."""
-
-    def __init__(self) -> None:
-        self.steps = 0
-
-    def __deepcopy__(self, memo) -> _Shared:
-        return self
 
 
 def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str], config: RunConfig,
@@ -173,6 +200,7 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
     agent.enter_novelty(label)
     start, planner = time.perf_counter(), agent.planner
     counts = (planner.calls, planner.engine_runs, planner.timeouts, planner.seconds)
+    asked, searched, refuted = Counter(planner.asked), Counter(planner.searched), planner.refuted
     before = agent.kb.snapshot()
     first_record = len(agent.records)
     reporter.emit("message", f"\n== stage {index}: {label} (novelties: {', '.join(novelties) or 'none'})")
@@ -184,23 +212,24 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
                       f"in {outcome.steps} steps, learned {outcome.learned or 'nothing'}")
         return outcome
 
-    for episode in range(stage.episodes):
-        outcome = learn(episode, "learning")
-        if outcome.success and not outcome.learned and len(agent.records) > first_record:
-            break
-    # confirming episodes put what was learned to use: a failure in them is learned from (an
-    # executor refined where it failed), a surprise that blocks nothing is replanned from, as in
-    # evaluation; a world that moves by itself would otherwise have them all to teach
-    # coincidences as rules (wandering trader seed 4: the trader stepped in front as a plank
-    # was selected, a rule said so, the planner planned with it from where no plank was; 0.00).
-    # The pure-HER baseline's one policy has no plan to be used in, nor anything refined in use
-    if agent.plans and any(r.closed_by == "rl" for r in agent.records[first_record:]):
-        for episode in range(stage.episodes, stage.episodes + stage.confirm):
-            learn(episode, "confirming", surprises=False)
-    records = agent.records[first_record:]
-    env_steps = env.counts.steps
-    successes = sum(agent.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k),
-                                      learn=False).success for k in range(config.eval_episodes))
+    with Heartbeat(reporter, label, planner, env.counts):
+        for episode in range(stage.episodes):
+            outcome = learn(episode, "learning")
+            if outcome.success and not outcome.learned and len(agent.records) > first_record:
+                break
+        # confirming episodes put what was learned to use: a failure in them is learned from (an
+        # executor refined where it failed), a surprise that blocks nothing is replanned from, as in
+        # evaluation; a world that moves by itself would otherwise have them all to teach
+        # coincidences as rules (wandering trader seed 4: the trader stepped in front as a plank
+        # was selected, a rule said so, the planner planned with it from where no plank was; 0.00).
+        # The pure-HER baseline's one policy has no plan to be used in, nor anything refined in use
+        if agent.plans and any(r.closed_by == "rl" for r in agent.records[first_record:]):
+            for episode in range(stage.episodes, stage.episodes + stage.confirm):
+                learn(episode, "confirming", surprises=False)
+        records = agent.records[first_record:]
+        env_steps = env.counts.steps
+        successes = sum(agent.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k),
+                                          learn=False).success for k in range(config.eval_episodes))
     rate = successes / config.eval_episodes
     recovered = rate >= agent.budget.success_threshold
     reporter.emit("message", f"stage {label}: evaluation success {rate:.2f} over {config.eval_episodes} episodes "
@@ -209,15 +238,19 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
         tried = ", ".join(f"{r.failed_operator}: {r.closed_by} {r.steps:,} steps" for r in records) or "nothing"
         reporter.emit("warning", f"stage {label} not recovered: evaluation {rate:.2f} is below "
                       f"{agent.budget.success_threshold}; tried {tried}")
-    return StageResult(index, label, novelties, config.method, config.seed,
-                       sum(r.steps for r in records), sum(r.episodes for r in records),
-                       recovered, list(dict.fromkeys(name for r in records for name in r.operators)),
-                       rate, config.eval_episodes, time.perf_counter() - start,
-                       [r.success_curve for r in records], len(agent.kb.enabled_operators()),
-                       str(before.diff(agent.kb)), env_steps, env.counts.steps - env_steps,
-                       sum(r.experiments for r in records),
-                       *(now - then for now, then in zip((planner.calls, planner.engine_runs, planner.timeouts,
-                                                         planner.seconds), counts)))
+    result = StageResult(index, label, novelties, config.method, config.seed,
+                         sum(r.steps for r in records), sum(r.episodes for r in records),
+                         recovered, list(dict.fromkeys(name for r in records for name in r.operators)),
+                         rate, config.eval_episodes, time.perf_counter() - start,
+                         [r.success_curve for r in records], len(agent.kb.enabled_operators()),
+                         str(before.diff(agent.kb)), env_steps, env.counts.steps - env_steps,
+                         sum(r.experiments for r in records),
+                         *(now - then for now, then in zip((planner.calls, planner.engine_runs, planner.timeouts,
+                                                           planner.seconds), counts)))
+    result.planner_asked = dict(sorted((Counter(planner.asked) - asked).items()))
+    result.planner_searched = dict(sorted((Counter(planner.searched) - searched).items()))
+    result.planner_refuted = planner.refuted - refuted
+    return result
 
 
 def identity(curriculum: Curriculum, config: RunConfig) -> dict:

@@ -120,6 +120,11 @@ class Planner:
         self._timed_out: set[str] = set()
         self._projecting: set[str] = set()  # domains whose projection answered where they timed out
 
+    @property
+    def current_purpose(self) -> str:
+        """What the calls made now are counted as made for."""
+        return self._purpose
+
     @contextmanager
     def purpose(self, name: str) -> Iterator[None]:
         """Count the calls made inside as made for ``name`` (plan, replan, recovery, evaluation ...)."""

@@ -79,6 +79,7 @@ def _quiet_environment():
     from unified_planning.shortcuts import get_environment
 
     _constants_in_order()
+    _domains_parsed_once()
     env = get_environment()
     env.credits_stream = None  # engines print credits on every call otherwise
     env.error_used_name = False
@@ -243,6 +244,35 @@ def _constants_in_order() -> None:
 
     PDDLWriter._populate_domain_objects = populate_sorted
     PDDLWriter._kb_agent_sorted = True
+
+
+def _domains_parsed_once() -> None:
+    """Make UP's PDDL reader parse each domain text once per worker.
+
+    A run asks for plans of one domain from many states: the problem text changes with every
+    call, the domain's far less often, and parsing it (pyparsing, the bulk of UP's reading)
+    took most of a warm call. The grammar's parse result is read, not changed, by the reader,
+    so the last few domains' results are kept by text and handed out again.
+    """
+    from unified_planning.io import pddl_reader
+
+    if getattr(pddl_reader, "_kb_agent_memo", False):
+        return
+    parse, memo = pddl_reader.parse_string, {}
+
+    def parse_memo(grammar, text, parse_all):
+        key = (id(grammar), text, parse_all)
+        if key not in memo:
+            if len(memo) >= _PARSED_KEPT:
+                memo.pop(next(iter(memo)))
+            memo[key] = parse(grammar, text, parse_all)
+        return memo[key]
+
+    pddl_reader.parse_string = parse_memo
+    pddl_reader._kb_agent_memo = True
+
+
+_PARSED_KEPT = 8  # domain and problem parse results kept (a problem text rarely comes twice)
 
 
 class _ByName(set):

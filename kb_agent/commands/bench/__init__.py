@@ -10,7 +10,7 @@ from kb_agent.commands._args import Parser
 # target -> module with `add_arguments(parser)` and `run(args) -> int`, imported only when chosen
 TARGETS: dict[str, tuple[str, str]] = {
     "env": ("kb_agent.commands.bench.env", "world steps per second, single and vectorized, and reset time"),
-    "planner": ("kb_agent.commands.bench.planner", "planning time, cold and cached"),
+    "planner": ("kb_agent.commands.bench.planner", "one problem planned cold (java -jar), by each planner backend, and cached"),
     "her": ("kb_agent.commands.bench.her", "DQN vs HER on bit-flipping with n bits"),
     "agent": ("kb_agent.commands.bench.agent", "steps to threshold per novelty, per method"),
     "score": ("kb_agent.commands.bench.score",
