@@ -93,7 +93,12 @@ def budget_of(args: argparse.Namespace) -> dict:
     return {"total_steps": args.budget, "episode_steps": args.episode_steps, "action_models": args.action_models}
 
 
+def add_engine_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--engine", default="enhsp",
+                        help="UP planning engine: any one-shot planner UP has installed (default: enhsp)")
+
+
 def add_planner_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--engine", default="enhsp", help="UP planning engine (default: enhsp)")
+    add_engine_argument(parser)
     parser.add_argument("--timeout", type=positive_float, default=10.0,
                         help="planner time limit in seconds, wall clock (default: 10)")

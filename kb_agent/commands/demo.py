@@ -11,13 +11,14 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS
-from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
+from kb_agent.commands._args import add_budget_arguments, add_engine_argument, at_least, budget_of
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--novelty", action="append", metavar="NAME",
                         help="novelties to inject, in order (default: axe_to_break dynamite fire)")
     parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
     add_budget_arguments(parser)
+    add_engine_argument(parser)
     parser.add_argument("--eval-episodes", type=at_least(1), default=20)
     parser.add_argument("--run-dir", default="runs/demo")
     parser.add_argument("--fresh", action="store_true", help="start over instead of resuming runs/demo")
@@ -35,7 +36,8 @@ def run(args: argparse.Namespace) -> int:
     if args.fresh and run_dir.exists():
         shutil.rmtree(run_dir)
     curriculum = from_novelties("pogostick", args.novelty or ["axe_to_break", "dynamite", "fire"], episodes=3)
-    config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget=budget_of(args))
+    config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget=budget_of(args),
+                       engine=args.engine)
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=True), resume=True)
     print()
     print_summary(results)

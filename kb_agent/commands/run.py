@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS
-from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
+from kb_agent.commands._args import add_budget_arguments, add_engine_argument, at_least, budget_of
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -17,6 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
     parser.add_argument("--seed", type=at_least(0), default=0)
     add_budget_arguments(parser)
+    add_engine_argument(parser)
     parser.add_argument("--episodes", type=at_least(1), default=3, help="task episodes per stage the agent may learn in")
     parser.add_argument("--confirm-episodes", type=at_least(0), default=20,
                         help="then, where RL learned an executor, task episodes it is used in (learning on)")
@@ -41,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         raise KBAgentError("give a DOMAIN folder (with --novelty NAME ...) or --curriculum FILE")
     config = RunConfig(method=args.method, seed=args.seed, eval_episodes=args.eval_episodes,
-                       budget=budget_of(args))
+                       budget=budget_of(args), engine=args.engine)
     name = f"{Path(curriculum.domain).name}-{args.method}-s{args.seed}"
     run_dir = Path(args.run_dir or Path("runs") / name)
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=not args.quiet),

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS, LearningBudget
-from kb_agent.commands._args import add_budget_arguments, at_least
+from kb_agent.commands._args import add_budget_arguments, add_engine_argument, at_least
 
 
 def method_list(text: str) -> list[str]:
@@ -42,6 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sweep-dir", help="where the runs are kept (default sweeps/<curriculum name>)")
     parser.add_argument("--eval-episodes", type=at_least(1), help="evaluation episodes after each stage (default 100)")
     add_budget_arguments(parser)
+    add_engine_argument(parser)
     parser.set_defaults(budget=None, episode_steps=None, action_models=None)  # None: not given, the file's counts
     parser.add_argument("--dry-run", action="store_true", help="print the grid and its cost, run nothing")
 
@@ -76,7 +77,8 @@ def _grid(args: argparse.Namespace):
         budget, eval_episodes = _budget(args, spec.budget), args.eval_episodes or spec.eval_episodes
 
         def make_config(method: str, seed: int, budget=budget, eval_episodes=eval_episodes) -> RunConfig:
-            return RunConfig(method=method, seed=seed, eval_episodes=eval_episodes, budget=budget)
+            return RunConfig(method=method, seed=seed, eval_episodes=eval_episodes, budget=budget,
+                             engine=args.engine)
 
         runs += grid(label, curriculum, args.methods or spec.methods, range(args.seeds or spec.seeds),
                      sweep_dir, make_config, spec.eval_every)

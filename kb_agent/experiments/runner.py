@@ -51,6 +51,7 @@ class RunConfig:
     # solve costs the whole ladder once (3 x 10 + 20 + 40 + 60 s), at 300 s it was 10 minutes
     planner_patience: float = 60.0
     max_steps: int = 400  # env steps per task episode
+    engine: str = "enhsp"  # the UP planning engine (any one-shot planner UP has installed)
 
     def __post_init__(self) -> None:
         get_method(self.method)
@@ -58,6 +59,8 @@ class RunConfig:
             value = getattr(self, name)
             if not isinstance(value, int) or value < least:
                 raise KBAgentError(f"run setting {name} must be an integer >= {least}, got {value!r}")
+        if not isinstance(self.engine, str) or not self.engine.strip():
+            raise KBAgentError(f"run setting engine must name a planning engine, got {self.engine!r}")
         if not 0 < self.planner_timeout <= self.planner_patience:
             raise KBAgentError(f"run settings: 0 < planner_timeout <= planner_patience seconds, got "
                                f"{self.planner_timeout!r} and {self.planner_patience!r}")
@@ -70,7 +73,7 @@ class RunConfig:
         unsolvable problem each, 10 minutes apiece)."""
         from kb_agent.planning import Planner
 
-        return Planner(timeout=self.planner_timeout, patience=self.planner_patience, cache=cache,
+        return Planner(self.engine, timeout=self.planner_timeout, patience=self.planner_patience, cache=cache,
                        retry_timeouts=False)
 
     def learning_budget(self) -> LearningBudget:

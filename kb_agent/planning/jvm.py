@@ -17,11 +17,13 @@ This module runs in the worker process only. It knows the JVM, not UP.
 
 from __future__ import annotations
 
+import os
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
 _PACKAGES = ("com/hstairs/", "planners/")  # ENHSP's own code (not the libraries it bundles)
+JVM_OPTIONS = "KB_AGENT_JVM_OPTIONS"  # options for the warm JVM, e.g. "-Xmx2g" (read when it starts)
 
 
 @dataclass
@@ -39,7 +41,8 @@ class _Engine:
         import jpype.imports  # noqa: F401 - the java.* imports below
 
         if not jpype.isJVMStarted():
-            jpype.startJVM(_jvm_path(), classpath=[jar], convertStrings=False)
+            jpype.startJVM(_jvm_path(), *os.environ.get(JVM_OPTIONS, "").split(), classpath=[jar],
+                           convertStrings=False)
         from java.lang import System
 
         self.jpype, self.system = jpype, System

@@ -51,6 +51,7 @@ def _serve(fd: int, scratch: str) -> None:
     """
     from kb_agent.planning import jvm
 
+    _die_with_parent()
     tempfile.tempdir = scratch
     conn = Connection(fd)
     _quiet_environment()
@@ -60,6 +61,20 @@ def _serve(fd: int, scratch: str) -> None:
             conn.send(_answer(conn.recv()))
         except (EOFError, OSError):  # the caller is gone
             return
+
+
+def _die_with_parent() -> None:
+    """Have Linux kill this worker when the process that started it ends, however it ends (a
+    SIGKILL runs no atexit hook, and a worker deep in a search reads no end of its socket)."""
+    import ctypes
+    import signal
+    import sys
+
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
 
 
 def _answer(request: tuple) -> Answer:

@@ -65,3 +65,21 @@ def test_both_backends_plan_a_learned_domain_the_kb_confirms(backend):
     result = Planner(timeout=60, cache=PlanCache(), backend=backend).solve(kb)
     assert result.solved, result.message
     assert kb.validate_plan(result.as_pairs())
+
+
+def test_a_problem_too_big_for_the_jvm_is_one_error_and_the_next_call_plans(tmp_path, monkeypatch):
+    """Out of memory in the warm JVM (its heap capped at 16 MB here) is an ``error`` naming
+    the Java error; the worker ends after answering, and the next call gets a fresh JVM."""
+    from kb_agent.pddl import read
+    from kb_agent.planning.jvm import JVM_OPTIONS
+    from tests.planning.test_planner_faults import ticks, write_pddl
+
+    monkeypatch.setenv(JVM_OPTIONS, "-Xmx16m")
+    up_bridge._WORKER.stop()
+    kb = read(*write_pddl(tmp_path, ticks(2000)))
+    result = Planner(timeout=120, cache=PlanCache(), backend="warm").solve(kb)
+    assert result.status is PlanStatus.ERROR and "OutOfMemoryError" in result.message, result
+    assert len(result.message.splitlines()) == 1
+    monkeypatch.delenv(JVM_OPTIONS)
+    up_bridge._WORKER.stop()
+    assert _plan(read_dir(POGOSTICK))
