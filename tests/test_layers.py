@@ -19,7 +19,7 @@ from tests.conftest import ROOT
 
 PACKAGE = ROOT / "kb_agent"
 DOTTED = re.compile(r"kb_agent(\.\w+)+")
-THIRD_PARTY = {"unified_planning", "up_enhsp", "torch", "gymnasium"}
+THIRD_PARTY = {"unified_planning", "up_enhsp", "jpype", "torch", "gymnasium"}
 
 # layer -> layers of kb_agent (and heavy third-party packages) it must never import
 FORBIDDEN = {
@@ -110,7 +110,8 @@ def test_layer_imports_only_what_it_may(layer):
 
 
 def test_heavy_packages_are_imported_in_one_place_each():
-    homes = {"unified_planning": {"planning"}, "up_enhsp": {"planning"}, "torch": {"learning"}}
+    homes = {"unified_planning": {"planning"}, "up_enhsp": {"planning"}, "jpype": {"planning"},
+             "torch": {"learning"}}
     for package, allowed in homes.items():
         importers = {layer_of(source) for source, target in GRAPH.edges if target == package}
         assert importers <= allowed, f"{package} imported from {importers - allowed}"

@@ -13,6 +13,7 @@ a JVM, else ``up``. A unit test of the planner passes a backend of its own.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -45,8 +46,13 @@ class WorkerBackend:
 BACKENDS: dict[str, PlanningBackend] = {"up": WorkerBackend("up"), "warm": WorkerBackend("warm", warm=True)}
 
 
+BACKEND_VARIABLE = "KB_AGENT_PLANNER_BACKEND"  # a backend name, for every planner that names none
+
+
 def backend_for(engine: str, name: str | None = None) -> PlanningBackend:
-    """The backend ``name`` (None: warm where ``engine``'s profile allows it and JPype runs here)."""
+    """The backend ``name`` (None: $KB_AGENT_PLANNER_BACKEND if set, else warm where
+    ``engine``'s profile allows it and JPype runs here)."""
+    name = name or os.environ.get(BACKEND_VARIABLE) or None
     if name is not None:
         if name not in BACKENDS:
             raise ValueError(f"no planner backend {name!r}; the backends: {', '.join(BACKENDS)}")

@@ -47,6 +47,13 @@ def profile(engine: str) -> EngineProfile:
     return PROFILES.get(engine, EngineProfile(engine))
 
 
+def enhsp_jar() -> str:
+    """The path of the ENHSP jar up-enhsp ships (what ``java -jar`` runs)."""
+    from up_enhsp.enhsp_planner import ENHSP_JAR
+
+    return ENHSP_JAR
+
+
 def java_problem() -> str | None:
     """Why Java cannot run ENHSP here, or None when it can."""
     if shutil.which("java") is None:

@@ -9,6 +9,9 @@ in place, one problem's ids shift the next one's tie-breaking, and a plan would 
 what the worker solved before. So the classes holding such fields are initialised when the
 JVM starts, their fields' values recorded then, and restored before every call: the plan is
 a function of the PDDL text alone, in any worker, after any history (a test checks it).
+Initialised up front, ENHSP numbers its constants before any problem's, not amid the first
+one's as a cold JVM does: a warm plan may differ from a cold one (both are ENHSP's plans;
+``docs/planner.md`` has what was tried to make them equal, and what it cost).
 Whatever a call throws is caught and reported; a Java ``Error`` (out of memory, a stack
 overflow) leaves the JVM suspect, and :func:`broken` tells the worker to end after answering.
 

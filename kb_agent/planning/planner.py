@@ -143,9 +143,8 @@ class Planner:
         # an optimal engine's answer on the projection need not be optimal on the model
         projecting = not self.profile.optimal
         alternative = (lambda: self._projected(kb, problem, start)) if projecting else None
-        result = self.solve_text(domain, problem, kb, alternative, refute=lambda: refutation(kb, start))
-        if result.solved:
-            result = replace(result, plan=shortened(kb, start, result.plan))
+        result = self.solve_text(domain, problem, kb, alternative, refute=lambda: refutation(kb, start),
+                                 finish=lambda found: replace(found, plan=shortened(kb, start, found.plan)))
         return result if warning is None else replace(result, warnings=(warning, *result.warnings))
 
     def _projected(self, kb: KnowledgeBase, problem: str, start: State) -> PlanResult | None:
@@ -165,13 +164,15 @@ class Planner:
 
     def solve_text(self, domain: str, problem: str, kb: KnowledgeBase,
                    alternative: Callable[[], PlanResult | None] | None = None,
-                   refute: Callable[[], str | None] | None = None) -> PlanResult:
+                   refute: Callable[[], str | None] | None = None,
+                   finish: Callable[[PlanResult], PlanResult] | None = None) -> PlanResult:
         """Plan for PDDL text whose names are ``kb``'s (used to map the plan back).
 
         ``refute``, asked before the engine, says why no plan exists where it can prove it
         (the answer is then UNSOLVABLE with that reason). ``alternative`` is asked when the
         engine timed out at the patience, and first of all for a domain where it answered so
-        before; its plan, when it gives one, is the answer."""
+        before; its plan, when it gives one, is the answer. ``finish`` turns a new plan into
+        the answer kept and given (the text decides it, so a cached answer is given as kept)."""
         self.calls += 1
         self.asked[self._purpose] += 1
         # other searches or another backend may answer otherwise: each has its own entries
@@ -189,6 +190,8 @@ class Planner:
         else:
             self.searched[self._purpose] += 1
             result = self._run(domain, problem, kb, alternative)
+            if result.solved and finish is not None:
+                result = finish(result)
         if result.status is PlanStatus.TIMEOUT and not self.retry_timeouts:
             self._timed_out.add(key)
         if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
@@ -276,16 +279,13 @@ def shortened(kb: KnowledgeBase, init: State, plan: tuple[PlanStep, ...]) -> tup
     """The plan without the steps it reaches the goal without (greedy action elimination:
     each step, first to last, is dropped if the rest still applies, in the KB's semantics,
     and reaches the goal). A plan the KB's semantics do not confirm is kept as it is."""
-    def reaches(steps) -> bool:
-        return kb.validate_plan([(s.operator, s.args) for s in steps], init)
-
-    steps = list(plan)
-    if not reaches(steps):
+    pairs = [(s.operator, s.args) for s in plan]
+    if not kb.validate_plan(pairs, init):
         return plan
-    i = 0
-    while i < len(steps):
-        if reaches(steps[:i] + steps[i + 1:]):
-            del steps[i]
-        else:
-            i += 1
-    return tuple(steps)
+    kept, state, rest = [], init, list(plan)  # ``state``: where the steps kept so far lead
+    while rest:
+        step, rest = rest[0], rest[1:]
+        if not kb.validate_plan([(s.operator, s.args) for s in rest], state):
+            kept.append(step)
+            state = kb.apply(step.operator, step.args, state)
+    return tuple(kept)

@@ -127,11 +127,11 @@ def solve_here(domain: str, problem: str, engine: str, timeout: float, search: s
 
 def solve_warm_here(domain: str, problem: str, engine: str, timeout: float, search: str = "") -> Answer:
     """What :func:`solve_here` returns, with the engine's command run in this process's JVM
-    (:mod:`kb_agent.planning.jvm`): UP reads the text and writes the engine's files as it does
-    for its own call, the engine is asked with the very command UP would run, and its plan
-    file is read back by UP. An engine whose command is not ``java -jar`` runs as UP runs it."""
-    from unified_planning.engines import LogLevel, LogMessage, PlanGenerationResult
-    from unified_planning.io import PDDLWriter
+    (:mod:`kb_agent.planning.jvm`). The engine reads kb-agent's own PDDL text, the text
+    kb-agent's reader reads back, not UP's rewriting of it: UP's reading and writing took
+    longer than ENHSP's search on a run's problems (docs/planner.md). The command is the one
+    UP would run; an engine whose command is not ``java -jar`` runs as UP runs it."""
+    from unified_planning.engines import LogLevel, LogMessage
 
     from kb_agent.planning import jvm
 
@@ -139,24 +139,32 @@ def solve_warm_here(domain: str, problem: str, engine: str, timeout: float, sear
     _check_engine(env, engine)
     up_engine = env.factory.engine(engine)(params=search or None)
     tmp, domain_path, problem_path = write_temp(domain, problem)
-    with tmp, warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        up_problem = _read(env, domain_path, problem_path)
-        writer = PDDLWriter(up_problem, up_engine._needs_requirements, up_engine._rewrite_bool_assignments)
-        folder = Path(tmp.name)
-        files = [str(folder / name) for name in ("engine-domain.pddl", "engine-problem.pddl", "plan.txt")]
-        writer.write_domain(files[0])
-        writer.write_problem(files[1])
-        command = up_engine._get_cmd(*files)
+    with tmp:
+        plan_path = Path(tmp.name) / "plan.txt"
+        command = up_engine._get_cmd(str(domain_path), str(problem_path), str(plan_path))
         if command[:2] != ["java", "-jar"]:
             return solve_here(domain, problem, engine, timeout, search)
         ran = jvm.run_main(command[2], command[3:])
-        plan = up_engine._plan_from_file(up_problem, files[2], writer.get_item_named) \
-            if os.path.isfile(files[2]) else None
+        steps = _plan_steps(plan_path.read_text()) if plan_path.is_file() else None
     logs = [LogMessage(LogLevel.INFO, ran.out), LogMessage(LogLevel.ERROR, "\n".join(filter(None, (ran.thrown, ran.err))))]
-    status = up_engine._result_status(up_problem, plan, 1 if ran.thrown else 0, logs)
-    result = PlanGenerationResult(status, plan, engine_name=up_engine.name, log_messages=logs)
-    return _believed(_outcome(result, engine), engine, search)
+    failure = engine_failure(logs, failed=bool(ran.thrown))
+    if failure:
+        return PlanStatus.ERROR, [], f"{engine} failed: {failure}"
+    if steps is not None:
+        return PlanStatus.SOLVED, steps, ""
+    return _believed((PlanStatus.UNSOLVABLE, [], "the planner found no plan: the goal cannot be reached"),
+                     engine, search)
+
+
+def _plan_steps(text: str) -> list[tuple[str, tuple[str, ...]]]:
+    """The steps of a plan file as ENHSP writes it: one ``(action arg ...)`` a line."""
+    steps = []
+    for line in text.splitlines():
+        line = line.split(";", 1)[0].strip()
+        if line.startswith("(") and line.endswith(")"):
+            name, *args = line[1:-1].split()
+            steps.append((name, tuple(args)))
+    return steps
 
 
 class _Refused(Exception):

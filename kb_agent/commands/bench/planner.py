@@ -57,11 +57,11 @@ def run(args: argparse.Namespace) -> int:
 
 def _cold(folder: Path, search: str) -> int:
     """ENHSP on the folder's files in a JVM of its own; the plan's length."""
-    from up_enhsp.enhsp_planner import ENHSP_JAR
+    from kb_agent.planning.engines import enhsp_jar
 
     with tempfile.TemporaryDirectory() as tmp:
         plan = Path(tmp) / "plan.txt"
-        subprocess.run(["java", "-jar", ENHSP_JAR, "-o", str(folder / "domain.pddl"), "-f", str(folder / "problem.pddl"),
+        subprocess.run(["java", "-jar", enhsp_jar(), "-o", str(folder / "domain.pddl"), "-f", str(folder / "problem.pddl"),
                         "-sp", str(plan), "-npm", *search.split()], capture_output=True, check=True, timeout=300)
         return sum(1 for line in plan.read_text().splitlines() if line.startswith("("))
 
