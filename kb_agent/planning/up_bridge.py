@@ -10,7 +10,6 @@ in the worker's JVM, :mod:`kb_agent.planning.jvm`), and the engine's answer as a
 from __future__ import annotations
 
 import io
-import os
 import re
 import tempfile
 import time
