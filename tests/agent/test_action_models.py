@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 
 from kb_agent.agent.action_models import TransitionLog, effect_of, learn_rules, operator_base
+from kb_agent.agent.action_models.covering import Condition
 from kb_agent.agent.action_models.rules import suspicions
 from kb_agent.kb import Atom, FluentRef, OperatorMeta, Provenance, State, holds
 
@@ -299,3 +300,17 @@ def test_a_failure_the_kb_foresaw_suspects_nothing():
     log.add(action, holding("air", 2, 9), holding("air", 2, 9))  # a plank carried, fences up, and no select
     assert {a: str(c) for a, c in suspicions(log, [], {fence}, families, foreseen=lambda a, s: not carried(a, s)
                                              ).items()} == {action: "(<= (world fence) 0)"}
+
+
+def test_a_suspicion_over_a_count_an_action_never_saw_makes_no_error():
+    """A family's suspicion reaches an action whose states all predate the suspect (no
+    value for the door's count anywhere in them): unknown there, it holds in none of them,
+    so covering finds nothing for that action rather than failing on the missing column."""
+    log, action = TransitionLog(), "approach tree"
+    for air in (90, 88):
+        before = State(frozenset({FACING_AIR}), {AIR: air})
+        log.add(action, before, State(frozenset({Atom("facing", ("tree",))}), {AIR: air}))
+    suspected = {action: Condition(DOOR, "<=", 0)}
+    rules = learn_rules(log, min_support=1, suspected=suspected)
+    assert not [r for r in rules if r.action == action]
+

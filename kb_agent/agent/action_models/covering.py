@@ -82,7 +82,10 @@ class Features:
         self.index = index
 
     def mask(self, cond: Condition) -> np.ndarray:
-        """The states ``cond`` holds in (an unknown value passes no test)."""
+        """The states ``cond`` holds in (an unknown value passes no test, and a feature no
+        state has a value for is unknown in all of them)."""
+        if cond.feature not in self.index:
+            return np.zeros(len(self.x), dtype=bool)
         col = self.x[:, self.index[cond.feature]]
         if cond.test == "true":
             return col == 1.0
