@@ -206,10 +206,11 @@ def test_a_torn_metrics_line_and_a_missing_stage_folder_resume(capsys, tmp_path)
     assert main(["report", str(run_dir), "--out", str(tmp_path / "r.html")]) == 0
     assert main(quick_run(run_dir, "--resume")) == 0
     assert [json.loads(x)["stage"] for x in metrics.read_text().splitlines()] == ["initial", "double_logs"]
-    shutil.rmtree(run_dir / "knowledge" / "00_initial")  # a middle stage lost: it and the rest run again
-    assert main(quick_run(run_dir, "--resume")) == 0
-    assert (run_dir / "knowledge" / "00_initial" / "domain.pddl").is_file()
-    assert [json.loads(x)["index"] for x in metrics.read_text().splitlines()] == [0, 1]
+    capsys.readouterr()
+    shutil.rmtree(run_dir / "knowledge" / "00_initial")  # a middle stage lost: refused, no record is dropped
+    before = metrics.read_text()
+    assert_one_clean_line(*run(capsys, *quick_run(run_dir, "--resume")), "stage 0 (initial) has no folder")
+    assert metrics.read_text() == before
 
 
 def test_another_configuration_is_refused_not_mixed(capsys, tmp_path):

@@ -32,9 +32,12 @@ def run(args: argparse.Namespace) -> int:
     from kb_agent.experiments.report import print_summary, write_report
     from kb_agent.experiments.runner import RunConfig, run_curriculum
 
+    from kb_agent.experiments.rundir import RunLock
+
     run_dir = Path(args.run_dir)
-    if args.fresh and run_dir.exists():
-        shutil.rmtree(run_dir)
+    if args.fresh and run_dir.is_dir():
+        with RunLock(run_dir):  # not under a run another process is writing
+            shutil.rmtree(run_dir)
     curriculum = from_novelties("pogostick", args.novelty or ["axe_to_break", "dynamite", "fire"], episodes=3)
     config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget=budget_of(args),
                        engine=args.engine)

@@ -1,13 +1,19 @@
 """A run's directory on disk: ``config.json`` (the run's identity), ``metrics.jsonl`` (a
 :class:`StageResult` per stage) and ``knowledge/NN_<stage>/`` (the KB after the stage, as a
 domain folder). A stage is on disk whole or not at all, so a killed run resumes from the
-stages finished in order (:func:`finished`)."""
+stages finished in order (:func:`finished`). One process at a time writes a run directory
+(:func:`claim` holds its ``lock`` file), and a resume never drops a record: a directory whose
+records do not fit the run is refused."""
 
 from __future__ import annotations
 
+import fcntl
 import json
+import os
 import shutil
-from dataclasses import asdict, dataclass, field
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -16,8 +22,9 @@ from kb_agent.files import read_json, read_records, write_text
 from kb_agent.pddl import write
 
 if TYPE_CHECKING:
-    from kb_agent.agent import Agent, QuietReporter
+    from kb_agent.agent import Agent
     from kb_agent.experiments.curriculum import Curriculum
+    from kb_agent.experiments.runner import RunConfig
 
 
 @dataclass
@@ -82,54 +89,145 @@ def save_knowledge(agent: Agent, out: Path, domain: Path, previous, result: Stag
 
 
 def load_results(run_dir: Path) -> list[StageResult]:
-    """Every stage result in a run's metrics file (a torn last line, from a kill, is dropped)."""
+    """Every stage result in a run's metrics file (a torn last line, from a kill, is dropped);
+    a record with a field missing, unknown or of the wrong type is a SourceError naming the
+    file, its line and the field."""
+    from pydantic import TypeAdapter, ValidationError
+
     path = run_dir / "metrics.jsonl"
     if not path.is_file():
         return []
+    adapter, names = TypeAdapter(StageResult), {f.name for f in fields(StageResult)}
     results = []
     for number, data in enumerate(read_records(path), start=1):
-        try:
-            data["curves"] = [[tuple(p) for p in c] for c in data["curves"]]
-            results.append(StageResult(**data))
-        except (KeyError, TypeError) as err:
-            raise SourceError(f"not a stage record: {err}", file=str(path), line=number) from None
+        if not isinstance(data, dict):
+            raise SourceError("not a stage record: expected a JSON object", file=str(path), line=number)
+        if unknown := sorted(set(data) - names):
+            raise SourceError("not a field of a stage record", file=str(path), line=number, field=unknown[0])
+        try:  # strict, as JSON: a string where a number belongs is refused, not formatted later
+            results.append(adapter.validate_json(json.dumps(data), strict=True))
+        except ValidationError as err:
+            first = err.errors()[0]
+            raise SourceError(f"not a stage record: {first['msg']}", file=str(path), line=number,
+                              field=".".join(map(str, first["loc"]))) from None
     return results
 
 
-def finished(run_dir: Path, curriculum: Curriculum, reporter: QuietReporter) -> list[StageResult]:
+def finished(run_dir: Path, curriculum: Curriculum, config: RunConfig) -> list[StageResult]:
     """The stages finished in the curriculum's order: a metrics record with the stage's index
-    and name and its knowledge folder. What follows the first stage not finished runs again,
-    so its records are dropped from the metrics file."""
-    records = load_results(run_dir)
-    done = []
-    for index, stage in enumerate(curriculum.stages):
-        match = [r for r in records if r.index == index and r.stage == stage.label]
-        if not match or not stage_dir(run_dir, index, stage.label).is_dir():
-            if match:
-                reporter.emit("warning", f"stage {index} ({stage.label}) has a metrics record but no folder "
-                              f"{stage_dir(run_dir, index, stage.label)}: it runs again, with those after it")
-            break
-        done.append(match[-1])
-    if len(done) != len(records):
-        write_text(run_dir / "metrics.jsonl", "".join(json.dumps(asdict(r)) + "\n" for r in done))
-    return done
+    and name and its knowledge folder; the stages after them run (again). The records must be
+    those of this run (``config``: RunConfig's fields), one per stage in order, each with its
+    folder: anything else is refused, so a resume never deletes a record (one a config.json
+    edited by hand no longer describes)."""
+    path, stages, records = run_dir / "metrics.jsonl", curriculum.stages, load_results(run_dir)
+    for number, record in enumerate(records, start=1):
+        index = number - 1
+        if index >= len(stages):
+            raise SourceError(f"a record past the curriculum's {len(stages)} stages; {_ANOTHER}",
+                              file=str(path), line=number)
+        wanted = {"index": index, "stage": stages[index].label, "novelties": curriculum.novelties_at(index),
+                  "method": config.method, "seed": config.seed, "eval_episodes": config.eval_episodes}
+        for name, value in wanted.items():
+            if getattr(record, name) != value:
+                raise SourceError(f"{getattr(record, name)!r} where this run has {value!r}; {_ANOTHER}",
+                                  file=str(path), line=number, field=name)
+        if not stage_dir(run_dir, index, record.stage).is_dir():
+            raise SourceError(f"stage {index} ({record.stage}) has no folder {stage_dir(run_dir, index, record.stage)}; "
+                              f"{_ANOTHER}", file=str(path), line=number)
+    return records
 
 
-def claim(run_dir: Path, wanted: dict, resume: bool) -> None:
+_ANOTHER = "the run directory holds another run or was changed: pick another --run-dir"
+
+
+class RunLock:
+    """The one writer of a run directory: an exclusive ``flock`` on its ``lock`` file, which
+    holds the writer's pid. The kernel releases it when the process ends, however it ends, so
+    a killed run leaves no stale lock."""
+
+    def __init__(self, run_dir: Path):
+        path = run_dir / "lock"
+        try:
+            self.fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as err:
+            raise KBAgentError(f"{path}: cannot open the run directory's lock: {err.strerror or err}") from None
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(self.fd, 32, 0).decode(errors="replace").strip() or "unknown"
+            os.close(self.fd)
+            raise KBAgentError(f"run directory {run_dir} is in use by process {holder}") from None
+        os.ftruncate(self.fd, 0)
+        os.pwrite(self.fd, f"{os.getpid()}\n".encode(), 0)
+
+    def release(self) -> None:
+        if self.fd >= 0:
+            os.close(self.fd)  # closing releases the flock
+            self.fd = -1
+
+    def __enter__(self) -> RunLock:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.release()
+
+
+@contextmanager
+def claim(run_dir: Path, wanted: dict, resume: bool, done: Callable[[], list[StageResult]]
+          ) -> Iterator[list[StageResult]]:
     """Make ``run_dir`` this run's (its ``config.json`` the run's identity), or check that it
-    is: a directory holding another run is refused, one holding this run only with ``resume``."""
+    is, and hold it while the run writes: a directory holding another run is refused, one
+    holding this run only with ``resume``, one another process is writing always. Gives what
+    ``done()`` finds finished (:func:`finished`, which refuses records not of this run);
+    nothing is written before every check passed."""
     if run_dir.exists() and not run_dir.is_dir():
         raise KBAgentError(f"{run_dir}: is a file, expected a run directory (or a path that does not exist yet)")
+    if _check_identity(run_dir, wanted, resume):
+        done()  # its records checked too, before the lock file is written
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise KBAgentError(f"{run_dir}: cannot make the run directory: {err.strerror or err}") from None
+    with RunLock(run_dir):
+        ours = _check_identity(run_dir, wanted, resume)  # again: another writer may have begun it meanwhile
+        results = done()
+        if not ours:
+            write_text(run_dir / "config.json", json.dumps(wanted, indent=2) + "\n")
+        yield results
+
+
+def _check_identity(run_dir: Path, wanted: dict, resume: bool) -> bool:
+    """Whether ``run_dir`` holds this run already; another run, or this one without
+    ``resume``, is refused (naming the first setting that differs)."""
     path = run_dir / "config.json"
-    if path.is_file():
-        saved = read_json(path)
-        if not resume:
-            raise KBAgentError(f"{run_dir} already holds a run; pass --resume to continue it or pick another --run-dir")
-        if saved != wanted:
-            raise KBAgentError(f"{run_dir} holds a run with another configuration; pick another --run-dir")
-    else:
-        try:
-            run_dir.mkdir(parents=True, exist_ok=True)
-        except OSError as err:
-            raise KBAgentError(f"{run_dir}: cannot make the run directory: {err.strerror or err}") from None
-        write_text(path, json.dumps(wanted, indent=2) + "\n")
+    if not path.is_file():
+        return False
+    saved = read_json(path)
+    if not resume:
+        raise KBAgentError(f"{run_dir} already holds a run; pass --resume to continue it or pick another --run-dir")
+    if saved != wanted:
+        where, there, here = _difference(saved, wanted)
+        raise KBAgentError(f"{run_dir} holds a run with another configuration ({where}: {there!r} in "
+                           f"config.json, {here!r} now); pick another --run-dir")
+    return True
+
+
+def _difference(saved, wanted, where: str = "") -> tuple[str, object, object]:
+    """The first place two JSON values differ, as (dotted path, saved value, wanted value)."""
+    if isinstance(saved, dict) and isinstance(wanted, dict):
+        for key in [*wanted, *(k for k in saved if k not in wanted)]:
+            if saved.get(key, _MISSING) != wanted.get(key, _MISSING):
+                return _difference(saved.get(key, _MISSING), wanted.get(key, _MISSING), f"{where}.{key}".lstrip("."))
+    if isinstance(saved, list) and isinstance(wanted, list) and len(saved) == len(wanted):
+        for k, (a, b) in enumerate(zip(saved, wanted)):
+            if a != b:
+                return _difference(a, b, f"{where}.{k}")
+    return where or "the whole file", saved, wanted
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "nothing"
+
+
+_MISSING = _Missing()

@@ -4,7 +4,8 @@
 A run directory holds ``config.json``; ``metrics.jsonl`` (one line per stage, written
 atomically when the stage ends); ``knowledge/NN_<stage>/`` with the KB as PDDL after that
 stage, its ``agent.yaml``, the learned executors' checkpoints, the readable diff from the
-stage before and the diagnoses; and ``report.html`` with its plots. Everything a run needs
+stage before and the diagnoses; ``report.html`` (self-contained: its plots are in it); and
+``lock``, held by the one process writing the directory. Everything a run needs
 (domain, agent.yaml, world, every stage's novelties, the settings) is checked before any of
 it is written. A killed run resumes: the stages finished in order, matched by index and
 name with both a metrics line and a knowledge folder, are read back and skipped.
@@ -89,15 +90,21 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     """Run every stage not already on disk; returns the results of all stages.
 
     Plans are cached on disk (in the run directory, or in ``plan_cache`` shared by runs),
-    so a resumed run starts no JVM for a problem it has planned before."""
-    from kb_agent.planning import PlanCache
-    from kb_agent.world import make_env
-
+    so a resumed run starts no JVM for a problem it has planned before. One process at a time
+    writes a run directory; another is refused (:func:`~kb_agent.experiments.rundir.claim`)."""
     run_dir = Path(run_dir)
     reporter = reporter or QuietReporter()
     check_run(curriculum, config)
-    claim(run_dir, identity(curriculum, config), resume)
-    done = finished(run_dir, curriculum, reporter)
+    with claim(run_dir, identity(curriculum, config), resume, lambda: finished(run_dir, curriculum, config)) as done:
+        return _run(curriculum, config, run_dir, reporter, plan_cache, done)
+
+
+def _run(curriculum: Curriculum, config: RunConfig, run_dir: Path, reporter: QuietReporter,
+         plan_cache: Path | None, done: list[StageResult]) -> list[StageResult]:
+    """The stages not on disk yet (after those ``done``), run by the one writer of ``run_dir``."""
+    from kb_agent.planning import PlanCache
+    from kb_agent.world import make_env
+
     domain = curriculum.domain_dir()
     planner = config.planner(PlanCache(plan_cache or run_dir / "plan_cache"))
     start_dir = stage_dir(run_dir, len(done) - 1, done[-1].stage) if done else domain

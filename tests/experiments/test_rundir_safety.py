@@ -1,0 +1,154 @@
+"""Run directories under hostile use: two writers at once, a config.json edited by hand, a
+metrics record of the wrong type, a report's files, paths a knowledge folder names, a
+transition log that expands without end, and options that mean two things.
+
+Run directories are made by hand (a record per stage, each stage's folder a copy of the
+domain), so no test here plans."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from dataclasses import asdict
+from pathlib import Path
+
+import pytest
+
+from kb_agent.errors import KBAgentError, SourceError
+from kb_agent.experiments.curriculum import from_novelties
+from kb_agent.experiments.rundir import StageResult, stage_dir
+from kb_agent.experiments.runner import RunConfig, identity, run_curriculum
+from tests.conftest import POGOSTICK
+from tests.test_bad_input import assert_one_clean_line, run
+
+CURRICULUM = from_novelties(POGOSTICK, ["double_logs"], episodes=1)
+CONFIG = RunConfig(eval_episodes=2)
+
+
+def record(index: int, stage: str, novelties: list[str], **changes) -> dict:
+    result = StageResult(index, stage, novelties, CONFIG.method, CONFIG.seed, 0, 0, True, [], 1.0,
+                         CONFIG.eval_episodes, 0.5, [[(0, 0.0), (10, 1.0)]], 7, "", env_steps=10, jump_start=1.0)
+    return {**asdict(result), **changes}
+
+
+def finished_run(run_dir: Path, curriculum=CURRICULUM, records: list[dict] | None = None) -> Path:
+    """A run directory as a finished run of ``curriculum`` leaves it (knowledge: the domain)."""
+    run_dir.mkdir(parents=True)
+    (run_dir / "config.json").write_text(json.dumps(identity(curriculum, CONFIG), indent=2) + "\n")
+    if records is None:
+        records = [record(i, s.label, curriculum.novelties_at(i)) for i, s in enumerate(curriculum.stages)]
+    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    for r in records:
+        shutil.copytree(POGOSTICK, stage_dir(run_dir, r["index"], r["stage"]))
+    return run_dir
+
+
+def contents(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+# --- 1. one writer per run directory ---------------------------------------------------------
+
+
+def test_a_second_writer_of_a_run_directory_is_refused_and_writes_nothing(tmp_path):
+    from kb_agent.experiments.rundir import RunLock
+
+    run_dir = finished_run(tmp_path / "run")
+    # another process holds the lock as a writer does: flock on run_dir/lock, its pid in it
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import fcntl, os, sys; fd = os.open(sys.argv[1], os.O_RDWR | os.O_CREAT);"
+         "fcntl.flock(fd, fcntl.LOCK_EX); os.write(fd, b'%d\\n' % os.getpid()); print('held', flush=True);"
+         "sys.stdin.read()", str(run_dir / "lock")], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline() == "held\n"
+        before = contents(run_dir)
+        with pytest.raises(KBAgentError, match=f"run directory {run_dir} is in use by process {holder.pid}$"):
+            run_curriculum(CURRICULUM, CONFIG, run_dir, resume=True)
+        assert contents(run_dir) == before
+    finally:
+        holder.stdin.close()
+        holder.wait(10)
+    RunLock(run_dir).release()  # the kernel let go of the lock with the process that held it
+
+
+def test_the_command_line_refuses_a_run_directory_in_use_with_exit_2(capsys, tmp_path):
+    from kb_agent.experiments.rundir import RunLock
+
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    with RunLock(run_dir):  # another open file: flock refuses it even within one process
+        before = contents(run_dir)
+        code, err = run(capsys, "run", "pogostick", "--novelty", "double_logs", "--run-dir", str(run_dir))
+        assert_one_clean_line(code, err, f"run directory {run_dir} is in use by process {os.getpid()}")
+        assert contents(run_dir) == before and not (run_dir / "config.json").exists()
+
+
+# --- 2. a resume never deletes a record -------------------------------------------------------
+
+
+def test_a_config_json_edited_to_another_run_is_refused_and_no_record_is_deleted(tmp_path):
+    run_dir = finished_run(tmp_path / "run")
+    other = from_novelties(POGOSTICK, ["chest"], episodes=1)
+    (run_dir / "config.json").write_text(json.dumps(identity(other, CONFIG), indent=2) + "\n")  # by hand
+    before = contents(run_dir)
+    with pytest.raises(SourceError) as caught:
+        run_curriculum(other, CONFIG, run_dir, resume=True)
+    assert (caught.value.file, caught.value.line, caught.value.field) == (str(run_dir / "metrics.jsonl"), 2, "stage")
+    assert "'double_logs' where this run has 'chest'" in str(caught.value)
+    assert contents(run_dir) == before
+
+
+def test_another_configuration_names_the_setting_that_differs(tmp_path):
+    run_dir = finished_run(tmp_path / "run")
+    with pytest.raises(KBAgentError, match=r"another configuration \(config.eval_episodes: 2 in config.json, 3 now\)"):
+        run_curriculum(CURRICULUM, RunConfig(eval_episodes=3), run_dir, resume=True)
+
+
+@pytest.mark.parametrize("damage, wanted", [
+    ("folder", "stage 0 (initial) has no folder"),
+    ("duplicate", "a record past the curriculum's 2 stages"),
+    ("seed", "[seed]: 4 where this run has 0"),
+])
+def test_records_a_resume_would_have_to_drop_are_refused(tmp_path, damage, wanted):
+    records = [record(0, "initial", []), record(1, "double_logs", ["double_logs"])]
+    if damage == "duplicate":  # what two writers at once left behind
+        records.append(records[1])
+    if damage == "seed":
+        records[1]["seed"] = 4
+    run_dir = finished_run(tmp_path / "run", records=records[:2])
+    (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    if damage == "folder":
+        shutil.rmtree(stage_dir(run_dir, 0, "initial"))
+    before = contents(run_dir)
+    with pytest.raises(SourceError, match=wanted.replace("[", r"\[").replace("(", r"\(").replace(")", r"\)")):
+        run_curriculum(CURRICULUM, CONFIG, run_dir, resume=True)
+    assert contents(run_dir) == before
+
+
+# --- 4. metrics records are validated --------------------------------------------------------
+
+
+def test_a_string_where_a_number_belongs_names_file_line_and_field(capsys, tmp_path):
+    run_dir = finished_run(tmp_path / "run", records=[record(0, "initial", []),
+                                                      record(1, "double_logs", ["double_logs"], eval_success="high")])
+    before = contents(run_dir)
+    wanted = f"{run_dir / 'metrics.jsonl'}:2 [eval_success]: not a stage record"
+    assert_one_clean_line(*run(capsys, "report", str(run_dir), "--out", str(tmp_path / "r.html")), wanted)
+    assert not (tmp_path / "r.html").exists()
+    with pytest.raises(SourceError, match=r"metrics.jsonl:2 \[eval_success\]"):
+        run_curriculum(CURRICULUM, CONFIG, run_dir, resume=True)
+    assert contents(run_dir) == before
+
+
+@pytest.mark.parametrize("changes, field", [({"curves": [[["a", 1.0]]]}, "curves.0.0.0"),
+                                            ({"recovered": 1}, "recovered"), ({"colour": "red"}, "colour")])
+def test_other_bad_records_name_their_field(tmp_path, changes, field):
+    from kb_agent.experiments.rundir import load_results
+
+    run_dir = finished_run(tmp_path / "run", records=[record(0, "initial", [], **changes)])
+    with pytest.raises(SourceError) as caught:
+        load_results(run_dir)
+    assert (caught.value.line, caught.value.field) == (1, field)
