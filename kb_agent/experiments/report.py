@@ -1,5 +1,8 @@
 """Reports of runs: a table in the terminal, plots as PNG, one HTML page.
 
+The page is self-contained: its plots, each stage's KB graph and episode GIF are in it as
+``data:`` URIs, so it writes one file, the one named, and nothing beside it or in the runs.
+
 Plots: the learning curve (windowed success rate against env steps) of every learning
 attempt, stage by stage; and the steps each method needed per stage (time-to-threshold),
 side by side when several runs are given.
@@ -7,13 +10,15 @@ side by side when several runs are given.
 
 from __future__ import annotations
 
+import base64
 import html
+import io
 import itertools
 import json
-import os
 import warnings
 from pathlib import Path
 
+from kb_agent.errors import KBAgentError
 from kb_agent.experiments.probes import EPISODE_GIF
 from kb_agent.experiments.runner import StageResult, load_results, stage_dir
 from kb_agent.experiments.stats import joined
@@ -45,7 +50,7 @@ def _learned(r: StageResult) -> str:
     return ", ".join(dict.fromkeys(r.learned)) or "-"
 
 
-def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
+def _plot_curves(runs: dict[str, list[StageResult]]) -> bytes | None:
     """Per novelty, each method's learning curve over seeds: the median of the RL learners'
     windowed training success against env steps since the novelty, shaded between the seeds'
     lowest and highest (a seed's curve holds its last value once it stopped), and each seed's
@@ -90,10 +95,24 @@ def _plot_curves(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     if legend:
         axes[0][-1].legend(list(legend.values()), list(legend), fontsize=7, loc="lower right", title=BAND,
                            title_fontsize=7)
+    return _png(fig)
+
+
+def _png(fig) -> bytes:
+    """A finished figure as PNG bytes (and closed)."""
+    import matplotlib.pyplot as plt
+
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    data = io.BytesIO()
+    fig.savefig(data, format="png", dpi=110)
     plt.close(fig)
-    return path
+    return data.getvalue()
+
+
+def _img(data: bytes, kind: str, style: str, alt: str) -> str:
+    """An ``<img>`` holding its picture, so the page needs no file beside it."""
+    return (f"<img src='data:image/{kind};base64,{base64.b64encode(data).decode()}' style='{style}' "
+            f"alt='{html.escape(alt)}'>")
 
 
 def diagnosis_line(d: dict) -> str:
@@ -147,7 +166,7 @@ def _held(points: list[tuple[int, float]], grid):
     return ys[np.clip(np.searchsorted(xs, grid, side="right") - 1, 0, None)]
 
 
-def _plot_curriculum(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
+def _plot_curriculum(runs: dict[str, list[StageResult]]) -> bytes | None:
     """The whole curriculum as one curve per method: the median over seeds of success against
     env steps since the first novelty (each seed's curve holds its last evaluation once it is
     done), shaded over the middle half of seeds; ticks where each seed's stages began, stars at
@@ -195,13 +214,10 @@ def _plot_curriculum(runs: dict[str, list[StageResult]], path: Path) -> Path | N
     ax.set_xlabel("env steps since the first novelty (ticks: where each seed's next stage began)")
     ax.set_ylabel("success (line: training, star: evaluation)")
     ax.legend(fontsize=7, loc="lower right", title=BAND, title_fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _png(fig)
 
 
-def _plot_steps(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
+def _plot_steps(runs: dict[str, list[StageResult]]) -> bytes | None:
     """Env steps to recover per novelty: one column of points per method (one point per seed,
     hollow where the stage was not recovered), the median marked, on a log scale (experiments
     take tens of steps, RL thousands)."""
@@ -240,35 +256,38 @@ def _plot_steps(runs: dict[str, list[StageResult]], path: Path) -> Path | None:
     ax.set_ylabel("env steps after the novelty")
     ax.set_title("one point per seed; hollow: not recovered; bar: median", fontsize=8)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _png(fig)
 
 
-def _draw_missing_graphs(folders: list[Path]) -> None:
-    """Each stage's KB graph (``kb-agent inspect RUN_DIR --graph``), where one is missing."""
-    folders = [f for f in folders if (f / "domain.pddl").is_file()]
-    if folders and not all((f / "graph.png").is_file() for f in folders):
-        from kb_agent.experiments.knowledge_graph import draw_stages
+def _graphs(folders: list[Path]) -> dict[Path, bytes]:
+    """Each stage's KB graph as PNG: its ``graph.png`` (``kb-agent inspect RUN_DIR --graph``),
+    or drawn for the page where there is none (into a temporary folder, not the run's)."""
+    import tempfile
 
-        draw_stages(folders)
+    from kb_agent.experiments.knowledge_graph import draw_knowledge
+    from kb_agent.pddl import read_dir
+
+    graphs, previous = {}, None
+    with tempfile.TemporaryDirectory() as scratch:
+        for k, folder in enumerate(f for f in folders if (f / "domain.pddl").is_file()):
+            kb = read_dir(folder)
+            path = folder / "graph.png"
+            if not path.is_file():
+                path = draw_knowledge(kb, Path(scratch) / f"{k}.png", previous, folder.name)
+            graphs[folder], previous = path.read_bytes(), kb
+    return graphs
 
 
 def write_report(run_dirs: list[Path], out: Path) -> Path:
-    """One HTML page (with PNG plots beside it) for one or several run directories."""
+    """One self-contained HTML page for one or several run directories, written to ``out``
+    (and nowhere else); a file it cannot write is a KBAgentError naming it."""
     runs = {run_dir.name: load_results(run_dir) for run_dir in map(Path, run_dirs)}
-    out.parent.mkdir(parents=True, exist_ok=True)
-    curves = _plot_curves(runs, out.with_name("learning_curves.png"))
-    steps = _plot_steps(runs, out.with_name("steps_to_threshold.png"))
-    combined = _plot_curriculum(runs, out.with_name("curriculum_curve.png"))
+    plots = [_plot_curves(runs), _plot_curriculum(runs), _plot_steps(runs)]
     parts = ["<html><head><meta charset='utf-8'><title>kb-agent report</title>",
              "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
              "td,th{padding:2px 8px;border-bottom:1px solid #ddd}pre{background:#f6f6f6;padding:8px;"
              "white-space:pre-wrap}p.closed{margin-left:2em}</style></head><body><h1>kb-agent report</h1>"]
-    for image in (curves, combined, steps):
-        if image:
-            parts.append(f"<img src='{image.name}' style='max-width:100%'>")
+    parts += [_img(plot, "png", "max-width:100%", "plot") for plot in plots if plot]
     for name, results in runs.items():
         parts.append(f"<h2>{html.escape(name)}</h2><table><tr><th>stage</th><th>novelties</th><th>jump-start</th>"
                      "<th>env steps</th><th>of them RL</th><th>recovered</th><th>eval success</th><th>operators</th>"
@@ -281,15 +300,15 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
                          f"<td>{html.escape(_learned(r))}</td></tr>")
         parts.append("</table><h3>knowledge growth</h3>")
         run_dir = next(Path(d) for d in run_dirs if Path(d).name == name)
-        _draw_missing_graphs([stage_dir(run_dir, r.index, r.stage) for r in results])
+        graphs = _graphs([stage_dir(run_dir, r.index, r.stage) for r in results])
         for r in results:
             parts.append(f"<h4>{r.index:02d} {html.escape(r.stage)}</h4><pre>{html.escape(r.diff)}</pre>")
             folder = stage_dir(run_dir, r.index, r.stage)
-            for image, style in (("graph.png", "max-width:100%"), (EPISODE_GIF, "width:360px")):
-                path = folder / image  # graph.png: kb-agent inspect RUN_DIR --graph; the GIF: the run
-                if path.is_file():
-                    parts.append(f"<img src='{html.escape(os.path.relpath(path, out.parent))}' style='{style}' "
-                                 f"alt='{image}'>")
+            if folder in graphs:
+                parts.append(_img(graphs[folder], "png", "max-width:100%", f"{folder.name}/graph.png"))
+            if (folder / EPISODE_GIF).is_file():
+                parts.append(_img((folder / EPISODE_GIF).read_bytes(), "gif", "width:360px",
+                                  f"{folder.name}/{EPISODE_GIF}"))
             diagnoses, shown = folder / "diagnoses.json", set()
             said = []  # ((the diagnosis, how it was closed), the PDDL it learned not shown above)
             for d in json.loads(diagnoses.read_text()) if diagnoses.is_file() else []:
@@ -309,5 +328,15 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
             if final.is_file():
                 parts.append(f"<h3>final domain</h3><pre>{html.escape(final.read_text())}</pre>")
     parts.append("</body></html>")
-    out.write_text("\n".join(parts), encoding="utf-8")
+    _write(out, "\n".join(parts))
     return out
+
+
+def _write(out: Path, text: str) -> None:
+    """The page to ``out`` in place (``out`` may be a device or a pipe, so no temporary file
+    is renamed over it); a full disk or a refused folder is one line naming the path."""
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(text, encoding="utf-8")
+    except OSError as err:
+        raise KBAgentError(f"{err.filename or out}: cannot write the report: {err.strerror or err}") from None

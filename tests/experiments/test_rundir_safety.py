@@ -7,6 +7,7 @@ domain), so no test here plans."""
 
 from __future__ import annotations
 
+import base64
 import json
 import os
 import shutil
@@ -17,6 +18,7 @@ from pathlib import Path
 
 import pytest
 
+from kb_agent.cli import main
 from kb_agent.errors import KBAgentError, SourceError
 from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.rundir import StageResult, stage_dir
@@ -126,6 +128,35 @@ def test_records_a_resume_would_have_to_drop_are_refused(tmp_path, damage, wante
     with pytest.raises(SourceError, match=wanted.replace("[", r"\[").replace("(", r"\(").replace(")", r"\)")):
         run_curriculum(CURRICULUM, CONFIG, run_dir, resume=True)
     assert contents(run_dir) == before
+
+
+# --- 3. a report writes the file named, and nothing else ---------------------------------------
+
+
+def test_a_report_is_one_self_contained_file_beside_which_nothing_is_overwritten(capsys, tmp_path):
+    run_dir = finished_run(tmp_path / "run")
+    (stage_dir(run_dir, 0, "initial") / "graph.png").write_bytes(b"\x89PNG as inspect --graph drew it")
+    out_dir = tmp_path / "mine"
+    out_dir.mkdir()
+    (out_dir / "learning_curves.png").write_bytes(b"my own picture")
+    runs_before = contents(run_dir)
+    assert main(["report", str(run_dir), "--out", str(out_dir / "x.html")]) == 0
+    assert contents(out_dir).keys() == {"learning_curves.png", "x.html"}
+    assert (out_dir / "learning_curves.png").read_bytes() == b"my own picture"
+    assert contents(run_dir) == runs_before  # no graph.png left in the run's folders
+    page = (out_dir / "x.html").read_text()
+    assert page.count("src='data:image/png;base64,") == 5  # three plots and each stage's graph
+    assert base64.b64encode(b"\x89PNG as inspect --graph drew it").decode() in page  # one drawn before: as it is
+    assert "learning_curves.png" not in page
+
+
+def test_a_report_onto_a_full_disk_is_one_line_naming_the_path(capsys, tmp_path):
+    if not Path("/dev/full").exists():
+        pytest.skip("no /dev/full here")
+    run_dir = finished_run(tmp_path / "run", records=[record(0, "initial", [])])
+    shutil.rmtree(run_dir / "knowledge")  # nothing to draw: the test is of the write
+    assert_one_clean_line(*run(capsys, "report", str(run_dir), "--out", "/dev/full"),
+                          "/dev/full: cannot write the report: No space left on device")
 
 
 # --- 4. metrics records are validated --------------------------------------------------------

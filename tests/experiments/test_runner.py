@@ -34,10 +34,11 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     with Image.open(knowledge / "episode.gif") as film:  # the map after each step (PIL merges equal frames)
         assert film.n_frames >= 5 and film.size == (12 * 8 * 3, 12 * 8 * 3)
     report = write_report([tmp_path], tmp_path / "report.html")
-    assert "knowledge growth" in report.read_text() and "01_double_logs/episode.gif" in report.read_text()
-    assert "01_double_logs/graph.png" in report.read_text()  # drawn by the report, where inspect did not
-    assert (tmp_path / "learning_curves.png").is_file()  # the evaluation is marked, with no RL curve to draw
-    assert (tmp_path / "curriculum_curve.png").is_file()
+    page = report.read_text()  # self-contained: the plots, graphs and GIFs are in it
+    assert "knowledge growth" in page and "src='data:image/gif;base64," in page and "alt='01_double_logs/episode.gif'" in page
+    assert "alt='01_double_logs/graph.png'" in page  # drawn by the report, where inspect did not
+    assert not (knowledge / "graph.png").exists()  # ... for the page, not into the run
+    assert page.count("alt='plot'") == 3  # the evaluation is marked, with no RL curve to draw
     # forgetting: the final KB (two logs a tree) back in the world before the novelty
     assert json.loads((tmp_path / "forgetting.json").read_text()) == {"00_initial": 1.0}
     # a surprise met twice and closed the same way both times is one line, counted
@@ -201,7 +202,7 @@ def test_an_executor_learned_by_rl_is_put_to_use_before_the_evaluation(tmp_path,
         assert played == [(seeds.learning_episode(0, 1, k), k < 2) for k in range(episodes)]
 
 
-def test_the_curriculum_curve_leaves_out_a_method_with_no_stage_after_the_first(tmp_path):
+def test_the_curriculum_curve_leaves_out_a_method_with_no_stage_after_the_first():
     """A method whose runs stopped after the base world has nothing to draw: the curve is
     drawn for the others (it raised in matplotlib's step before)."""
     from kb_agent.experiments.report import _plot_curriculum
@@ -212,8 +213,8 @@ def test_the_curriculum_curve_leaves_out_a_method_with_no_stage_after_the_first(
                            [], 9, "", env_steps=steps)
 
     runs = {"a": [stage(0, "infogain"), stage(1, "infogain", 50)], "b": [stage(0, "rapid_her")]}
-    assert _plot_curriculum(runs, tmp_path / "curve.png").stat().st_size > 0
-    assert _plot_curriculum({"b": runs["b"]}, tmp_path / "none.png") is None
+    assert _plot_curriculum(runs).startswith(b"\x89PNG")
+    assert _plot_curriculum({"b": runs["b"]}) is None
 
 
 def test_bench_refused_judges_a_run_on_the_maps_where_an_action_does_nothing(tmp_path, capsys):
