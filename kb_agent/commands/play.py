@@ -4,8 +4,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from kb_agent.commands._args import at_least
+from kb_agent.errors import KBAgentError, SourceError
+
+RECORDINGS = (".gif", ".png")  # what kb_agent.world.render.save_episode writes
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -24,16 +28,31 @@ def run(args: argparse.Namespace) -> int:
     from kb_agent.world.play import Recorder, interact, play_one, show
     from kb_agent.world.render import save_episode
 
+    if args.record is not None:  # checked before the episode is played, not after
+        record = Path(args.record)
+        if record.suffix.lower() not in RECORDINGS:
+            raise SourceError("--record: expected a .gif or a .png file to save the episode in", file=args.record)
+        if not record.parent.is_dir():
+            raise SourceError("--record: no such folder to save the episode in", file=str(record.parent))
     env = make_env(args.domain_dir, novelties=args.novelty, render_mode="ansi",
                    max_steps=args.max_steps, seed=args.seed)
+    if args.actions is not None:
+        names = [a.strip() for a in args.actions.split(";") if a.strip()]
+        _check_actions(names, env.world.action_names)
     _, info = env.reset(seed=args.seed)
     frames = Recorder(env) if args.record else None
     show(env, info, sys.stdout, frames)
     if args.actions is None:
         code = interact(env, sys.stdin, sys.stdout, frames)
     else:
-        names = [a.strip() for a in args.actions.split(";") if a.strip()]
         code = 0 if all(play_one(env, name, sys.stdout, frames) for name in names) else 2
     if frames is not None:
         print(f"episode saved to {save_episode(frames.images, args.record)}")
     return code
+
+
+def _check_actions(given: list[str], names: list[str]) -> None:
+    """Every ``--actions`` entry is an action name or index of the world, or none is played."""
+    for command in given:
+        if command not in names and not (command.isdigit() and int(command) < len(names)):
+            raise KBAgentError(f"--actions: unknown action {command!r}; the world's actions are {', '.join(names)}")

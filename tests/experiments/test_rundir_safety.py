@@ -183,3 +183,22 @@ def test_other_bad_records_name_their_field(tmp_path, changes, field):
     with pytest.raises(SourceError) as caught:
         load_results(run_dir)
     assert (caught.value.line, caught.value.field) == (1, field)
+
+
+# --- 5, 6. play: a bad --record and an unknown action, before the episode, on stderr -----------
+
+
+def test_play_refuses_a_recording_it_cannot_write_before_playing(capsys, tmp_path):
+    code, err = run(capsys, "play", "pogostick", "--actions", "break", "--record", str(tmp_path / "ep.txt"))
+    assert_one_clean_line(code, err, f"{tmp_path / 'ep.txt'}: --record: expected a .gif or a .png file")
+    code = main(["play", "pogostick", "--actions", "break", "--record", str(tmp_path / "no" / "ep.gif")])
+    captured = capsys.readouterr()
+    assert_one_clean_line(code, captured.err, f"{tmp_path / 'no'}: --record: no such folder")
+    assert captured.out == "" and list(tmp_path.iterdir()) == []
+
+
+def test_play_says_an_unknown_action_on_stderr(capsys):
+    code = main(["play", "pogostick", "--actions", "break; jump"])
+    captured = capsys.readouterr()
+    assert_one_clean_line(code, captured.err, "--actions: unknown action 'jump'; the world's actions are")
+    assert "unknown action" not in captured.out

@@ -25,7 +25,7 @@ def test_play_records_the_episode(tmp_path, capsys):
 
 def test_play_refuses_unknown_action(capsys):
     code = cli.main(["play", str(ROOT / "domains/bakery"), "--actions", "fly"])
-    assert code == 2 and "unknown action 'fly'" in capsys.readouterr().out
+    assert code == 2 and "unknown action 'fly'" in capsys.readouterr().err  # bad input: on stderr
 
 
 def test_play_interactive_loop():
