@@ -8,6 +8,7 @@ drops a torn last line (a kill during an append) instead of failing on it.
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 from pathlib import Path
@@ -39,6 +40,37 @@ def read_json(path: str | Path) -> Any:
         return json.loads(text)
     except json.JSONDecodeError as err:
         raise SourceError(f"not valid JSON: {err.msg}", file=str(path), line=err.lineno, column=err.colno) from None
+
+
+# how far a compressed file may expand: a transition log is tens of MiB after a long run,
+# while a 1 MB file can expand to 1 GiB (the reader's memory, 2.3 GB of it when it did)
+MAX_EXPANDED = 256 * 2**20
+
+
+def read_gzip(path: str | Path, limit: int | None = None) -> bytearray:
+    """A gzip file's content, read in chunks and refused past ``limit`` bytes expanded (default
+    :data:`MAX_EXPANDED`) with a SourceError naming the file."""
+    limit = MAX_EXPANDED if limit is None else limit
+    data = bytearray()
+    with gzip.open(path, "rb") as f:
+        while chunk := f.read(2**20):
+            data += chunk
+            if len(data) > limit:
+                raise SourceError(f"expands to more than {limit / 2**20:g} MiB; refused as not a file kb-agent "
+                                  "wrote", file=str(path))
+    return data
+
+
+def inside(folder: str | Path, name: str, file: str | None = None) -> Path:
+    """``folder / name`` where ``name`` (a path a file in ``folder`` gives, such as an executor's
+    checkpoint) is relative and stays in ``folder``, symbolic links followed; else a
+    SourceError naming ``file`` (the file that gave it) and the path."""
+    folder = Path(folder)
+    path = folder / name
+    if Path(name).is_absolute() or not path.resolve().is_relative_to(folder.resolve()):
+        raise SourceError(f"{name!r} is outside {folder}: a path a domain folder names must stay in it",
+                          file=file or str(folder))
+    return path
 
 
 def write_text(path: str | Path, text: str) -> None:

@@ -18,6 +18,7 @@ from kb_agent.agent.executors import (
 )
 from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.errors import KBAgentError
+from kb_agent.files import inside
 from kb_agent.kb import KnowledgeBase, State
 from kb_agent.learning import Learner
 
@@ -167,6 +168,6 @@ class ExecutorStore:
                 self.bind_observed(name)
             if op.meta.executor is None or not op.enabled:
                 continue
-            learner = load_learner(directory / op.meta.executor)
+            learner = load_learner(inside(directory, op.meta.executor, file=str(directory / "domain.pddl")))
             evidence = Evidence.load(directory / "executors" / f"{name}.evidence.json")
             self.add_learned(name, learner, evidence, [])

@@ -9,6 +9,8 @@ Names that may hold spaces (env actions such as ``approach axe``) come last on t
 
 from __future__ import annotations
 
+from pathlib import PurePosixPath, PureWindowsPath
+
 from kb_agent.errors import SourceError
 from kb_agent.kb import INITIAL, KnowledgeBase, OperatorMeta
 from kb_agent.kb.formulas import format_number
@@ -54,6 +56,11 @@ def format_annotations(kb: KnowledgeBase, objects: bool) -> list[str]:
     return lines
 
 
+def _relative_inside(path: str) -> None:
+    if PurePosixPath(path).is_absolute() or PureWindowsPath(path).is_absolute() or ".." in PurePosixPath(path).parts:
+        raise ValueError(f"an executor path must be relative to the domain folder and stay in it, got {path!r}")
+
+
 def apply_annotations(kb: KnowledgeBase, src: Source) -> None:
     for line, words in annotations(src.text):
         try:
@@ -82,6 +89,9 @@ def _apply(kb: KnowledgeBase, words: list[str]) -> None:
         kind, name, meta_key, *value = rest
         if kind != "operator" or not value:
             raise ValueError("expected 'meta operator NAME KEY VALUE'")
-        kb.set_operator_meta(name, **OperatorMeta.parse(meta_key, " ".join(value)))
+        meta = OperatorMeta.parse(meta_key, " ".join(value))
+        if meta_key == "executor":  # a checkpoint is read from the domain folder, never from elsewhere
+            _relative_inside(meta["executor"])
+        kb.set_operator_meta(name, **meta)
     else:
         raise ValueError(f"unknown annotation {key!r}; expected slots, slot, action, provenance or meta")

@@ -8,6 +8,7 @@ domain), so no test here plans."""
 from __future__ import annotations
 
 import base64
+import gzip
 import json
 import os
 import shutil
@@ -24,7 +25,7 @@ from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.rundir import StageResult, stage_dir
 from kb_agent.experiments.runner import RunConfig, identity, run_curriculum
 from tests.conftest import POGOSTICK
-from tests.test_bad_input import assert_one_clean_line, run
+from tests.test_bad_input import assert_one_clean_line, domain_copy, run
 
 CURRICULUM = from_novelties(POGOSTICK, ["double_logs"], episodes=1)
 CONFIG = RunConfig(eval_episodes=2)
@@ -202,3 +203,55 @@ def test_play_says_an_unknown_action_on_stderr(capsys):
     captured = capsys.readouterr()
     assert_one_clean_line(code, captured.err, "--actions: unknown action 'jump'; the world's actions are")
     assert "unknown action" not in captured.out
+
+
+# --- 7. paths a knowledge folder names stay in it ---------------------------------------------
+
+
+def with_executor(tmp_path: Path, path: str) -> Path:
+    folder = domain_copy(tmp_path)
+    text = (folder / "domain.pddl").read_text()
+    (folder / "domain.pddl").write_text(f";;@ meta operator break executor {path}\n" + text)
+    return folder
+
+
+@pytest.mark.parametrize("path", ["/etc/passwd", "../../outside.pt", "executors/../../outside.pt"])
+def test_an_executor_path_outside_the_domain_folder_is_refused(capsys, tmp_path, path):
+    folder = with_executor(tmp_path, path)
+    (tmp_path / "outside.pt").write_bytes(b"not ours")
+    code, err = run(capsys, "run", str(folder), "--run-dir", str(tmp_path / "run"))
+    assert_one_clean_line(code, err, f"{folder / 'domain.pddl'}:1: bad ;;@ annotation")
+    assert repr(path) in err and not (tmp_path / "run").exists()
+
+
+def test_an_executor_reached_through_a_link_out_of_the_folder_is_refused(capsys, tmp_path):
+    folder = with_executor(tmp_path, "executors/break.pt")
+    (tmp_path / "outside.pt").write_bytes(b"not ours")
+    (folder / "executors").mkdir()
+    (folder / "executors" / "break.pt").symlink_to(tmp_path / "outside.pt")
+    code, err = run(capsys, "run", str(folder), "--run-dir", str(tmp_path / "run"))
+    assert_one_clean_line(code, err, f"{folder / 'domain.pddl'}: 'executors/break.pt' is outside {folder}")
+
+
+# --- 8. a transition log that expands without end ----------------------------------------------
+
+
+def test_a_transition_log_expanding_past_the_limit_is_refused(tmp_path, monkeypatch):
+    from kb_agent import files
+    from kb_agent.agent.action_models.log import TransitionLog
+
+    TransitionLog().save(tmp_path / "small.json.gz")
+    assert TransitionLog.load(tmp_path / "small.json.gz").era == TransitionLog().era  # under the limit: read
+    monkeypatch.setattr(files, "MAX_EXPANDED", 2**20)
+    bomb = tmp_path / "transitions.json.gz"
+    with gzip.open(bomb, "wb") as f:
+        f.write(b" " * (3 * 2**20))  # 3 MiB of blanks: a few KiB compressed
+    assert bomb.stat().st_size < 2**15
+    with pytest.raises(SourceError, match="expands to more than 1 MiB") as caught:
+        TransitionLog.load(bomb)
+    assert caught.value.file == str(bomb)
+    with gzip.open(bomb, "wb") as f:
+        f.write(b"{}")
+    bomb.write_bytes(bomb.read_bytes()[:-6])  # cut short
+    with pytest.raises(KBAgentError, match="not a transition log"):
+        TransitionLog.load(bomb)

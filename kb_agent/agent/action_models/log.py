@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import gzip
 import json
+import zlib
 from collections import Counter, OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 
 from kb_agent.errors import KBAgentError
+from kb_agent.files import read_gzip
 from kb_agent.kb import Atom, FluentRef, KnowledgeBase, State
 
 # (atoms added, atoms deleted, numeric changes); None: the KB state did not change
@@ -171,8 +173,7 @@ class TransitionLog:
         if not path.is_file():
             return log
         try:
-            with gzip.open(path, "rt") as f:
-                data = json.load(f)
+            data = json.loads(read_gzip(path))  # in chunks, up to a limit: a small file may expand without end
             log.cap, log.era, log.era_label = data["cap"], data["era"], data["era_label"]
             log.words = [None if w is None else frozenset(w) for w in data["words"]]
             log.words_era = data["words_era"]
@@ -189,7 +190,7 @@ class TransitionLog:
             for action, rows in data.get("blocked", {}).items():
                 log.blocked[action] = OrderedDict((State.from_data(s), Seen(None, n, era, words))
                                                   for s, n, (era, words) in rows)
-        except (OSError, ValueError, TypeError, KeyError) as err:
+        except (OSError, EOFError, zlib.error, ValueError, TypeError, KeyError) as err:
             raise KBAgentError(f"{path}: not a transition log ({err})") from None
         return log
 
