@@ -18,9 +18,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=at_least(0), default=0)
     add_budget_arguments(parser)
     add_engine_argument(parser)
-    parser.add_argument("--episodes", type=at_least(1), default=3, help="task episodes per stage the agent may learn in")
-    parser.add_argument("--confirm-episodes", type=at_least(0), default=20,
-                        help="then, where RL learned an executor, task episodes it is used in (learning on)")
+    # None: not given (a curriculum file says its own), so giving one with --curriculum is refused
+    parser.add_argument("--episodes", type=at_least(1), default=None,
+                        help="task episodes per stage the agent may learn in (default 3)")
+    parser.add_argument("--confirm-episodes", type=at_least(0), default=None,
+                        help="then, where RL learned an executor, task episodes it is used in, learning on (default 20)")
     parser.add_argument("--eval-episodes", type=at_least(1), default=100)
     parser.add_argument("--run-dir", help="where the run is kept (default runs/<domain>-<method>-s<seed>)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
@@ -35,10 +37,16 @@ def run(args: argparse.Namespace) -> int:
     from kb_agent.experiments.runner import RunConfig, run_curriculum
 
     if args.curriculum:
+        given = [name for name, value in (("DOMAIN", args.domain), ("--novelty", args.novelty),
+                                          ("--episodes", args.episodes),
+                                          ("--confirm-episodes", args.confirm_episodes)) if value not in (None, [])]
+        if given:
+            raise KBAgentError(f"--curriculum gives the domain, the novelties and the episodes: "
+                               f"drop {given[0]} or --curriculum")
         curriculum = load_curriculum(args.curriculum)
     elif args.domain:
-        curriculum = from_novelties(args.domain, args.novelty, episodes=args.episodes,
-                                    confirm=args.confirm_episodes)
+        curriculum = from_novelties(args.domain, args.novelty, episodes=3 if args.episodes is None else args.episodes,
+                                    confirm=20 if args.confirm_episodes is None else args.confirm_episodes)
     else:
         raise KBAgentError("give a DOMAIN folder (with --novelty NAME ...) or --curriculum FILE")
     config = RunConfig(method=args.method, seed=args.seed, eval_episodes=args.eval_episodes,

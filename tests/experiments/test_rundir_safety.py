@@ -24,7 +24,7 @@ from kb_agent.errors import KBAgentError, SourceError
 from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.rundir import StageResult, stage_dir
 from kb_agent.experiments.runner import RunConfig, identity, run_curriculum
-from tests.conftest import POGOSTICK
+from tests.conftest import POGOSTICK, ROOT
 from tests.test_bad_input import assert_one_clean_line, domain_copy, run
 
 CURRICULUM = from_novelties(POGOSTICK, ["double_logs"], episodes=1)
@@ -255,3 +255,17 @@ def test_a_transition_log_expanding_past_the_limit_is_refused(tmp_path, monkeypa
     bomb.write_bytes(bomb.read_bytes()[:-6])  # cut short
     with pytest.raises(KBAgentError, match="not a transition log"):
         TransitionLog.load(bomb)
+
+
+# --- 9. options that mean two things -----------------------------------------------------------
+
+
+@pytest.mark.parametrize("extra, named", [(["pogostick"], "DOMAIN"), (["--novelty", "fire"], "--novelty"),
+                                          (["--episodes", "5"], "--episodes"),
+                                          (["--confirm-episodes", "0"], "--confirm-episodes")])
+def test_a_curriculum_with_options_it_already_gives_is_refused(capsys, tmp_path, monkeypatch, extra, named):
+    monkeypatch.chdir(tmp_path)
+    curriculum = ROOT / "examples" / "pogostick_curriculum.yaml"
+    code, err = run(capsys, "run", "--curriculum", str(curriculum), *extra, "--run-dir", str(tmp_path / "run"))
+    assert_one_clean_line(code, err, f"drop {named} or --curriculum")
+    assert list(tmp_path.iterdir()) == []
