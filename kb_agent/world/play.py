@@ -8,6 +8,8 @@ the episode's frames when it ends.
 
 from __future__ import annotations
 
+import sys
+
 from typing import TextIO
 
 from kb_agent.world.env import GridWorldEnv
@@ -44,11 +46,12 @@ def interact(env: GridWorldEnv, stdin: TextIO, out: TextIO, frames: Recorder | N
 
 
 def play_one(env: GridWorldEnv, command: str, out: TextIO, frames: Recorder | None = None) -> bool:
-    """Take one action by name or index and print the result; False if it is unknown."""
+    """Take one action by name or index and print the result; False if it is unknown (said
+    on stderr, with the diagnostics, not in the episode's output)."""
     names = env.world.action_names
     index = int(command) if command.isdigit() else (names.index(command) if command in names else None)
     if index is None or index >= len(names):
-        out.write(f"unknown action {command!r}; type ? for the list\n")
+        sys.stderr.write(f"unknown action {command!r}; type ? for the list\n")
         return False
     _, reward, terminated, truncated, info = env.step(index)
     show(env, info, out, frames)

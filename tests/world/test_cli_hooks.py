@@ -37,6 +37,14 @@ def test_play_interactive_loop():
     assert "0:forward" in text and "approach wheat -> reward" in text and "forward -> reward" in text
 
 
+def test_play_says_an_unknown_action_on_stderr(capsys):
+    env = make("bakery", render_mode="ansi")
+    env.reset(seed=0)
+    out = io.StringIO()
+    assert play.interact(env, io.StringIO("fly\nquit\n"), out) == 0
+    assert "unknown action 'fly'" in capsys.readouterr().err and "unknown" not in out.getvalue()
+
+
 def test_bench_prints_figures(capsys):
     assert cli.main(["bench", "env", "--steps", "2000", "--envs", "2", "--resets", "20"]) == 0
     out = capsys.readouterr().out
