@@ -19,10 +19,18 @@ from kb_agent.files import read_text
 Model = TypeVar("Model", bound=BaseModel)
 
 
-class FrozenModel(BaseModel):
-    """A part of a data file: unknown keys refused, immutable once validated."""
+class DataModel(BaseModel):
+    """A part of a data file: unknown keys refused, and values of the declared type only
+    (strict: ``true`` is not a count, ``"3"`` not a number, ``"no"`` not a flag; a float
+    field takes an integer)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+
+class FrozenModel(DataModel):
+    """A part of a data file that is immutable once validated."""
+
+    model_config = ConfigDict(frozen=True)
 
 
 MAX_NODES = 100_000  # YAML nodes a data file may expand to (aliases counted each time used)
@@ -48,6 +56,8 @@ def read_yaml(path: Path) -> dict[str, Any]:
         node = loader.get_single_node()
         if node is not None and _expanded_size(node, {}) > MAX_NODES:
             raise SourceError(f"expands to more than {MAX_NODES:,} YAML nodes (aliases of aliases?)", file=str(path))
+        if node is not None:
+            _refuse_duplicate_keys(node, loader, str(path), (), set())
         data = None if node is None else loader.construct_document(node)
     except yaml.YAMLError as err:
         line = getattr(getattr(err, "problem_mark", None), "line", None)
@@ -68,6 +78,32 @@ def _expanded_size(node: yaml.Node, sizes: dict[int, int]) -> int:
         parts = [x for pair in children for x in pair] if isinstance(node, yaml.MappingNode) else children
         sizes[id(node)] = 1 + sum(min(_expanded_size(child, sizes), MAX_NODES + 1) for child in parts)
     return sizes[id(node)]
+
+
+def _refuse_duplicate_keys(node: yaml.Node, loader: yaml.SafeLoader, file: str,
+                           where: tuple[str, ...], seen_nodes: set[int]) -> None:
+    """A SourceError at the second of two equal keys in one mapping: YAML lets the last one
+    win without a word, so a value the author meant would be silently dropped. Checked on the
+    composed nodes, before merge keys (``<<``) are flattened: overriding a merged key is fine."""
+    if id(node) in seen_nodes:
+        return
+    seen_nodes.add(id(node))
+    if isinstance(node, yaml.SequenceNode):
+        for index, child in enumerate(node.value):
+            _refuse_duplicate_keys(child, loader, file, (*where, str(index)), seen_nodes)
+    if not isinstance(node, yaml.MappingNode):
+        return
+    first_line: dict[Any, int] = {}
+    for key_node, value_node in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge" or not isinstance(key_node, yaml.ScalarNode):
+            continue
+        key = loader.construct_object(key_node)
+        line = key_node.start_mark.line + 1
+        if key in first_line:
+            raise SourceError(f"key {key!r} given twice in one mapping (first on line {first_line[key]}); "
+                              "expected each key once", file=file, line=line, field=".".join(where) or None)
+        first_line[key] = line
+        _refuse_duplicate_keys(value_node, loader, file, (*where, str(key)), seen_nodes)
 
 
 def validate(model: type[Model], data: dict[str, Any], file: str) -> Model:

@@ -8,22 +8,20 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
-from kb_agent.datafiles import load
+from kb_agent.datafiles import DataModel, load
 
 
-class Placeholders(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class Placeholders(DataModel):
     entities: int = Field(8, ge=0)
     actions: int = Field(8, ge=0)
     goals: int = Field(8, ge=0)
 
 
-class DetectorMap(BaseModel):
+class DetectorMap(DataModel):
     """Which KB symbol each documented ``info`` field becomes."""
 
-    model_config = ConfigDict(extra="forbid")
     facing: str = "facing"  # info["facing"] = e       -> (facing e)
     selected: str = "holding"  # info["selected"] = i  -> (holding i)
     nothing: str = "air"  # what is held / faced when info says None
@@ -31,8 +29,7 @@ class DetectorMap(BaseModel):
     inventory: str = "inventory"  # info["inventory"][i] = n -> (= (inventory i) n)
 
 
-class AgentSpec(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class AgentSpec(DataModel):
     placeholders: Placeholders = Placeholders()
     executors: dict[str, list[str]]
     detector: DetectorMap = DetectorMap()

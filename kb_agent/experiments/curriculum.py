@@ -22,16 +22,15 @@ from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import Field, field_validator
 
 from kb_agent.agent.methods import LearningBudget, get_method
-from kb_agent.datafiles import load
+from kb_agent.datafiles import DataModel, load
 from kb_agent.errors import KBAgentError, SourceError
 from kb_agent.resources import domain_dir, novelty_file
 
 
-class Stage(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class Stage(DataModel):
     novelty: str | None = None  # None: the world as the domain folder describes it
     episodes: int = Field(3, ge=1)
     # an executor learned by RL passed its greedy test in the MDP posed at its failure, whose
@@ -45,11 +44,10 @@ class Stage(BaseModel):
         return self.novelty or "initial"
 
 
-class SweepSpec(BaseModel):
+class SweepSpec(DataModel):
     """The methods, seeds and evaluation a curriculum is measured with (command-line options
     of ``kb-agent sweep`` override each)."""
 
-    model_config = ConfigDict(extra="forbid")
     methods: list[str] = Field(min_length=1)
     seeds: int = Field(1, ge=1)  # seeds 0 .. seeds-1
     eval_episodes: int = Field(100, ge=1)  # after each stage, learning off
@@ -99,8 +97,7 @@ def check_budget(budget: dict[str, Any]) -> None:
         raise ValueError(str(err)) from None
 
 
-class Curriculum(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class Curriculum(DataModel):
     domain: str
     stages: list[Stage] = Field(min_length=1)
     sweep: SweepSpec | None = Field(None, exclude=True)  # for kb-agent sweep; not part of a run's identity

@@ -18,7 +18,7 @@ from pydantic import Field
 from kb_agent.errors import SourceError
 from kb_agent.datafiles import FrozenModel, read_yaml, validate
 from kb_agent.resources import novelty_file
-from kb_agent.world.spec import EntitySpec, RoomsSpec, RuleSpec, WorldSpec, parse_world
+from kb_agent.world.spec import Color, EntitySpec, RoomsSpec, RuleSpec, WorldSpec, parse_world
 
 
 class EntityChange(FrozenModel):
@@ -30,7 +30,7 @@ class EntityChange(FrozenModel):
     approachable: bool | None = None
     moves: Literal["random_walk"] | None = None
     glyph: str | None = Field(None, min_length=1, max_length=1)
-    color: tuple[int, int, int] | None = None
+    color: Color | None = None
 
 
 class RuleChange(FrozenModel):

@@ -9,9 +9,9 @@ field and what was expected. The engine (:mod:`kb_agent.world.rules`) interprets
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field
+from pydantic import Field, Strict
 
 from kb_agent.datafiles import FrozenModel, read_yaml, validate
 from kb_agent.errors import SourceError
@@ -20,6 +20,11 @@ MAX_SIDE = 200  # cells per map side: a 200 x 200 map already takes ~5 ms a rese
 # Actions the engine itself provides; world files must not redefine them.
 NAVIGATION_ACTIONS = ("forward", "left", "right")
 MACRO_PREFIXES = ("approach ", "select ")
+
+_Channel = Annotated[int, Field(ge=0, le=255)]
+# RGB, each component 0..255 (the rgb_array render is uint8); a YAML list is taken as the
+# tuple (strict mode alone wants a tuple), its components stay strict integers
+Color = Annotated[tuple[_Channel, _Channel, _Channel], Strict(False)]
 
 
 class EntitySpec(FrozenModel):
@@ -32,7 +37,7 @@ class EntitySpec(FrozenModel):
         "how each one moves after every env step: random_walk takes one step to a random free "
         "neighbouring cell (or stays where there is none)"))
     glyph: str = Field("?", min_length=1, max_length=1, description="character in the ansi render")
-    color: tuple[int, int, int] = Field((128, 128, 128), description="RGB in the rgb_array render")
+    color: Color = Field((128, 128, 128), description="RGB in the rgb_array render, each 0..255")
 
 
 class Condition(FrozenModel):
