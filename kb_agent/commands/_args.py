@@ -12,7 +12,7 @@ from pathlib import Path
 
 from kb_agent.agent.methods import LearningBudget
 from kb_agent.errors import SourceError
-from kb_agent.resources import domain_dir
+from kb_agent.resources import NOVELTY_RULE, domain_dir
 
 
 class Parser(argparse.ArgumentParser):
@@ -54,6 +54,21 @@ def positive_float(text: str) -> float:
 def fraction(text: str) -> float:
     """A share or probability in [0, 1]."""
     return _number(text, lambda v: 0.0 <= v <= 1.0, "in [0, 1]")
+
+
+def novelty_argument(text: str) -> str:
+    """A ``--novelty`` value: a name or a path (:data:`~kb_agent.resources.NOVELTY_RULE`), never
+    empty (an empty one would be a stage with no novelty, the plain world again)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expected a novelty's name or the path of a .yaml file, got {text!r}")
+    return text
+
+
+def add_novelty_argument(parser: argparse.ArgumentParser, what: str, default: list[str] | None = None) -> None:
+    """``--novelty``, repeatable, its help saying ``what`` it does and the rule that tells a
+    name from a path."""
+    parser.add_argument("--novelty", action="append", default=default, metavar="NAME", type=novelty_argument,
+                        help=f"{what}; {NOVELTY_RULE}")
 
 
 def add_domain_arguments(parser: argparse.ArgumentParser) -> None:

@@ -11,11 +11,11 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS
-from kb_agent.commands._args import add_budget_arguments, add_engine_argument, at_least, budget_of
+from kb_agent.commands._args import (add_budget_arguments, add_engine_argument, add_novelty_argument, at_least,
+                                     budget_of)
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--novelty", action="append", metavar="NAME",
-                        help="novelties to inject, in order (default: axe_to_break dynamite fire)")
+    add_novelty_argument(parser, "novelties to inject, in order (default: axe_to_break dynamite fire)")
     parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
     add_budget_arguments(parser)
     add_engine_argument(parser)

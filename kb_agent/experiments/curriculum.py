@@ -27,11 +27,12 @@ from pydantic import Field, field_validator
 from kb_agent.agent.methods import LearningBudget, get_method
 from kb_agent.datafiles import DataModel, load
 from kb_agent.errors import KBAgentError, SourceError
-from kb_agent.resources import domain_dir, novelty_file
+from kb_agent.resources import domain_dir, novelty_file, novelty_name
 
 
 class Stage(DataModel):
-    novelty: str | None = None  # None: the world as the domain folder describes it
+    # a novelty's name or file (resources.NOVELTY_RULE); None: the world as the domain folder describes it
+    novelty: str | None = Field(None, min_length=1)
     episodes: int = Field(3, ge=1)
     # an executor learned by RL passed its greedy test in the MDP posed at its failure, whose
     # starts are that failure's inventory on new maps; where plans on other maps reach it
@@ -41,7 +42,10 @@ class Stage(DataModel):
 
     @property
     def label(self) -> str:
-        return self.novelty or "initial"
+        """The stage's name (its knowledge folder, the provenance of what it learns): a novelty
+        file's stem or a novelty's name, as one safe folder name; two stages of the same name
+        are told apart by their index."""
+        return "initial" if self.novelty is None else novelty_name(self.novelty)
 
 
 class SweepSpec(DataModel):
@@ -113,8 +117,10 @@ class Curriculum(DataModel):
 def from_novelties(domain: str | Path, novelties: list[str], episodes: int = 3, confirm: int = 20,
                    with_initial: bool = True) -> Curriculum:
     """A curriculum of the plain world (optionally) then the novelties in order."""
+    if any(not str(n).strip() for n in novelties):  # else a stage with no novelty: the plain world again
+        raise KBAgentError("--novelty: expected a novelty's name or the path of a .yaml file, got an empty name")
     stages = ([Stage(novelty=None, episodes=1, confirm=confirm)] if with_initial else [])
-    stages += [Stage(novelty=n, episodes=episodes, confirm=confirm) for n in novelties]
+    stages += [Stage(novelty=str(n), episodes=episodes, confirm=confirm) for n in novelties]
     return Curriculum(domain=str(domain), stages=stages)
 
 
@@ -130,7 +136,7 @@ def load_curriculum(path: str | Path) -> Curriculum:
     for index, stage in enumerate(curriculum.stages):  # the world's loader says what is wrong inside one
         where = {"file": str(path), "field": f"stages.{index}.novelty"}
         try:
-            found = stage.novelty is None or novelty_file(stage.novelty).is_file()
+            found = stage.novelty is None or novelty_file(stage.novelty, curriculum.domain_dir()).is_file()
         except SourceError as err:
             raise SourceError(err.message, **where) from None
         if not found:

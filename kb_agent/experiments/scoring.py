@@ -35,6 +35,7 @@ from kb_agent.errors import KBAgentError, SourceError
 from kb_agent.experiments.literals import LearnedLiterals, RuleTruth, learned_literals, rule_truth
 from kb_agent.files import read_json, read_records
 from kb_agent.kb import KnowledgeBase, Operator
+from kb_agent.resources import domain_dir
 from kb_agent.world.novelty import load_novelty
 from kb_agent.world.spec import RuleSpec
 
@@ -174,7 +175,7 @@ def truth_rules(domain: str, novelties: list[str]) -> list[RuleSpec]:
     from kb_agent.world import build_world
 
     rules = {rule.name: rule for rule in build_world(domain, novelties).rules}
-    truth = load_novelty(novelties[-1]).ground_truth
+    truth = load_novelty(novelties[-1], domain_dir(domain)).ground_truth
     names = [*truth.added_rules, *truth.changed_rules]
     if missing := [name for name in names if name not in rules]:
         raise SourceError(f"ground truth names rules the patched world lacks: {missing}",
@@ -210,7 +211,7 @@ def _score_stage(record: dict, domain: str, folder: Path, kb: KnowledgeBase,
             skipped.append(f"{op.name} (skipped: no single env action)")
         else:
             learned.append(learned_literals(op, action, spec.detector))
-    truth = load_novelty(record["novelties"][-1]).ground_truth
+    truth = load_novelty(record["novelties"][-1], domain_dir(domain)).ground_truth
     rules = [rule_truth(rule, spec.detector) for rule in truth_rules(domain, record["novelties"])]
     changed = [rule for rule in rules if rule.name in truth.changed_rules]
     stale = not_revised(kb, [op for op in kb.enabled_operators() if op not in operators], changed, spec)

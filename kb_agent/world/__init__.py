@@ -64,10 +64,12 @@ __all__ = ["GridWorldEnv", "InvalidActionError", "Novelty", "WorldSpec", "apply_
 
 def build_world(domain: str | Path, novelties: Sequence[str | Path | Novelty] = ()) -> WorldSpec:
     """A domain's world (a folder, or a shipped domain's name) with the novelties applied in
-    order (each on top of those before)."""
-    world = load_world(domain_dir(domain))
+    order (each on top of those before); a novelty's name is looked up in the domain folder's
+    own ``novelties/`` first."""
+    folder = domain_dir(domain)
+    world = load_world(folder)
     for novelty in novelties:
-        world = apply_novelty(world, novelty if isinstance(novelty, Novelty) else load_novelty(novelty))
+        world = apply_novelty(world, novelty if isinstance(novelty, Novelty) else load_novelty(novelty, folder))
     return world
 
 

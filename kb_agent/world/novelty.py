@@ -99,9 +99,10 @@ class Novelty(FrozenModel):
     source: str = Field("", description="file it was read from (set on load)")
 
 
-def load_novelty(name_or_path: str | Path) -> Novelty:
-    """The validated novelty of a name (`novelties/<name>.yaml`) or a path."""
-    path = novelty_file(name_or_path)
+def load_novelty(name_or_path: str | Path, domain: str | Path | None = None) -> Novelty:
+    """The validated novelty of a name or a path (found by :func:`~kb_agent.resources.novelty_file`:
+    a name in the domain folder's own ``novelties/`` first, then among the shipped ones)."""
+    path = novelty_file(name_or_path, domain)
     return validate(Novelty, {**read_yaml(path), "source": str(path)}, str(path))
 
 

@@ -10,12 +10,11 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import METHODS
-from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
+from kb_agent.commands._args import add_budget_arguments, add_novelty_argument, at_least, budget_of
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--domain", default="pogostick", help="domain folder or shipped name (default: pogostick)")
-    parser.add_argument("--novelty", action="append", metavar="NAME",
-                        help="novelties in order (default: axe_to_break dynamite fire)")
+    add_novelty_argument(parser, "novelties in order (default: axe_to_break dynamite fire)")
     parser.add_argument("--method", action="append", choices=sorted(METHODS),
                         help="methods to compare (default: all of them)")
     parser.add_argument("--seeds", type=at_least(1), default=1)

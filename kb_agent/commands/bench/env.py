@@ -5,14 +5,13 @@ from __future__ import annotations
 import argparse
 from functools import partial
 
-from kb_agent.commands._args import at_least
+from kb_agent.commands._args import add_novelty_argument, at_least
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("domain_dir", nargs="?", default="pogostick",
                         metavar="DOMAIN_DIR", help="domain folder or shipped name (default: pogostick)")
-    parser.add_argument("--novelty", action="append", default=[], metavar="NAME",
-                        help="novelty applied first (repeatable)")
+    add_novelty_argument(parser, "novelty applied first (repeatable)", default=[])
     parser.add_argument("--steps", type=at_least(1), default=100_000, help="steps per measurement")
     parser.add_argument("--envs", type=at_least(1), default=8, help="envs in the SyncVectorEnv")
     parser.add_argument("--resets", type=at_least(1), default=500, help="resets timed")
