@@ -18,7 +18,7 @@ from pydantic import Field
 from kb_agent.errors import SourceError
 from kb_agent.datafiles import FrozenModel, read_yaml, validate
 from kb_agent.resources import novelty_file
-from kb_agent.world.spec import EntitySpec, RoomsSpec, RuleSpec, WorldSpec, parse_world
+from kb_agent.world.spec import Color, EntitySpec, RoomsSpec, RuleSpec, WorldSpec, parse_world
 
 
 class EntityChange(FrozenModel):
@@ -30,7 +30,7 @@ class EntityChange(FrozenModel):
     approachable: bool | None = None
     moves: Literal["random_walk"] | None = None
     glyph: str | None = Field(None, min_length=1, max_length=1)
-    color: tuple[int, int, int] | None = None
+    color: Color | None = None
 
 
 class RuleChange(FrozenModel):
@@ -99,9 +99,10 @@ class Novelty(FrozenModel):
     source: str = Field("", description="file it was read from (set on load)")
 
 
-def load_novelty(name_or_path: str | Path) -> Novelty:
-    """The validated novelty of a name (`novelties/<name>.yaml`) or a path."""
-    path = novelty_file(name_or_path)
+def load_novelty(name_or_path: str | Path, domain: str | Path | None = None) -> Novelty:
+    """The validated novelty of a name or a path (found by :func:`~kb_agent.resources.novelty_file`:
+    a name in the domain folder's own ``novelties/`` first, then among the shipped ones)."""
+    path = novelty_file(name_or_path, domain)
     return validate(Novelty, {**read_yaml(path), "source": str(path)}, str(path))
 
 
