@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from kb_agent.commands._args import at_least
+from kb_agent.commands._args import add_novelty_argument, at_least
 from kb_agent.errors import KBAgentError, SourceError
 
 RECORDINGS = (".gif", ".png")  # what kb_agent.world.render.save_episode writes
@@ -14,8 +14,7 @@ RECORDINGS = (".gif", ".png")  # what kb_agent.world.render.save_episode writes
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("domain_dir", metavar="DOMAIN_DIR", help="domain folder with a world.yaml")
-    parser.add_argument("--novelty", action="append", default=[], metavar="NAME",
-                        help="novelty name or file, applied in order (repeatable)")
+    add_novelty_argument(parser, "novelty name or file, applied in order (repeatable)", default=[])
     parser.add_argument("--seed", type=at_least(0), default=0, help="map seed (default 0)")
     parser.add_argument("--max-steps", type=at_least(1), default=None, help="step limit (default: the world's)")
     parser.add_argument("--actions", default=None, help="play these ';'-separated actions and exit")

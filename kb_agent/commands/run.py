@@ -6,13 +6,12 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS
-from kb_agent.commands._args import add_budget_arguments, add_engine_argument, at_least, budget_of
+from kb_agent.commands._args import add_budget_arguments, add_engine_argument, add_novelty_argument, at_least, budget_of
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("domain", nargs="?", help="domain folder (or give --curriculum)")
-    parser.add_argument("--novelty", action="append", default=[], metavar="NAME",
-                        help="a novelty to inject; repeat to stack them in order")
+    add_novelty_argument(parser, "a novelty to inject; repeat to stack them in order", default=[])
     parser.add_argument("--curriculum", help="a curriculum YAML file instead of DOMAIN and --novelty")
     parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
     parser.add_argument("--seed", type=at_least(0), default=0)
