@@ -85,6 +85,19 @@ def run_main(jar: str, args: list[str]) -> Outcome:
     return _ENGINE.run(args)
 
 
+def start() -> None:
+    """Start the JVM with ENHSP's jar now, if it can start (a JVM that cannot is left for the
+    first call, whose answer says why)."""
+    global _ENGINE
+    if _ENGINE is None and available() is None:
+        from kb_agent.planning.engines import enhsp_jar
+
+        try:
+            _ENGINE = _Engine(enhsp_jar())
+        except Exception:  # noqa: BLE001 - reported by the first call, which starts it again
+            pass
+
+
 def broken() -> bool:
     """Whether a call threw an ``Error``: the JVM may be unsound, and the worker should end."""
     return _ENGINE is not None and _ENGINE.broken

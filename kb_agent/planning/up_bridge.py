@@ -41,8 +41,10 @@ def solve(domain: str, problem: str, engine: str, timeout: float, search: str = 
     return answer
 
 
-def _serve(fd: int, scratch: str) -> None:
-    """The worker's loop: UP imported once, then one answer per request on the socket ``fd``.
+def _serve(fd: int, scratch: str, kind: str = "") -> None:
+    """The worker's loop: UP imported once (and for ``kind`` "warm" the JVM started: part of
+    the worker's start, not of a request's timeout), then one answer per request on the
+    socket ``fd``.
 
     Its temporary files (ours and UP's) go to ``scratch``, which the caller removes when it
     stops the worker. After an answer that left the JVM suspect, the worker ends (the caller
@@ -54,6 +56,8 @@ def _serve(fd: int, scratch: str) -> None:
     tempfile.tempdir = scratch
     conn = Connection(fd)
     _quiet_environment()
+    if kind == "warm":
+        jvm.start()
     conn.send(READY)
     while not jvm.broken():
         try:

@@ -1,7 +1,10 @@
 """The planner's worker process: started on first use, one request at a time, on time.
 
-The caller waits for an answer until a wall-clock deadline; when it passes, the worker is
-killed together with its engine processes (UP starts ENHSP's java in a session of its own,
+A new worker gets :data:`STARTUP` s to be ready (its imports, and for a warm request its
+JVM), once per process and apart from any request's timeout: counted against the first
+search, the start made that search time out on a busy machine, and the kill that follows
+made the next search start again. Then the caller waits for an answer until the request's
+wall-clock deadline; when it passes, the worker is killed together with its engine processes (UP starts ENHSP's java in a session of its own,
 so they are found by parentage, not by process group) and the next request starts a new
 one. What the worker runs is :func:`kb_agent.planning.up_bridge._serve`; this module knows
 processes, not planning.
@@ -26,6 +29,7 @@ from kb_agent.planning.result import PlanStatus
 
 READY = "ready"  # the worker's first message: UP is imported and it takes requests
 DIED = "the planner process died"  # how an answer begins when the worker ended mid-request
+STARTUP = 120.0  # s a new worker may take to be ready, before a request's own timeout runs
 
 
 class Worker:
@@ -44,54 +48,61 @@ class Worker:
         self._at_exit = False
 
     def solve(self, request: tuple, timeout: float) -> tuple[PlanStatus, list, str]:
-        """The worker's answer to ``request``, or TIMEOUT once ``timeout`` s of wall clock pass."""
-        start = time.perf_counter()
-        status, steps, message = self._locked_answer(request, start + timeout)
+        """The worker's answer to ``request``, or TIMEOUT once ``timeout`` s of wall clock pass
+        from when a ready worker has it (a worker that does not get ready within
+        :data:`STARTUP` s is a TIMEOUT too, saying so)."""
+        status, steps, message, start = self._locked_answer(request, timeout)
         if status is PlanStatus.TIMEOUT:
             message = _timeout_message(timeout, time.perf_counter() - start, message)
         return status, steps, message
 
-    def _locked_answer(self, request: tuple, deadline: float) -> tuple[PlanStatus, list, str]:
+    def _locked_answer(self, request: tuple, timeout: float) -> tuple[PlanStatus, list, str, float]:
         """:meth:`_answer` for one caller at a time (the pipe carries one request at a time)."""
-        if not self._lock.acquire(timeout=max(0.0, deadline - time.perf_counter())):
-            return PlanStatus.TIMEOUT, [], "another planner call"
+        start = time.perf_counter()
+        if not self._lock.acquire(timeout=timeout):
+            return PlanStatus.TIMEOUT, [], "another planner call", start
         try:
-            return self._answer(request, deadline)
+            return self._answer(request, timeout)
         except BaseException:  # an interrupt must not leave the engine running
             self.stop()
             raise
         finally:
             self._lock.release()
 
-    def _answer(self, request: tuple, deadline: float) -> tuple[PlanStatus, list, str]:
-        """Start the worker if need be, send the request, wait for the answer until ``deadline``."""
+    def _answer(self, request: tuple, timeout: float) -> tuple[PlanStatus, list, str, float]:
+        """Start the worker if need be (for requests of ``request``'s kind: its first item),
+        send the request, wait ``timeout`` s for the answer; with the time the wait began."""
         if self._process is not None and self._process.poll() is not None:
             self.stop()  # it ended between requests (after an answer that left its JVM suspect)
         if self._process is None:
-            self._start()
+            self._start(request[0])
+        start = time.perf_counter()
         try:
             if not self._ready:
-                if not self._conn.poll(max(0.0, deadline - time.perf_counter())):
-                    return PlanStatus.TIMEOUT, [], "the planner process to start"  # kept: it will be idle
+                if not self._conn.poll(STARTUP):
+                    self.stop()
+                    return PlanStatus.TIMEOUT, [], f"the planner process to start ({STARTUP:g} s)", start
                 self._conn.recv()  # READY
                 self._ready = True
+            start = time.perf_counter()
             self._conn.send(request)
-            if not self._conn.poll(max(0.0, deadline - time.perf_counter())):
+            if not self._conn.poll(timeout):
                 self.stop()
-                return PlanStatus.TIMEOUT, [], ""
-            return self._conn.recv()
+                return PlanStatus.TIMEOUT, [], "", start
+            return (*self._conn.recv(), start)
         except (EOFError, OSError):  # the worker died (a crash of UP itself, or killed from outside)
-            return PlanStatus.ERROR, [], f"{DIED} (exit code {self.stop()})"
+            return PlanStatus.ERROR, [], f"{DIED} (exit code {self.stop()})", start
 
-    def _start(self) -> None:
-        """Start the worker in a session of its own, on one end of a socket pair."""
+    def _start(self, kind: str) -> None:
+        """Start the worker in a session of its own, on one end of a socket pair, made ready
+        for requests of ``kind``."""
         ours, theirs = Pipe()
         scratch = tempfile.mkdtemp(prefix="kb-agent-planner-")
         code = ("import json, sys; sys.path[:] = json.loads(sys.argv[1]); "  # find kb_agent as we do
-                "from kb_agent.planning.up_bridge import _serve; _serve(int(sys.argv[2]), sys.argv[3])")
+                "from kb_agent.planning.up_bridge import _serve; _serve(int(sys.argv[2]), sys.argv[3], sys.argv[4])")
         try:
             self._process = subprocess.Popen(
-                [sys.executable, "-c", code, json.dumps(sys.path), str(theirs.fileno()), scratch],
+                [sys.executable, "-c", code, json.dumps(sys.path), str(theirs.fileno()), scratch, str(kind)],
                 pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, start_new_session=True)
         finally:
             theirs.close()

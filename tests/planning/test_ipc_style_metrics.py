@@ -47,7 +47,7 @@ def test_only_a_dropped_metric_is_left_out_of_the_problem_text(metric, sent, mon
     kb.set_task(replace(kb.task, metric=metric))
     texts = []
     monkeypatch.setattr(Planner, "solve_text",
-                        lambda self, d, p, k, alternative=None, refute=None: texts.append(p) or PlanResult(PlanStatus.ERROR))
+                        lambda self, d, p, k, alternative=None, refute=None, finish=None: texts.append(p) or PlanResult(PlanStatus.ERROR))
     result = Planner().solve(kb)
     metric_lines = [line.strip() for line in texts[0].splitlines() if ":metric" in line]
     assert metric_lines == ([sent] if sent else [])

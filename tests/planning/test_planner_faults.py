@@ -142,6 +142,26 @@ def warm_worker():
     assert up_bridge.solve("", "", "warm-up", 60)[0] is PlanStatus.UNAVAILABLE
 
 
+def test_a_workers_start_is_not_counted_against_the_first_requests_timeout():
+    """A new worker's start (UP's import, the JVM for a warm request) takes seconds; a request
+    with a 0.5 s timeout still gets its answer, and a start past STARTUP is a timeout that
+    says so, with the worker stopped."""
+    from kb_agent.planning import worker as worker_module
+
+    fresh = worker_module.Worker()
+    try:
+        status, _, message = fresh.solve(("warm", "", "", "warm-up", 0.5, ""), 0.5)
+        assert status is PlanStatus.UNAVAILABLE, message
+    finally:
+        fresh.stop()
+    slow = worker_module.Worker()
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(worker_module, "STARTUP", 0.01)
+        status, _, message = slow.solve(("up", "", "", "warm-up", 30, ""), 30)
+    assert status is PlanStatus.TIMEOUT and "the planner process to start (0.01 s)" in message, message
+    assert slow._process is None
+
+
 # (a later search of the portfolio may time out still waiting for its new worker to start)
 TIMEOUT_MESSAGE = re.compile(r"no plan within the 2 s timeout \(stopped after 2\.\d\d s(; [^)]+)?\)")
 
@@ -154,7 +174,7 @@ def test_the_timeout_bounds_ups_own_reading_and_grounding(tmp_path, warm_worker)
     elapsed = time.perf_counter() - start
     assert result.status is PlanStatus.TIMEOUT
     tries = len(profile("enhsp").searches)  # each search of the portfolio gets the timeout
-    assert 2 * tries <= elapsed < 2 * tries + 3, elapsed
+    assert 2 * tries <= elapsed, elapsed  # (and each killed worker's successor its start-up, apart)
     assert TIMEOUT_MESSAGE.fullmatch(result.message), result.message
 
 
