@@ -7,6 +7,9 @@ position of the offending token.
 
 from __future__ import annotations
 
+import math
+import re
+
 from kb_agent.kb import (
     Add, And, Arith, Atom, Compare, Delete, Effect, Equals, FluentRef, ForallEffect, Formula, Imply, Not, Num,
     NumericEffect, Or, Quantified, When,
@@ -94,27 +97,50 @@ def _atom(scope: Scope, node: SList) -> Atom:
     return Atom(*_applied(scope, node, "predicate"))
 
 
+# A PDDL number: decimal digits, a sign, a fraction, an exponent (what the writer writes for
+# very small or large values). Not Python's float syntax: no nan, inf or 1_000.
+_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?", re.ASCII)
+
+
 def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
+    return _NUMBER.fullmatch(text) is not None
 
 
 def parse_number(text: str) -> int | float:
+    """The value of a token ``_is_number`` accepts, which may not be finite (``1e309``)."""
     try:
         return int(text)
-    except ValueError:
+    except ValueError:  # a fraction, an exponent, or more digits than int() reads
         return float(text)
+
+
+def _number(scope: Scope, token: Token) -> Num:
+    """A number token's value; one that is not finite as a float (what every engine computes in)
+    is refused here, where it is written."""
+    value = parse_number(token.text)
+    try:
+        finite = math.isfinite(value)
+    except OverflowError:  # an int beyond any float
+        finite = False
+    if not finite:
+        raise scope.src.error(f"number {token.text} is out of range (not finite as a 64-bit float)", token)
+    return Num(value)
+
+
+def _not_a_number(text: str) -> str:
+    try:
+        float(text)
+    except ValueError:
+        return f"expected a number or (fluent ...), found {text!r}"
+    return f"{text!r} is not a PDDL number (a finite decimal such as 3 or -2.5)"
 
 
 def parse_num_expr(scope: Scope, node: SExpr) -> NumExpr:
     """A number, a fluent (f ?x), or arithmetic over them."""
     if isinstance(node, Token):
         if _is_number(node.text):
-            return Num(parse_number(node.text))
-        raise scope.src.error(f"expected a number or (fluent ...), found {node.text!r}", node)
+            return _number(scope, node)
+        raise scope.src.error(_not_a_number(node.text), node)
     node = _list(scope, node, "a numeric expression")
     head = node.head()
     if head in ARITHMETIC and not scope.symbol(node.items[0]):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import difflib
 from pathlib import Path
 
+from kb_agent.errors import SourceError
 from kb_agent.files import read_text
 from kb_agent.kb import (
     Fluent, KnowledgeBase, Metric, Operator, Predicate, RawSection, State, Task,
@@ -18,14 +19,27 @@ from kb_agent.kb import (
 from kb_agent.kb.requirements import KNOWN_REQUIREMENTS
 from kb_agent.pddl.annotations import apply_annotations
 from kb_agent.pddl.expressions import applied_functions, parse_effect, parse_formula, parse_num_expr, parse_term
-from kb_agent.pddl.scope import Scope, expect_token, parse_params, typed_list
+from kb_agent.pddl.scope import Scope, expect_name, expect_token, parse_params, typed_list
 from kb_agent.pddl.sexpr import SList, Source, Token, parse, to_text, uncomment_disabled
 
 RAW_SECTIONS = (":derived", ":durative-action", ":process", ":event", ":constraints")
 MODELED_SECTIONS = (":requirements", ":types", ":constants", ":predicates", ":functions", ":action")
 
 
+# The largest PDDL file read. Reading is linear, but a file this size already takes a minute
+# to read and is far beyond what a planner grounds; a bigger one is refused before it is read.
+MAX_BYTES = 16 * 2**20
+
+
 def read_file(path: str | Path) -> Source:
+    """A PDDL file's text, refused if it is over ``MAX_BYTES``."""
+    try:
+        size = Path(path).stat().st_size
+    except OSError:  # missing or unreadable: read_text says which
+        size = 0
+    if size > MAX_BYTES:
+        raise SourceError(f"the file is {size / 2**20:.1f} MB; PDDL files of up to {MAX_BYTES // 2**20} MB "
+                          "are read", file=str(path))
     return Source(read_text(path), str(path))
 
 
@@ -47,6 +61,14 @@ def _expect(src: Source, node, what: str) -> SList:
     return node
 
 
+def _section(src: Source, node, what: str) -> SList:
+    """``node`` as a section: a list headed by a keyword (a list there is refused where it is)."""
+    section = _expect(src, node, what)
+    if section.items and isinstance(section.items[0], SList):
+        raise src.error(f"expected {what}, found a list where its keyword should be", section.items[0])
+    return section
+
+
 def _define(src: Source, kind: str) -> tuple[SList, str, list]:
     top = parse(src)
     if top.head() != "define":
@@ -56,7 +78,7 @@ def _define(src: Source, kind: str) -> tuple[SList, str, list]:
     header = top.items[1]
     if len(header.items) != 2 or not isinstance(header.items[1], Token):
         raise src.error(f"expected ({kind} NAME)", header)
-    return top, header.items[1].text, top.items[2:]
+    return top, expect_name(src, header.items[1], kind).text, top.items[2:]
 
 
 # --- domain ------------------------------------------------------------------------
@@ -67,7 +89,7 @@ def parse_domain(src: Source) -> KnowledgeBase:
     kb = KnowledgeBase(name)
     scope = Scope(src, kb)
     for section in sections:
-        section = _expect(src, section, "a domain section such as (:action ...)")
+        section = _section(src, section, "a domain section such as (:action ...)")
         _domain_section(src, kb, scope, section)
     disabled = uncomment_disabled(src.text)
     if disabled.strip():
@@ -75,6 +97,7 @@ def parse_domain(src: Source) -> KnowledgeBase:
         for node in parse(Source(f"(define (domain {name}) {disabled})", src.file)).items[2:]:
             op = _action(src, scope, node)
             kb.add_operator(Operator(op.name, op.params, op.precondition, op.effects, enabled=False))
+            scope.define("operator", op.name)
             lines[op.name] = node.line
         kb.operators = dict(sorted(kb.operators.items(), key=lambda item: lines[item[0]]))  # file order
     return kb
@@ -93,6 +116,7 @@ def _domain_section(src: Source, kb: KnowledgeBase, scope: Scope, section: SList
         _symbols(src, kb, scope, section, head)
     elif head == ":action":
         kb.add_operator(_action(src, scope, section))
+        scope.define("operator", section.items[1].text)
     elif head in RAW_SECTIONS:
         kb.raw_sections.append(RawSection(head, src.text[section.start:section.end]))
     else:
@@ -119,7 +143,7 @@ def _symbols(src: Source, kb: KnowledgeBase, scope: Scope, section: SList, head:
     i = 0
     while i < len(items):
         decl = _expect(src, items[i], "a declaration such as (name ?x - type)")
-        name = expect_token(src, decl.items[0] if decl.items else decl, "a name")
+        name = expect_name(src, decl.items[0] if decl.items else decl, head[1:-1])
         params = tuple((v.text, t) for v, t in typed_list(scope, decl.items[1:], "parameter", variables=True))
         i += 1
         if head == ":functions" and i < len(items) and isinstance(items[i], Token) and items[i].text == "-":
@@ -133,13 +157,14 @@ def _symbols(src: Source, kb: KnowledgeBase, scope: Scope, section: SList, head:
             kb.add_predicate(Predicate(name.text, params))
         else:
             kb.add_fluent(Fluent(name.text, params))
+        scope.define("predicate" if head == ":predicates" else "fluent", name.text)
 
 
 def _action(src: Source, scope: Scope, node: SList) -> Operator:
-    if len(node.items) < 2 or not isinstance(node.items[1], Token):
+    if len(node.items) < 2:
         raise src.error("expected (:action NAME ...)", node)
-    name = node.items[1].text
-    if scope.kb.operators and name.lower() in {n.lower() for n in scope.kb.operators}:
+    name = expect_name(src, node.items[1], "action").text
+    if name.lower() in scope.names["operator"]:
         raise src.error(f"action {name!r} is declared twice", node)
     fields: dict[str, object] = {}
     items = node.items[2:]
@@ -170,7 +195,7 @@ def parse_problem(src: Source, kb: KnowledgeBase) -> KnowledgeBase:
     scope = Scope(src, kb)
     atoms, values, goal, metric = set(), {}, None, None
     for section in sections:
-        section = _expect(src, section, "a problem section such as (:init ...)")
+        section = _section(src, section, "a problem section such as (:init ...)")
         head = section.head()
         if head == ":domain":
             _check_domain_name(src, kb, section)

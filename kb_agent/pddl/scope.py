@@ -6,6 +6,7 @@ defined spelling, refusing what is undefined with the position of the offending 
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 from kb_agent.kb import Entity, EntityType, KnowledgeBase
@@ -20,9 +21,20 @@ class Scope:
     kb: KnowledgeBase
     variables: dict[str, str] = field(default_factory=dict)  # lowercase -> as declared
     var_types: dict[str, str] = field(default_factory=dict)
+    # kind ('type', 'entity', 'predicate', 'fluent', 'operator') -> lowercase -> as defined:
+    # each lookup is one dict access (a scan of the KB's table per name read made reading
+    # quadratic in the number of names). Built from the KB once, then kept by the define
+    # methods; shared by the scopes with_variables makes.
+    names: dict[str, dict[str, str]] = field(default_factory=dict)
+
+    def __post_init__(self):
+        if not self.names:
+            tables = {"type": self.kb.types, "entity": self.kb.entities, "predicate": self.kb.predicates,
+                      "fluent": self.kb.fluents, "operator": self.kb.operators}
+            self.names.update((kind, {name.lower(): name for name in table}) for kind, table in tables.items())
 
     def with_variables(self, variables: dict[str, str], var_types: dict[str, str]) -> Scope:
-        return Scope(self.src, self.kb, {**self.variables, **variables}, {**self.var_types, **var_types})
+        return Scope(self.src, self.kb, {**self.variables, **variables}, {**self.var_types, **var_types}, self.names)
 
     # --- definitions ---------------------------------------------------------------
 
@@ -30,7 +42,7 @@ class Scope:
         """Create declared types in parent-first order (a parent may be declared later)."""
         parent_of: dict[str, str] = {}
         for token, parent in pairs:
-            if token.lower in parent_of or token.lower in {t.lower() for t in self.kb.types}:
+            if token.lower in parent_of or token.lower in self.names["type"]:
                 raise self.src.error(f"type {token.text!r} is declared twice", token)
             parent_of[token.lower] = parent
         spelled = {t.lower: t.text for t, _ in pairs}
@@ -51,22 +63,28 @@ class Scope:
         if parent in parent_of:
             self._define_type_chain(parent, parent_of, spelled, done, path + [name])
         self.kb.add_type(EntityType(spelled[name], self.type_name(parent) or "object"))
+        self.names["type"][name] = spelled[name]
         done.add(name)
 
     def define_entity(self, token: Token, type_: str, constant: bool) -> None:
         if self.entity_name(token.text) is not None:
             raise self.src.error(f"object {token.text!r} is declared twice", token)
         self.kb.add_entity(Entity(token.text, type_, constant=constant))
+        self.names["entity"][token.lower] = token.text
+
+    def define(self, kind: str, name: str) -> None:
+        """Note that the KB now has ``name`` of ``kind`` (a 'predicate', 'fluent' or 'operator')."""
+        self.names[kind][name.lower()] = name
 
     # --- lookups -------------------------------------------------------------------
 
     def type_name(self, name: str) -> str | None:
         if name.lower() == "object":
             return "object"
-        return next((t for t in self.kb.types if t.lower() == name.lower()), None)
+        return self.names["type"].get(name.lower())
 
     def entity_name(self, name: str) -> str | None:
-        return next((e for e in self.kb.entities if e.lower() == name.lower()), None)
+        return self.names["entity"].get(name.lower())
 
     def type_ref(self, node: SExpr) -> str:
         token = expect_token(self.src, node, "a type name")
@@ -77,10 +95,10 @@ class Scope:
 
     def symbol(self, token: Token) -> tuple[str, str] | None:
         """('predicate' | 'fluent', defined name) for a symbol, or None if undefined."""
-        for kind, table in (("predicate", self.kb.predicates), ("fluent", self.kb.fluents)):
-            for name in table:
-                if name.lower() == token.lower:
-                    return kind, name
+        for kind in ("predicate", "fluent"):
+            name = self.names[kind].get(token.lower)
+            if name is not None:
+                return kind, name
         return None
 
     def term(self, node: SExpr) -> str:
@@ -107,6 +125,20 @@ def expect_token(src: Source, node: SExpr, what: str) -> Token:
     if not isinstance(node, Token):
         raise src.error(f"expected {what}, found a list", node)
     return node
+
+
+# PDDL's names: a letter, then letters, digits, '-' and '_' (a variable is '?' and a name)
+_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_-]*", re.ASCII)
+
+
+def expect_name(src: Source, node: SExpr, what: str, variable: bool = False) -> Token:
+    """``node`` as a token spelled as PDDL's grammar spells a name (what a definition is
+    called), or the positioned error naming it."""
+    token = expect_token(src, node, f"{'an' if what[0] in 'aeiou' else 'a'} {what} name")
+    if not _NAME.fullmatch(token.text[1:] if variable and token.text.startswith("?") else token.text):
+        raise src.error(f"{what} {token.text!a} is not a PDDL name: a letter, then letters, digits, "
+                        "'-' and '_'" + (" (after the '?')" if variable else ""), token)
+    return token
 
 
 def _unglued(items: list) -> list:
@@ -139,13 +171,13 @@ def typed_list(scope: Scope, items: list, what: str, variables: bool = False) ->
                 raise scope.src.error("expected a type after '-'", item)
             if isinstance(items[i + 1], SList):
                 raise scope.src.error("(either ...) types are not supported", items[i + 1])
-            type_ = items[i + 1].text if what == "type" else scope.type_ref(items[i + 1])
+            type_ = expect_name(scope.src, items[i + 1], what).text if what == "type" else scope.type_ref(items[i + 1])
             result += [(t, type_) for t in pending]
             pending, i = [], i + 2
             continue
         if variables != item.text.startswith("?"):
             raise scope.src.error(f"expected a {what} name" + (" starting with '?'" if variables else ""), item)
-        pending.append(item)
+        pending.append(expect_name(scope.src, item, what, variables))
         i += 1
     return result + [(t, "object") for t in pending]
 

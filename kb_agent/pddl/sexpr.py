@@ -17,7 +17,12 @@ from kb_agent.errors import SourceError
 SECTIONS = frozenset((":action", ":predicates", ":functions", ":types", ":constants", ":requirements",
                       ":derived", ":durative-action", ":process", ":event", ":objects", ":init", ":goal",
                       ":metric", ":constraints"))
-_TOKEN = re.compile(r"\s+|;[^\n]*|\(|\)|[^\s();]+")
+# Lists nest at most this deep. Real domains nest a few dozen levels; every later stage
+# (formulas, the writer, UP's reader) recurses once or more per level, and this bound keeps
+# all of them within Python's recursion limit.
+MAX_DEPTH = 40
+# ASCII whitespace only: a no-break or zero-width space is part of a token, and refused there
+_TOKEN = re.compile(r"\s+|;[^\n]*|\(|\)|[^\s();]+", re.ASCII)
 
 
 @dataclass(frozen=True)
@@ -71,6 +76,8 @@ def parse(source: Source) -> SList:
         text = match.group()
         column = match.start() - line_start + 1
         if text == "(":
+            if len(stack) == MAX_DEPTH:
+                raise source.error(f"lists nested more than {MAX_DEPTH} deep", Token(text, line, column))
             stack.append(SList([], line, column, match.start()))
         elif text == ")":
             if not stack:
@@ -78,8 +85,10 @@ def parse(source: Source) -> SList:
             done = stack.pop()
             done.end = match.end()
             (stack[-1].items if stack else top).append(done)
-        elif not text[0].isspace() and text[0] != ";":
+        elif text[0] not in " \t\n\r\f\v;":
             token = Token(text, line, column)
+            if not (text.isascii() and text.isprintable()):
+                raise source.error(_unprintable(text), token)
             if len(stack) > 2 and not stack[-1].items and token.lower in SECTIONS:
                 raise source.error(f"unbalanced '(': this list is not closed before the {token.text} "
                                    f"section at line {line}", stack[1])
@@ -98,6 +107,12 @@ def parse(source: Source) -> SList:
         where = lists[1] if len(lists) > 1 else None
         raise source.error("expected exactly one (define ...) form" + ("" if lists else ", found none"), where)
     return lists[0]
+
+
+def _unprintable(text: str) -> str:
+    bad = next(c for c in text if not (c.isascii() and c.isprintable()))
+    return (f"{text!a} holds {bad!a}, which PDDL cannot hold outside a comment "
+            "(names are ASCII: a letter, then letters, digits, '-' and '_')")
 
 
 def to_text(node: SExpr) -> str:
