@@ -49,7 +49,7 @@ def test_the_installed_package_is_not_the_source_tree(installed, tmp_path):
 def test_plan_a_shipped_domain_by_name(installed, tmp_path):
     result = kb_agent(installed, tmp_path, "plan", "pogostick")
     assert result.returncode == 0, result.stderr
-    assert "craft_pogo_stick" in result.stdout and "plan length" in result.stdout
+    assert "(craft_pogo_stick)" in result.stdout.splitlines() and "plan length" in result.stderr
 
 
 def test_run_a_shipped_novelty_by_name(installed, tmp_path):

@@ -1,19 +1,32 @@
-"""`kb-agent plan`: plan a domain's problem and print the plan."""
+"""`kb-agent plan`: plan a domain's problem and print the plan.
+
+The plan goes to stdout (or to ``--out FILE``) in the IPC plan format, one ``(operator args)``
+a line and a ``; cost`` comment, as VAL and other planners' tools read it; the outcome
+(length and time, or why there is no plan) and warnings go to stderr.
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from kb_agent.commands._args import add_domain_arguments, add_planner_arguments, domain_files
+from kb_agent.files import write_text
 from kb_agent.pddl import read
 from kb_agent.planning import Planner
-from kb_agent.planning.result import EXIT_STATUS
+from kb_agent.planning.result import EXIT_STATUS, PlanStatus
+
+# The status of a command whose reader went away (``plan ... | head -2``): as if killed by
+# SIGPIPE, what a shell reports for other unix tools there.
+CLOSED_STDOUT = 141
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_domain_arguments(parser)
     add_planner_arguments(parser)
+    parser.add_argument("--out", metavar="FILE", help="write the plan to FILE (IPC plan format) instead of stdout; "
+                                                      "nothing is written when there is no plan")
 
 
 def print_warnings(result) -> None:
@@ -22,19 +35,35 @@ def print_warnings(result) -> None:
         print(f"warning: {warning}", file=sys.stderr)
 
 
-def print_result(result) -> None:
+def plan_text(result) -> str:
+    """A solved result's plan in the IPC plan format: one step a line, then its cost."""
+    return "".join(f"{step}\n" for step in result.plan) + f"; cost = {len(result.plan)} (unit cost)\n"
+
+
+def outcome(result, planner: Planner) -> str:
+    """The one line saying how planning ended (for a timeout: how many searches were made,
+    each within ``--timeout``, and their time in all)."""
     if result.solved:
-        for i, step in enumerate(result.plan, start=1):
-            print(f"{i:3d}. {step}")
-        print(f"plan length {len(result.plan)}, planning time {result.seconds:.2f} s"
-              + (" (cached)" if result.cached else "") + f", engine {result.engine}")
-    else:
-        print(f"{result.status.value}: {result.message}")
+        return (f"plan length {len(result.plan)}, planning time {result.seconds:.2f} s"
+                + (" (cached)" if result.cached else "") + f", engine {result.engine}")
+    searches = (f" ({planner.engine_runs} searches, {planner.seconds:.2f} s in all)"
+                if result.status is PlanStatus.TIMEOUT and planner.engine_runs > 1 else "")
+    return f"{result.status.value}: {result.message}{searches}"
 
 
 def run(args: argparse.Namespace) -> int:
     kb = read(*domain_files(args))
-    result = Planner(args.engine, args.timeout).solve(kb)
+    planner = Planner(args.engine, args.timeout)
+    result = planner.solve(kb)
     print_warnings(result)
-    print_result(result)
+    if result.solved and args.out:
+        write_text(args.out, plan_text(result))
+    elif result.solved:
+        try:
+            sys.stdout.write(plan_text(result))
+            sys.stdout.flush()
+        except BrokenPipeError:  # the reader stopped reading: end quietly, as unix tools do
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so exit's flush is quiet too
+            return CLOSED_STDOUT
+    print(outcome(result, planner), file=sys.stderr)
     return EXIT_STATUS[result.status]

@@ -6,10 +6,12 @@ from __future__ import annotations
 import pytest
 
 from kb_agent.cli import main
+from kb_agent.commands import plan as plan_command
 from kb_agent.errors import SourceError
 from kb_agent.pddl import Source, read, reader, round_trip
 from kb_agent.pddl.scope import Scope
 from kb_agent.pddl.sexpr import MAX_DEPTH, Token
+from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 
 DOMAIN = ("(define (domain d) (:requirements :typing :numeric-fluents) (:types thing)\n"
           "  (:predicates (p) (q ?x - thing)) (:functions (f))\n{body})\n")
@@ -188,3 +190,78 @@ def test_a_file_over_the_size_limit_is_refused_before_it_is_read(tmp_path, capsy
     assert main(["plan", str(tmp_path)]) == 2
     assert capsys.readouterr().err == (f"kb-agent: {tmp_path / 'domain.pddl'}: the file is 1.4 MB; "
                                        "PDDL files of up to 1 MB are read\n")
+
+
+# --- 6. what `plan` prints where -------------------------------------------------------------
+
+
+class Solved:
+    """A planner that answers without an engine: the plan (go) (q a)."""
+
+    engine_runs, seconds = 1, 0.5
+
+    def __init__(self, engine, timeout):
+        pass
+
+    def solve(self, kb):
+        return PlanResult(PlanStatus.SOLVED, (PlanStep("go"), PlanStep("go", ("a",))), "stub", 0.5)
+
+
+class TimedOut(Solved):
+    engine_runs, seconds = 3, 15.2
+
+    def solve(self, kb):
+        return PlanResult(PlanStatus.TIMEOUT, (), "stub", 5.0, "no plan within the 5 s timeout")
+
+
+def test_plan_prints_the_plan_in_ipc_format_on_stdout_and_the_outcome_on_stderr(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(plan_command, "Planner", Solved)
+    write(tmp_path)
+    assert main(["plan", str(tmp_path)]) == 0
+    out, err = capsys.readouterr()
+    assert out == "(go)\n(go a)\n; cost = 2 (unit cost)\n"
+    assert err == "plan length 2, planning time 0.50 s, engine stub\n"
+
+
+def test_plan_out_writes_the_plan_file(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(plan_command, "Planner", Solved)
+    write(tmp_path)
+    assert main(["plan", str(tmp_path), "--out", str(tmp_path / "plan.txt")]) == 0
+    assert (tmp_path / "plan.txt").read_text() == "(go)\n(go a)\n; cost = 2 (unit cost)\n"
+    assert capsys.readouterr().out == ""
+
+
+def test_no_plan_is_said_on_stderr_and_nothing_is_written(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(plan_command, "Planner", TimedOut)
+    write(tmp_path)
+    assert main(["plan", str(tmp_path), "--out", str(tmp_path / "plan.txt")]) == 3
+    out, err = capsys.readouterr()
+    assert out == "" and err == "timeout: no plan within the 5 s timeout (3 searches, 15.20 s in all)\n"
+    assert not (tmp_path / "plan.txt").exists()
+
+
+class ClosedPipe:
+    """A stdout whose reader has gone (``plan ... | head -0``)."""
+
+    def __init__(self, path):
+        self.file = open(path, "w")
+
+    def write(self, text):
+        raise BrokenPipeError(32, "Broken pipe")
+
+    flush = write
+
+    def fileno(self):
+        return self.file.fileno()
+
+
+def test_a_closed_stdout_ends_plan_quietly(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(plan_command, "Planner", Solved)
+    write(tmp_path)
+    pipe = ClosedPipe(tmp_path / "stdout")
+    monkeypatch.setattr("sys.stdout", pipe)
+    status = main(["plan", str(tmp_path)])
+    monkeypatch.undo()
+    pipe.file.close()
+    assert status == plan_command.CLOSED_STDOUT
+    assert capsys.readouterr().err == ""

@@ -72,5 +72,5 @@ def test_a_problem_ups_reader_refuses_for_its_metric_is_planned_with_the_warning
 def test_plan_and_check_print_each_warning_on_one_line(command, folder, warning, capsys):
     assert main([command, str(IPC / folder), "--timeout", "30"]) == 0
     out, err = capsys.readouterr()
-    assert err.splitlines() == [f"warning: {warning}"]
+    assert [line for line in err.splitlines() if line.startswith("warning")] == [f"warning: {warning}"]
     assert "warning" not in out

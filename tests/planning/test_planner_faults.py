@@ -207,8 +207,9 @@ def test_a_java_exception_in_the_engine_is_an_error_with_its_first_line(tmp_path
 
 def test_an_engine_syntax_error_prints_as_one_line(tmp_path, capsys):
     assert main(["plan", *write_pddl(tmp_path, START_ACTION)]) == 6
-    out = capsys.readouterr().out
-    assert re.fullmatch(r"error: enhsp failed: line \d+:\d+ mismatched input 'start' expecting NAME\n", out), out
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert re.fullmatch(r"error: enhsp failed: line \d+:\d+ mismatched input 'start' expecting NAME\n", err), err
 
 
 def _log(level: str, text: str) -> SimpleNamespace:
@@ -245,7 +246,10 @@ def test_the_exit_status_table():
 def test_each_outcome_exits_with_its_status(command, status, monkeypatch, capsys):
     monkeypatch.setattr(up_bridge, "solve", lambda *a, **k: (status, [], "why"))
     assert main([command, str(POGOSTICK)]) == EXIT_STATUS[status]
-    assert capsys.readouterr().out.splitlines()[-1].endswith(f"{status.value}: why")
+    out, err = capsys.readouterr()
+    # plan says how it ended on stderr (stdout is for the plan); check's report is its stdout
+    line = (err if command == "plan" else out).splitlines()[-1]
+    assert line.endswith(f"{status.value}: why") or line.startswith(f"{status.value}: why (")
 
 
 @pytest.mark.parametrize("case, argv, timeout, code, line", [
@@ -253,14 +257,17 @@ def test_each_outcome_exits_with_its_status(command, status, monkeypatch, capsys
     ("unsolvable", CONTRADICTION, "30", 1, r"unsolvable: the planner found no plan: the goal cannot be reached"),
     ("relaxed", LOCKED, "30", 1, r"unsolvable: relaxed-unreachable: \(open\)"),
     # a loaded machine may stop it before the search, and says at which stage
-    ("timeout", ticks(10), "1.5", 3, r"timeout: no plan within the 1\.5 s timeout \(stopped after 1\.\d\d s(; [a-z ]+)?\)"),
+    ("timeout", ticks(10), "1.5", 3, r"timeout: no plan within the 1\.5 s timeout \(stopped after 1\.\d\d s(; [a-z ]+)?\)"
+                                          r"( \(\d searches, \d+\.\d\d s in all\))?"),
     ("unavailable", ["--engine", "nope", str(POGOSTICK)], "30", 4, r"unavailable: no planning engine 'nope' .*"),
     ("error", NEGATED_FORALL, "30", 6, r"error: enhsp failed: java\.lang\.RuntimeException: .*"),
 ])
 def test_real_outcomes_exit_with_their_status(case, argv, timeout, code, line, tmp_path, capsys, warm_worker):
     args = write_pddl(tmp_path, argv) if isinstance(argv, tuple) else argv
     assert main(["plan", *args, "--timeout", timeout]) == code
-    assert re.fullmatch(line, capsys.readouterr().out.splitlines()[-1])
+    out, err = capsys.readouterr()
+    assert re.fullmatch(line, err.splitlines()[-1])
+    assert (out.splitlines()[-1].startswith("; cost = ") if code == 0 else out == "")
 
 
 _WRITE = ("import sys; from kb_agent.planning import up_bridge; up_bridge._quiet_environment(); "
