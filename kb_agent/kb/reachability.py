@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from typing import Iterator
 
 from kb_agent.kb.effects import Add, ForallEffect, NumericEffect, When
-from kb_agent.kb.formulas import Atom, Compare, FluentRef, Num, conjuncts
+from kb_agent.kb.formulas import And, Atom, Compare, FluentRef, Not, Num, Or, conjuncts
 from kb_agent.kb.state import State, bindings, holds
 
 MAX_GROUNDINGS = 20_000  # ground operators considered; past it nothing is called unreachable
@@ -115,14 +115,40 @@ def missing_goals(kb, state: State, facts: set[str]) -> list[tuple[str, object]]
     return [(f, p) for f, p in goals if f not in facts and not holds(p, state)]
 
 
-def refutation(kb, state: State) -> str | None:
-    """Why no plan reaches the KB's goal from ``state``, proven in the relaxation
-    (``relaxed-unreachable: <goal part>``), or None where the relaxation proves nothing.
+def contradiction(goal) -> str | None:
+    """Why ``goal`` holds in no state at all, as written: its conjunction requires a part and
+    that part's negation, an empty (or), or a false comparison of two numbers; else None.
+    (Such a goal is no search's business: UP's writer even fails on it, simplified to false.)"""
+    parts = set(_flat(goal))
+    for part in sorted(parts, key=str):
+        if isinstance(part, Not) and part.body in parts:
+            return f"contradictory goal: {part.body} and {part}"
+        if isinstance(part, Or) and not part.parts:
+            return "contradictory goal: (or) holds in no state"
+        if isinstance(part, Compare) and isinstance(part.left, Num) and isinstance(part.right, Num) \
+                and not holds(part, State(frozenset(), {})):
+            return f"contradictory goal: {part} is false"
+    return None
 
-    Sound only for the operators the KB models: a domain with sections it carries verbatim
-    (processes, events, derived predicates) may reach more, and gets None."""
-    if kb.raw_sections:
-        return None
+
+def _flat(formula) -> Iterator:
+    for part in conjuncts(formula):
+        if isinstance(part, And):
+            yield from _flat(part)
+        else:
+            yield part
+
+
+def refutation(kb, state: State) -> str | None:
+    """Why no plan reaches the KB's goal from ``state``: the goal contradicts itself
+    (:func:`contradiction`), or the relaxation proves it (``relaxed-unreachable: <goal
+    part>``); None where neither proves anything.
+
+    The relaxation is sound only for the operators the KB models: a domain with sections it
+    carries verbatim (processes, events, derived predicates) may reach more, and gets None."""
+    contradicts = contradiction(kb.task.goal)
+    if contradicts is not None or kb.raw_sections:
+        return contradicts
     ground = ground_operators(kb)
     if ground is None:
         return None

@@ -8,9 +8,11 @@ import pytest
 from kb_agent.cli import main
 from kb_agent.commands import plan as plan_command
 from kb_agent.errors import SourceError
+from kb_agent.kb.reachability import contradiction
 from kb_agent.pddl import Source, read, reader, round_trip
 from kb_agent.pddl.scope import Scope
 from kb_agent.pddl.sexpr import MAX_DEPTH, Token
+from kb_agent.planning import Planner
 from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 
 DOMAIN = ("(define (domain d) (:requirements :typing :numeric-fluents) (:types thing)\n"
@@ -265,3 +267,33 @@ def test_a_closed_stdout_ends_plan_quietly(tmp_path, capsys, monkeypatch):
     pipe.file.close()
     assert status == plan_command.CLOSED_STDOUT
     assert capsys.readouterr().err == ""
+
+
+# --- 7. a goal that contradicts itself ---------------------------------------------------------
+
+
+class NoEngine:
+    """A planner backend that fails the test if the engine is asked."""
+
+    name = "none"
+
+    def solve(self, *args):
+        raise AssertionError("the engine was asked")
+
+
+@pytest.mark.parametrize("goal, reason", [
+    ("(and (p) (not (p)))", "contradictory goal: (p) and (not (p))"),
+    ("(and (q a) (and (p) (not (q a))))", "contradictory goal: (q a) and (not (q a))"),
+    ("(or)", "contradictory goal: (or) holds in no state"),
+    ("(and (p) (> 1 2))", "contradictory goal: (> 1 2) is false"),
+])
+def test_a_contradictory_goal_is_unsolvable_without_the_engine(tmp_path, goal, reason):
+    """UP simplifies such a goal to false and its writer then fails: it was an 'error' (exit 6)."""
+    kb = read(*write(tmp_path, body="  (:action go :parameters () :effect (p))", goal=goal))
+    result = Planner(timeout=5, backend=NoEngine()).solve(kb)
+    assert (result.status, result.message) == (PlanStatus.UNSOLVABLE, reason)
+
+
+def test_a_goal_that_can_hold_is_not_called_contradictory(tmp_path):
+    kb = read(*write(tmp_path, goal="(and (p) (not (q a)) (or (p)) (< 1 2))"))
+    assert contradiction(kb.task.goal) is None
