@@ -12,7 +12,6 @@ from __future__ import annotations
 import io
 import re
 import tempfile
-import time
 import warnings
 from multiprocessing.connection import Connection
 from pathlib import Path
@@ -32,12 +31,11 @@ def solve(domain: str, problem: str, engine: str, timeout: float, search: str = 
     ``searches`` ("": its default); ``warm``: in the worker's JVM, not a JVM of its own.
 
     ENHSP ends its JVM (``System.exit``) on some inputs it cannot parse; a warm worker dies
-    with it, and the request is asked again with a JVM of its own, whose output says why."""
-    start = time.perf_counter()
+    with it, and the request is asked again with a JVM of its own, whose output says why (with
+    the timeout again: such an exit comes while reading, before any search)."""
     answer = _WORKER.solve(("warm" if warm else "up", domain, problem, engine, timeout, search), timeout)
-    left = timeout - (time.perf_counter() - start)
-    if warm and answer[0] is PlanStatus.ERROR and answer[2].startswith(DIED) and left > 0:
-        return _WORKER.solve(("up", domain, problem, engine, left, search), left)
+    if warm and answer[0] is PlanStatus.ERROR and answer[2].startswith(DIED):
+        return _WORKER.solve(("up", domain, problem, engine, timeout, search), timeout)
     return answer
 
 
