@@ -47,6 +47,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dry-run", action="store_true", help="print the grid and its cost, run nothing")
 
 
+MAX_RUNS = 100_000  # runs a sweep may hold: each is a directory, and the grid is printed and checked whole
+
+
 def run(args: argparse.Namespace) -> int:
     from kb_agent.experiments.sweep import check_backend, check_sweep, cost
 
@@ -80,6 +83,10 @@ def _grid(args: argparse.Namespace):
             return RunConfig(method=method, seed=seed, eval_episodes=eval_episodes, budget=budget,
                              engine=args.engine)
 
+        size = len(args.methods or spec.methods) * (args.seeds or spec.seeds)
+        if len(runs) + size > MAX_RUNS:
+            raise KBAgentError(f"a sweep of {len(runs) + size:,} runs or more: at most {MAX_RUNS:,} runs in one "
+                               "sweep (fewer --seeds, or split the grid)")
         runs += grid(label, curriculum, args.methods or spec.methods, range(args.seeds or spec.seeds),
                      sweep_dir, make_config, spec.eval_every)
     return sorted(runs, key=lambda run: run.config.seed), sweep_dir

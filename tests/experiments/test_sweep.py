@@ -144,6 +144,14 @@ def test_a_dry_run_prints_the_grid_and_its_cost_and_runs_nothing(tmp_path, capsy
     assert not (tmp_path / "paper").exists()
 
 
+def test_a_grid_too_big_to_hold_is_refused_before_it_is_built(tmp_path, capsys):
+    paper = ROOT / "examples" / "curricula" / "paper.yaml"
+    code = main(["sweep", str(paper), "--dry-run", "--seeds", "100000000", "--sweep-dir", str(tmp_path / "s")])
+    err = capsys.readouterr().err
+    assert code == 2 and "at most 100,000 runs in one sweep" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "s").exists()
+
+
 def test_the_bootstrap_is_seeded_and_its_interval_holds_the_median():
     data = [120, 80, 95, 300, 110, 90, 105, 2_000, 100, 85]
     low, high = bootstrap_ci(data, np.median, seed=3)
