@@ -7,8 +7,11 @@ does not pay for torch and `kb-agent play` does not pay for the planner.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
+import signal
 import sys
+import threading
 
 from kb_agent.commands._args import Parser
 from kb_agent.errors import describe
@@ -39,6 +42,27 @@ def build_parser(argv: list[str]) -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised where the process is, so that what runs unwinds as on an interrupt: the
+    planner worker and its JVM are stopped and a half-written stage is left out, not kept."""
+
+
+@contextlib.contextmanager
+def _terminate_as_exception():
+    if threading.current_thread() is not threading.main_thread():
+        yield  # a signal handler can only be set from the main thread
+        return
+
+    def terminate(signum, frame):
+        raise Terminated
+
+    previous = signal.signal(signal.SIGTERM, terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one command. Exit status: 0 done, 1 the goal was not reached (a run whose last
     stage failed, an unsolvable problem), 2 bad input (a file, an option), 3-6 the planner's
@@ -48,10 +72,14 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in argv
     args = build_parser(argv).parse_args(argv)
     try:
-        return int(importlib.import_module(args._module).run(args) or 0)
+        with _terminate_as_exception():
+            return int(importlib.import_module(args._module).run(args) or 0)
     except KeyboardInterrupt:
         print("kb-agent: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("kb-agent: terminated", file=sys.stderr)
+        return 128 + signal.SIGTERM
     except Exception as err:  # the boundary: every failure becomes one line
         if debug:
             raise

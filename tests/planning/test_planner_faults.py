@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import re
+import signal
 import subprocess
 import sys
 import threading
@@ -216,6 +217,25 @@ def test_a_python_that_exits_mid_solve_leaves_no_engine(backend, tmp_path):
         child.kill()
     assert child.returncode == 0
     assert all_gone(engines, mark=ENGINE_MARK[backend]), f"the engine left running after its Python exited: {engines}"
+
+
+@needs_proc
+def test_sigterm_mid_search_stops_the_engine_and_says_one_line(tmp_path):
+    paths = write_pddl(tmp_path, ticks(10))
+    child = subprocess.Popen([sys.executable, "-m", "kb_agent", "plan", *paths, "--timeout", "60"], cwd=ROOT,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        engines, end = set(), time.monotonic() + 30
+        while not engines and time.monotonic() < end and child.poll() is None:
+            time.sleep(0.05)
+            engines = engines_below(child.pid, ENGINE_MARK["warm"])
+        assert engines, "the engine never started in the child"
+        child.send_signal(signal.SIGTERM)
+        out, err = child.communicate(timeout=20)
+    finally:
+        child.kill()
+    assert child.returncode == 143 and err == "kb-agent: terminated\n", (child.returncode, err)
+    assert all_gone(engines, within=0.5, mark=ENGINE_MARK["warm"]), f"the engine outlived its Python: {engines}"
 
 
 def test_a_java_exception_in_the_engine_is_an_error_with_its_first_line(tmp_path):
