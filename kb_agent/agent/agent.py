@@ -19,6 +19,7 @@ from kb_agent import resources
 from kb_agent.agent.action_models import ModelGaps, TransitionLog
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
+from kb_agent.agent.eras import held_elsewhere, hypotheses
 from kb_agent.agent.executors import Outcome, Session, Transition, template_match
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.luck import RETRIES, Chance, Luck, Misses
@@ -130,6 +131,7 @@ class Agent:
         seen: set[tuple] = set()  # the failures recovered from in this episode
         misses: dict[tuple, int] = {}  # learning off: how often each failure came
         unlucky = Misses(self.luck)  # misses taken for chance, per step and state
+        dropped: set[str] = set()  # superseded versions that surprised in this episode
         for _ in range(REPLANS if learn else EVAL_REPLANS):
             if session.info["is_success"] or session.done:
                 break
@@ -139,6 +141,9 @@ class Agent:
             if not plan.solved:
                 if self.adopt_unknowns(session.info):
                     continue
+                with self.planner.purpose("evaluation" if not learn else "replan"):
+                    plan = self.plan_superseded(session.state, dropped) or plan
+            if not plan.solved:
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
                 self.reporter.emit("event", result.events[-1])
                 if learn and self._recovering(self.recovery.no_plan, self.label, session, episode_start):
@@ -148,6 +153,10 @@ class Agent:
             self.reporter.emit("plan", plan)
             failure, start_info = self.execute(session, plan, learn)
             if failure is None:
+                continue
+            if not self.kb.operators[failure.operator].enabled:  # a hypothesis the world refuted
+                dropped.add(failure.operator)
+                self.reporter.emit("event", f"{failure.operator}, superseded, does not hold here: dropped")
                 continue
             result.failures.append(failure)
             if not failure.blocking:
@@ -203,6 +212,29 @@ class Agent:
         """A plan from ``state`` to the task goal (cached: an unchanged KB costs no JVM)."""
         return self.planner.solve(self.kb, init=state)
 
+    def superseded(self, dropped: set[str] = frozenset()) -> list[str]:
+        """The superseded versions that may hold again (:func:`~kb_agent.agent.eras.held_elsewhere`),
+        with an executor, not ``dropped``."""
+        return [name for name, op in self.kb.operators.items()
+                if held_elsewhere(op) and name not in dropped and self.store.get(name) is not None]
+
+    def plan_superseded(self, state: State, dropped: set[str]) -> PlanResult | None:
+        """Where the current operators give no plan (a world the agent passed through may have
+        come back): a plan with superseded versions enabled too, as hypotheses, one era's at a
+        time (:func:`~kb_agent.agent.eras.hypotheses`); None when none gives one. One that
+        surprises is dropped for the episode; planning stays as it was where a plan exists."""
+        usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
+        for era, names in hypotheses(self.kb, usable):
+            trial = self.kb.snapshot()
+            for name in names:
+                trial.operators[name] = replace(trial.operators[name], enabled=True)
+            plan = self.planner.solve(trial, init=state)
+            if plan.solved:
+                self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "
+                                   + ", ".join(sorted({s.operator for s in plan.plan} & set(names))))
+                return plan
+        return None
+
     def adopt_unknowns(self, info: dict[str, Any], actions: bool = False) -> bool:
         """Give unknown entities (and, if asked, actions) KB names and slots, e.g. when no plan
         exists because the agent faces an entity the KB cannot name; True if any were added."""
@@ -239,7 +271,8 @@ class Agent:
                 outcome = executor.run(session, step.args)
             failure = self.monitor(step.operator, step.args, before, session, outcome, session.transitions[first:],
                                    learn)
-            if len(actions := executor.actions(step.args)) == 1:  # scripted and observed steps
+            # scripted and observed steps (a superseded version's miss is its model's, not luck's)
+            if len(actions := executor.actions(step.args)) == 1 and self.kb.operators[step.operator].enabled:
                 self.luck.count(actions[0], failure is None or not failure.blocking)
             if failure is not None:
                 return failure, start_info
@@ -259,8 +292,8 @@ class Agent:
             return check(self.kb, name, args, before, observed, any_effect, reason)
         # learned: success is reaching the goal; side effects refine the model
         if outcome.completed:
-            if learn:
-                self.recovery.refine_on_success(name, args, before, observed)
+            if learn and self.kb.operators[name].enabled:
+                self.recovery.refine_on_success(self.label, name, args, before, observed)
             return None
         failure = check(self.kb, learned.goal_operator, args, before, observed, any_effect, reason)
         if failure is None:  # the root's effects all hold, yet the executor's goal was not met

@@ -192,7 +192,7 @@ class Recovery:
         if refine:
             self.kb.set_operator_meta(name, keep=reserve.text())
             self.store.retrain(name, learner, evidence, tasks)
-            new = remodel(self.kb, name, failure.args, self.store.evidence[name],
+            new = remodel(self.kb, name, failure.args, self.store.evidence[name], Provenance("learned", label),
                           success_rate=round(record.evaluation, 2))
         else:
             new = self._write_back(label, failure, learner, evidence, tasks, record, reserve)
@@ -214,7 +214,7 @@ class Recovery:
             op = op.with_meta(first=", ".join(executor.template))  # refused, so trying it first costs a step
         self.kb.add_operator(op)
         if scope:
-            self.kb.replace_operator(failure.operator, narrowed(failed, scope), provenance)
+            self.kb.revise_operator(failure.operator, narrowed(failed, scope), provenance)
             self.reporter.emit("event", f"{name} stands for {failure.operator} where "
                                + ", ".join(f"{p} = {v}" for p, v in scope.items()) + "; it stays for the rest")
         else:
@@ -232,10 +232,12 @@ class Recovery:
         for name in used:
             self.reporter.emit("learned", format_operator(self.kb.operators[name]))
 
-    def refine_on_success(self, name: str, args: tuple[str, ...], before: State, observed: State) -> None:
-        """A learned executor reached its goal: its run is one more piece of evidence."""
+    def refine_on_success(self, label: str, name: str, args: tuple[str, ...], before: State,
+                          observed: State) -> None:
+        """A learned executor reached its goal in novelty ``label``: its run is one more piece
+        of evidence."""
         self.store.evidence[name].add(before, observed)
-        remodel(self.kb, name, args, self.store.evidence[name])
+        remodel(self.kb, name, args, self.store.evidence[name], Provenance("learned", label))
 
 
 def _contradicted(kb: KnowledgeBase, failure: Failure) -> bool:

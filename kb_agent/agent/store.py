@@ -10,6 +10,7 @@ disk, a written domain folder holds the checkpoints beside its PDDL.
 
 from __future__ import annotations
 
+from dataclasses import replace as dc_replace
 from pathlib import Path
 from typing import Iterator
 
@@ -38,7 +39,14 @@ class ExecutorStore:
         self.last_learner: Learner | None = None  # what the next executor starts from, with transfer
 
     def get(self, name: str) -> Executor | None:
-        return self.executors.get(name)
+        """The executor of operator ``name``; a version kept beside its new one (meta
+        ``successor``) is carried out as its new version is (the same env actions or policy)."""
+        executor = self.executors.get(name)
+        op = self.kb.operators.get(name)
+        if executor is None and op is not None and op.meta.successor is not None:
+            successor = self.get(op.meta.successor)
+            executor = None if successor is None else dc_replace(successor, operator=name)
+        return executor
 
     def learned(self, name: str) -> LearnedExecutor | None:
         """The learned executor of an operator, or None when it has another kind."""
@@ -163,10 +171,10 @@ class ExecutorStore:
         """Executors for the observed and learned operators of a KB read from ``directory``."""
         from kb_agent.learning import load_learner
 
-        for name, op in self.kb.operators.items():
-            if op.meta.action is not None and op.enabled:
+        for name, op in self.kb.operators.items():  # disabled ones too: a world they held in may come back
+            if op.meta.action is not None:
                 self.bind_observed(name)
-            if op.meta.executor is None or not op.enabled:
+            if op.meta.executor is None:
                 continue
             learner = load_learner(inside(directory, op.meta.executor, file=str(directory / "domain.pddl")))
             evidence = Evidence.load(directory / "executors" / f"{name}.evidence.json")

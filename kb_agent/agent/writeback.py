@@ -141,16 +141,19 @@ def _gain(kb: KnowledgeBase, root: str, args: tuple[str, ...], before: State, in
     return None
 
 
-def remodel(kb: KnowledgeBase, name: str, args: tuple[str, ...], evidence: Evidence, **meta) -> Operator:
+def remodel(kb: KnowledgeBase, name: str, args: tuple[str, ...], evidence: Evidence,
+            provenance: Provenance | None = None, **meta) -> Operator:
     """Learn a learned operator's model again from all its evidence, keeping its meta
-    (``support`` follows the evidence; ``meta`` sets more)."""
+    (``support`` follows the evidence; ``meta`` sets more). ``provenance``: of the revision
+    (default: the operator's own); from a later novelty, the old version is kept beside the
+    new (:meth:`~kb_agent.kb.KnowledgeBase.revise_operator`)."""
     op = kb.operators[name]
     superseded = kb.operators[op.meta.supersedes]
     new = learn_operator(kb, superseded, args, evidence, name, op.provenance, scope_of(op, superseded))
     new = replace(new, meta=replace(op.meta, support=new.meta.support, **meta))
     if new != op:
-        kb.replace_operator(name, new)
-    return new
+        kb.revise_operator(name, new, provenance or op.provenance)
+    return kb.operators[name]
 
 
 def _lift(name: str, lifting: dict[str, str]) -> str:

@@ -43,6 +43,8 @@ def run(args: argparse.Namespace) -> int:
             by = [o.name for o in kb.operators.values() if o.meta.supersedes == op.name]
             status = (("enabled, but " + ", ".join(by) + " where scoped") if op.enabled and by else "enabled"
                       if op.enabled else "disabled (superseded)" if by else "disabled")
+            if not op.enabled and meta.retired:  # why: the novelty that retired it, and its new version
+                status += f", retired by {meta.retired}" + (f" for {meta.successor}" if meta.successor else "")
             table.add_row(op.name, str(op.provenance), status, _text(meta.support), _text(meta.success_rate),
                           meta.executor or (f"action {meta.action!r}" if meta.action else "scripted"))
         console.print(table)

@@ -16,6 +16,7 @@ provenance, so a run can show how the knowledge grew, novelty after novelty.
 from __future__ import annotations
 
 import copy
+import re
 from dataclasses import dataclass, replace
 from typing import Iterable
 
@@ -28,6 +29,18 @@ from kb_agent.kb.formulas import Atom, Equals, FluentRef, Quantified
 from kb_agent.kb.requirements import needed_requirements
 from kb_agent.kb.slots import PlaceholderSlots, Slot
 from kb_agent.kb.state import State, Universe, holds
+
+
+def _era(provenance: Provenance | str) -> str:
+    """The novelty a change is made in (``initial``: the world as it was)."""
+    provenance = Provenance.parse(provenance)
+    return provenance.novelty or provenance.origin
+
+
+def operator_era(op: Operator) -> str:
+    """The novelty an operator's current version was made in: the last it was revised in, or
+    its provenance's."""
+    return op.meta.revised or _era(op.provenance)
 
 
 class KBError(KBAgentError):
@@ -108,9 +121,32 @@ class KnowledgeBase:
         self._record("replaced", "operator", name, provenance or op.provenance)
 
     def disable_operator(self, name: str, provenance: Provenance | str) -> None:
-        """Keep operator ``name`` in the KB but hide it from the planner."""
-        self.operators[name] = replace(self._operator(name), enabled=False)
+        """Keep operator ``name`` in the KB but hide it from the planner, saying which novelty
+        retired it (its meta ``retired``: the first one, for one disabled again)."""
+        op = self._operator(name)
+        self.operators[name] = replace(op, enabled=False).with_meta(retired=op.meta.retired or _era(provenance))
         self._record("disabled", "operator", name, provenance)
+
+    def revise_operator(self, name: str, op: Operator, provenance: Provenance | str) -> str | None:
+        """Put ``op``, the new version of operator ``name`` by the evidence of ``provenance``'s
+        novelty, in its place. Where that is a later novelty than the one the current version
+        was made or revised in, the current version is kept, disabled, beside it: a world it
+        held in may come back. The kept version's name (``<name>_<era>_<n>``), or None where the
+        revision refines a version of its own novelty in place (the model is still forming)."""
+        old, era = self._operator(name), _era(provenance)
+        if op.name != name:
+            raise KBError(f"a revision of operator {name!r} keeps its name, got {op.name!r}")
+        held = operator_era(old)
+        kept = None
+        if held != era:
+            kept = self.fresh_operator_name(f"{name}_{re.sub(r'[^A-Za-z0-9_]', '_', held)}")
+            # carried out as its successor is: no checkpoint of its own
+            self.operators[kept] = replace(old, name=kept, enabled=False).with_meta(retired=era, successor=name,
+                                                                                   executor=None)
+            self._record("added", "operator", kept, old.provenance)
+            self._record("disabled", "operator", kept, provenance)
+        self.replace_operator(name, op.with_meta(revised=None if era == _era(op.provenance) else era), provenance)
+        return kept
 
     def set_operator_meta(self, name: str, **meta) -> None:
         """Set facts of an operator's :class:`~kb_agent.kb.elements.OperatorMeta` (None clears one)."""

@@ -115,6 +115,11 @@ class OperatorMeta:
     executor: str | None = None  # the executor's checkpoint, relative to the domain folder
     first: str | None = None  # env actions (templates, ", "-joined) tried before a learned policy
     keep: str | None = None  # what its executor leaves for the rest of the plan ("fluent arg.. amount", ", "-joined)
+    # a version kept where it no longer holds: the novelty it was revised in last (when not its
+    # provenance's), the novelty that retired it (disabled it or revised it), and its new version
+    revised: str | None = None
+    retired: str | None = None
+    successor: str | None = None
 
     def items(self) -> list[tuple[str, int | float | str]]:
         """The facts that are set, in field order."""

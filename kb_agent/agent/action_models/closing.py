@@ -103,7 +103,9 @@ def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str
     and is still how the door is reached. One ``gates`` names takes its gate (what blocked a
     grounding, for every grounding but those of the thing it names: ``(or (= ?to door) (<=
     (world door) 0))``) as one more precondition instead, for all of them. Names are given
-    in the same order every time, so a trial KB and the KB agree on them."""
+    in the same order every time, so a trial KB and the KB agree on them. A version refined,
+    narrowed or gated by a later novelty's evidence than its own is kept beside its new one
+    (:meth:`~kb_agent.kb.KnowledgeBase.revise_operator`)."""
     fresh = list(rules)
     for name, op in list(kb.operators.items()):
         if not (op.enabled and observed(op)):
@@ -115,7 +117,7 @@ def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str
         fresh.remove(same[0])
         new = same[0].operator(name, op.provenance)
         if new != op:
-            kb.replace_operator(name, new)
+            kb.revise_operator(name, new, provenance)
     taken: set[str] = set()
     for rule in fresh:
         name = kb.fresh_operator_name(operator_base(rule.action), taken)
@@ -141,7 +143,7 @@ def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str
         if gate is not None and gate.formula not in conjuncts(new.precondition):
             new = replace(new, precondition=And((*conjuncts(new.precondition), gate.formula)))
         if new != op:
-            kb.replace_operator(name, new, provenance)
+            kb.revise_operator(name, new, provenance)
 
 
 class ModelCheck:

@@ -1,0 +1,59 @@
+"""Eras: the superseded versions of a KB's operators grouped by the novelty they held in,
+the hypotheses the agent plans with where its current operators give no plan.
+
+A novelty retires what it contradicts (disabled, or kept beside its new version:
+:meth:`~kb_agent.kb.KnowledgeBase.revise_operator`), so the KB holds every world it passed
+through. A world that comes back comes back whole: the versions that held together in one
+era are tried together, the most recent era first, then all of them at once. Planning with
+every version at once is the widest hypothesis but the hardest search (near-duplicate
+operators multiply the branching), and one era's problem is refuted by relaxed
+reachability in milliseconds where it has no plan.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from kb_agent.kb import KnowledgeBase, Operator, operator_era
+
+
+def held_elsewhere(op: Operator) -> bool:
+    """Whether a disabled operator is a version that held in an era before the novelty that
+    retired it (not a model refuted in the novelty it was made in)."""
+    return not op.enabled and op.meta.retired not in (None, operator_era(op))
+
+
+def chronology(kb: KnowledgeBase) -> list[str]:
+    """The novelties of the KB's operators in the order they were met: operators are kept in
+    the order they were added (a file keeps that order), each with the novelty it was made
+    in; a novelty that only revised operators comes after those."""
+    made = [op.provenance.novelty or op.provenance.origin for op in kb.operators.values()]
+    return list(dict.fromkeys([*made, *(op.meta.revised for op in kb.operators.values() if op.meta.revised)]))
+
+
+def hypotheses(kb: KnowledgeBase, usable: Callable[[str], bool]) -> list[tuple[str, list[str]]]:
+    """The sets of superseded versions to plan with, in the order tried, each with its era:
+    one era's (most recent first), then all of them (``"all"``) where there are several. A
+    version whose model an enabled operator or an earlier one of its set already has is
+    left out (it adds branching, not knowledge); ``usable``: whether a version may be tried
+    (it has an executor and did not surprise in this episode)."""
+    current = {_model(op) for op in kb.enabled_operators()}
+    by_era: dict[str, list[str]] = {}
+    models: dict[str, set] = {}
+    for name, op in kb.operators.items():
+        if held_elsewhere(op) and usable(name) and _model(op) not in current:
+            era = operator_era(op)
+            if _model(op) not in models.setdefault(era, set()):
+                models[era].add(_model(op))
+                by_era.setdefault(era, []).append(name)
+    tries = [(era, by_era[era]) for era in reversed(chronology(kb)) if era in by_era]
+    if len(tries) > 1:
+        seen: set = set()
+        every = [name for _, names in tries for name in names
+                 if not (_model(kb.operators[name]) in seen or seen.add(_model(kb.operators[name])))]
+        tries.append(("all", every))
+    return tries
+
+
+def _model(op: Operator) -> tuple:
+    return op.params, op.precondition, op.effects

@@ -1,0 +1,106 @@
+"""Knowledge held with its context: a version superseded by a later novelty is kept, and the
+agent plans with it where the current operators give no plan (a world it passed through).
+
+The paper's curriculum, seed 0: the final KB scored 0.0 back in every earlier world, since a
+novelty's operators replaced what they superseded (``break`` needs an axe in a world with none).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from kb_agent.agent import Agent, QuietReporter
+from kb_agent.agent.action_models.closing import apply_rules
+from kb_agent.agent.writeback import Evidence, learn_operator, remodel
+from kb_agent.kb import Atom, FluentRef, Not, Provenance, conjuncts, operator_era
+from kb_agent.pddl import format_domain, round_trip, write
+from kb_agent.world import make_env
+from tests.conftest import POGOSTICK
+
+
+def test_a_revision_in_a_later_novelty_keeps_the_old_version_beside_the_new(pogostick_kb):
+    kb = pogostick_kb
+    old = kb.operators["break"]
+    new = replace(old, precondition=Not(Atom("facing", ("air",))))
+    kept = kb.revise_operator("break", new, Provenance("observed", "later"))
+    assert kept == "break_initial_1" and kb.operators["break"].precondition == new.precondition
+    version = kb.operators[kept]
+    assert not version.enabled and (version.precondition, version.effects) == (old.precondition, old.effects)
+    assert (version.meta.retired, version.meta.successor, operator_era(version)) == ("later", "break", "initial")
+    assert operator_era(kb.operators["break"]) == "later"
+    # refined again in the same novelty: in place, no second copy
+    assert kb.revise_operator("break", replace(new, precondition=Atom("facing", ("tree",))), "observed:later") is None
+    assert sorted(n for n in kb.operators if n.startswith("break")) == ["break", "break_initial_1"]
+    # visible in the PDDL as a disabled action, and read back with its meta
+    assert ";;| (:action break_initial_1" in format_domain(kb)
+    again = round_trip(kb)
+    assert not again.operators[kept].enabled and again.operators[kept].meta == version.meta
+
+
+def test_a_revision_in_its_own_novelty_refines_in_place(pogostick_kb):
+    kb = pogostick_kb
+    before = set(kb.operators)
+    new = replace(kb.operators["break"], precondition=Atom("facing", ("tree",)))
+    assert kb.revise_operator("break", new, "observed:initial") is None
+    assert set(kb.operators) == before and kb.operators["break"].precondition == new.precondition
+
+
+def test_a_disabled_operator_says_which_novelty_retired_it(pogostick_kb):
+    kb = pogostick_kb
+    kb.disable_operator("break", Provenance("learned", "later"))
+    kb.disable_operator("break", Provenance("learned", "latest"))
+    assert kb.operators["break"].meta.retired == "later"
+    assert ";;@ meta operator break retired later" in format_domain(kb)
+
+
+def test_a_rule_narrowed_by_a_later_novelty_keeps_its_old_version(pogostick_kb):
+    """apply_rules narrowing the failed operator away from a scope (what a gap closed by
+    action models does to an operator that fails only somewhere) used to rewrite it in place."""
+    kb = pogostick_kb
+    old = kb.operators["approach"]
+    apply_rules(kb, [], "approach", None, Provenance("observed", "later"), spared={"approach": ({"?to": "tree"},)})
+    assert any(isinstance(c, Not) for c in conjuncts(kb.operators["approach"].precondition))
+    kept = kb.operators["approach_initial_1"]
+    assert not kept.enabled and kept.precondition == old.precondition and kept.meta.successor == "approach"
+
+
+def test_a_learned_operator_remodelled_in_a_later_novelty_keeps_its_old_model(pogostick_kb):
+    kb = pogostick_kb
+    start = kb.task.init.with_changes(add=[Atom("facing", ("tree",))],
+                                      delete=[a for a in kb.task.init.atoms if a.predicate == "facing"])
+    end = kb.apply("break", (), start)
+    plank = FluentRef("inventory", ("plank",))
+    side = end.with_changes(values={plank: end.values.get(plank, 0) + 1})  # a side effect of the first run
+    op = learn_operator(kb, kb.operators["break"], (), Evidence([(start, side)]), "learned_break_1",
+                        Provenance("learned", "early"))
+    kb.add_operator(op)
+    remodel(kb, "learned_break_1", (), Evidence([(start, side), (start, side)]), Provenance("learned", "early"))
+    assert [n for n in kb.operators if n.startswith("learned_break_1_")] == []  # unchanged: nothing kept
+    new = remodel(kb, "learned_break_1", (), Evidence([(start, side), (start, end)]), Provenance("learned", "later"))
+    assert new.effects != op.effects  # the side effect is dropped from the model
+    kept = kb.operators["learned_break_1_early_1"]
+    assert (kept.effects, kept.enabled, kept.meta.retired, kept.meta.successor) == (
+        op.effects, False, "later", "learned_break_1")
+
+
+@pytest.mark.parametrize("label", ["axe_to_break"])
+def test_the_final_kb_of_a_two_stage_run_acts_in_the_first_world(label, tmp_path, planner):
+    """Initial, then one novelty, learning on; the KB it ends with, loaded fresh, learning
+    off, in the world before the novelty: it plans with the version the novelty superseded."""
+    agent = Agent.from_domain(POGOSTICK, planner=planner, seed=0)
+    assert agent.run_episode(make_env(POGOSTICK), seed=0).success
+    agent.enter_novelty(label)
+    env = make_env(POGOSTICK, [label])
+    assert any(agent.run_episode(env, seed=1 + k).success for k in range(3))
+    agent.save(tmp_path)
+    write(agent.kb, tmp_path)
+    (tmp_path / "agent.yaml").write_text((POGOSTICK / "agent.yaml").read_text())
+    assert agent.superseded(), "nothing superseded was kept"
+    fresh = Agent.from_domain(tmp_path, planner=planner, seed=0, reporter=QuietReporter())
+    first = make_env(POGOSTICK)
+    results = [fresh.run_episode(first, seed=500 + k, learn=False) for k in range(3)]
+    assert all(r.success for r in results), [r.events for r in results]
+    assert fresh.records == []
+    assert any("with those of initial" in str(payload) for _, payload in fresh.reporter.events)
