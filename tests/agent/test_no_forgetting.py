@@ -13,6 +13,7 @@ import pytest
 
 from kb_agent.agent import Agent, QuietReporter
 from kb_agent.agent.action_models.closing import apply_rules
+from kb_agent.agent.eras import chronology, hypotheses
 from kb_agent.agent.writeback import Evidence, learn_operator, remodel
 from kb_agent.kb import Atom, FluentRef, Not, Provenance, conjuncts, operator_era
 from kb_agent.pddl import format_domain, round_trip, write
@@ -83,6 +84,27 @@ def test_a_learned_operator_remodelled_in_a_later_novelty_keeps_its_old_model(po
     kept = kb.operators["learned_break_1_early_1"]
     assert (kept.effects, kept.enabled, kept.meta.retired, kept.meta.successor) == (
         op.effects, False, "later", "learned_break_1")
+
+
+def test_the_hypotheses_are_one_era_at_a_time_most_recent_first_then_all(pogostick_kb):
+    kb = pogostick_kb
+    kb.disable_operator("break", "learned:second")  # held in the initial world
+    refuted = replace(kb.operators["craft_plank"], name="observed_craft_plank_1", provenance=Provenance.parse("observed:first"))
+    kb.add_operator(refuted)
+    kb.disable_operator("observed_craft_plank_1", "observed:first")  # refuted in its own novelty: no hypothesis
+    old = replace(kb.operators["craft_stick"], name="observed_craft_stick_1", provenance=Provenance.parse("observed:first"),
+                  precondition=Atom("facing", ("tree",)))
+    kb.add_operator(old)
+    kb.disable_operator("observed_craft_stick_1", "observed:second")  # held in the first novelty
+    twin = replace(old, name="craft_stick_twin")
+    kb.add_operator(twin)
+    kb.disable_operator("craft_stick_twin", "observed:second")  # the same model again: adds nothing
+    kb.disable_operator("craft_plank", "observed:second")
+    kb.add_operator(replace(kb.operators["craft_plank"], name="craft_plank_again", enabled=True))  # a current twin
+    assert chronology(kb) == ["initial", "first"]
+    assert hypotheses(kb, lambda name: True) == [("first", ["observed_craft_stick_1"]), ("initial", ["break"]),
+                                                 ("all", ["observed_craft_stick_1", "break"])]
+    assert hypotheses(kb, lambda name: name != "break") == [("first", ["observed_craft_stick_1"])]
 
 
 @pytest.mark.parametrize("label", ["axe_to_break"])
