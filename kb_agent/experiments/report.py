@@ -30,8 +30,9 @@ BAND = "median; band: middle half of seeds"
 
 
 def print_summary(results: list[StageResult]) -> None:
-    from rich.console import Console
     from rich.table import Table
+
+    from kb_agent.terminal import console
 
     table = Table(title="knowledge growth, stage by stage")
     for column in ("stage", "method", "jump-start", "env steps", "of them RL", "recovered", "eval success", "operators",
@@ -42,7 +43,7 @@ def print_summary(results: list[StageResult]) -> None:
         table.add_row(r.stage, r.method, jump, f"{r.env_steps:,}", f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
                       f"{r.eval_success:.2f} / {r.eval_episodes}", str(r.operators),
                       _learned(r), f"{r.wall_time:.0f} s")
-    Console(width=max(Console().width, 120)).print(table)
+    console().print(table)
 
 
 def _learned(r: StageResult) -> str:

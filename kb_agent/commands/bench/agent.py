@@ -17,27 +17,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_novelty_argument(parser, "novelties in order (default: axe_to_break dynamite fire)")
     parser.add_argument("--method", action="append", choices=sorted(METHODS),
                         help="methods to compare (default: all of them)")
-    parser.add_argument("--seeds", type=at_least(1), default=1)
+    parser.add_argument("--seeds", type=at_least(1), default=1, help="run seeds 0 .. N-1 of each method")
     add_budget_arguments(parser)
-    parser.add_argument("--eval-episodes", type=at_least(1), default=100)
-    parser.add_argument("--out", default="runs/bench")
+    parser.add_argument("--eval-episodes", type=at_least(1), default=100,
+                        help="evaluation episodes after each stage, learning off")
+    parser.add_argument("--out", default="runs/bench", help="folder of the runs and their report")
 
 
 def run(args: argparse.Namespace) -> int:
-    from rich.console import Console
     from rich.table import Table
 
     from kb_agent.agent import QuietReporter
     from kb_agent.experiments.curriculum import from_novelties
     from kb_agent.experiments.report import write_report
     from kb_agent.experiments.runner import RunConfig, run_curriculum
+    from kb_agent.terminal import console as terminal_console
 
     novelties = args.novelty or ["axe_to_break", "dynamite", "fire"]
     methods = args.method or list(METHODS)
     curriculum = from_novelties(args.domain, novelties)
     out = Path(args.out)
     rows: dict[tuple[str, int], list] = {}
-    console = Console()
+    console = terminal_console()
     for method in methods:
         for seed in range(args.seeds):
             config = RunConfig(method=method, seed=seed, eval_episodes=args.eval_episodes,

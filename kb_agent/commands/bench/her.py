@@ -30,10 +30,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rich.console import Console
+    from kb_agent.terminal import console as terminal_console
 
     settings = (args.seed, args.eval_episodes, args.final_eps, args.batch_size)
-    console = Console()
+    console = terminal_console()
     # Longest runs first, so parallel workers finish together.
     runs = sorted(((learner, n, args.steps or STEPS_PER_BIT * n) for n in args.bits for learner in args.learners),
                   key=lambda r: -r[2])

@@ -29,7 +29,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rich.console import Console
     from rich.table import Table
 
     from kb_agent.errors import KBAgentError
@@ -40,9 +39,10 @@ def run(args: argparse.Namespace) -> int:
     from kb_agent.experiments.stats import run_dirs
     from kb_agent.files import read_json
     from kb_agent.planning import PlanCache
+    from kb_agent.terminal import console as terminal_console
     from kb_agent.world import make_env
 
-    console = Console(width=max(Console().width, 160))
+    console = terminal_console()
     table = Table(title=f"success on the first {args.maps} maps where {args.action!r} does nothing at the start")
     for column in ("run", "stage", "evaluation (its own maps)", "refused maps won"):
         table.add_column(column)

@@ -17,12 +17,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rich.console import Console
-
     from kb_agent.experiments.scoring import score_run
+    from kb_agent.terminal import console as terminal_console
 
     scored = [(path, score_run(path)) for path in args.run_dirs]  # every directory checked before printing
-    console = Console(width=max(Console().width, 200))
+    console = terminal_console()
     for path, scores in scored:
         console.print(_table(path, scores))
         for line in _details(scores):
