@@ -15,8 +15,25 @@ from kb_agent.errors import SourceError
 from kb_agent.resources import NOVELTY_RULE, domain_dir
 
 
+class DefaultsFormatter(argparse.HelpFormatter):
+    """Help that ends each option's line with its default, unless the help says it already (or
+    the option has none: not given is None, a flag's is off)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if (not action.option_strings or "default" in text or action.default is None
+                or action.default is False or action.default == [] or action.default is argparse.SUPPRESS):
+            return text
+        return f"{text} (default: %(default)s)".lstrip()
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse with its errors on one line (and exit status 2): what was wrong, and where to look."""
+    """argparse with its errors on one line (and exit status 2): what was wrong, and where to
+    look; its help shows every option's default."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", DefaultsFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: {message} (see {self.prog} -h)\n")

@@ -16,11 +16,13 @@ from kb_agent.commands._args import (add_budget_arguments, add_engine_argument, 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_novelty_argument(parser, "novelties to inject, in order (default: axe_to_break dynamite fire)")
-    parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
+    parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS),
+                        help="how the agent closes a gap (see docs/cli.md)")
     add_budget_arguments(parser)
     add_engine_argument(parser)
-    parser.add_argument("--eval-episodes", type=at_least(1), default=20)
-    parser.add_argument("--run-dir", default="runs/demo")
+    parser.add_argument("--eval-episodes", type=at_least(1), default=20,
+                        help="evaluation episodes after each stage, learning off")
+    parser.add_argument("--run-dir", default="runs/demo", help="where the run is kept")
     parser.add_argument("--fresh", action="store_true", help="start over instead of resuming runs/demo")
 
 

@@ -13,8 +13,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("domain", nargs="?", help="domain folder (or give --curriculum)")
     add_novelty_argument(parser, "a novelty to inject; repeat to stack them in order", default=[])
     parser.add_argument("--curriculum", help="a curriculum YAML file instead of DOMAIN and --novelty")
-    parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS))
-    parser.add_argument("--seed", type=at_least(0), default=0)
+    parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS),
+                        help="how the agent closes a gap (see docs/cli.md)")
+    parser.add_argument("--seed", type=at_least(0), default=0, help="seed of the maps, novelty sampling and networks")
     add_budget_arguments(parser)
     add_engine_argument(parser)
     # None: not given (a curriculum file says its own), so giving one with --curriculum is refused
@@ -22,7 +23,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="task episodes per stage the agent may learn in (default 3)")
     parser.add_argument("--confirm-episodes", type=at_least(0), default=None,
                         help="then, where RL learned an executor, task episodes it is used in, learning on (default 20)")
-    parser.add_argument("--eval-episodes", type=at_least(1), default=100)
+    parser.add_argument("--eval-episodes", type=at_least(1), default=100,
+                        help="evaluation episodes after each stage, learning off")
     parser.add_argument("--run-dir", help="where the run is kept (default runs/<domain>-<method>-s<seed>)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
     parser.add_argument("--quiet", action="store_true", help="print stage summaries only")

@@ -15,7 +15,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=at_least(1), default=100_000, help="steps per measurement")
     parser.add_argument("--envs", type=at_least(1), default=8, help="envs in the SyncVectorEnv")
     parser.add_argument("--resets", type=at_least(1), default=500, help="resets timed")
-    parser.add_argument("--seed", type=at_least(0), default=0)
+    parser.add_argument("--seed", type=at_least(0), default=0, help="seed of the maps and the random actions")
 
 
 def run(args: argparse.Namespace) -> int:
