@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import os
 import signal
 import sys
 import threading
@@ -18,6 +19,7 @@ from kb_agent.errors import describe
 
 # name -> (module with `add_arguments(parser)` and `run(args) -> int`, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
+    "list": ("kb_agent.commands.list", "the shipped domains and novelties, and the methods"),
     "plan": ("kb_agent.commands.plan", "plan a domain's problem and print the plan"),
     "check": ("kb_agent.commands.check", "parse, round-trip and plan a domain; say what is wrong"),
     "play": ("kb_agent.commands.play", "step through a world by typing action names"),
@@ -30,8 +32,22 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+def version() -> str:
+    """The installed distribution's version, else (a checkout not installed) the package's."""
+    from importlib.metadata import PackageNotFoundError
+    from importlib.metadata import version as installed
+
+    try:
+        return installed("kb-agent")
+    except PackageNotFoundError:
+        import kb_agent
+
+        return kb_agent.__version__
+
+
 def build_parser(argv: list[str]) -> argparse.ArgumentParser:
     parser = Parser(prog="kb-agent", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"kb-agent {version()}")
     parser.add_argument("--debug", action="store_true", help="show the traceback of any error")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module, help_text) in COMMANDS.items():
@@ -66,14 +82,20 @@ def _terminate_as_exception():
 def main(argv: list[str] | None = None) -> int:
     """Run one command. Exit status: 0 done, 1 the goal was not reached (a run whose last
     stage failed, an unsolvable problem), 2 bad input (a file, an option), 3-6 the planner's
-    other outcomes (see kb_agent.planning.result), 70 an internal error, 130 interrupted.
+    other outcomes (see kb_agent.planning.result), 70 an internal error, 130 interrupted; a
+    reader that stopped reading (``kb-agent list | head -1``) ends it quietly with 0.
     Every error is one line on stderr; ``--debug`` shows the traceback."""
     argv = sys.argv[1:] if argv is None else argv
     debug = "--debug" in argv
     args = build_parser(argv).parse_args(argv)
     try:
         with _terminate_as_exception():
-            return int(importlib.import_module(args._module).run(args) or 0)
+            status = int(importlib.import_module(args._module).run(args) or 0)
+            sys.stdout.flush()  # a reader gone shows here, not in the interpreter's flush at exit
+            return status
+    except BrokenPipeError:  # as the Python docs recommend (signal module, "Note on SIGPIPE")
+        _drop_stdout()
+        return 0
     except KeyboardInterrupt:
         print("kb-agent: interrupted", file=sys.stderr)
         return 130
@@ -86,6 +108,15 @@ def main(argv: list[str] | None = None) -> int:
         code, message = describe(err)
         print(f"kb-agent: {message}", file=sys.stderr)
         return code
+
+
+def _drop_stdout() -> None:
+    """Point stdout at the null device, so that what is left in its buffer is flushed there at
+    exit, not to the closed pipe (which would print a traceback and exit 120)."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (AttributeError, OSError, ValueError):
+        pass  # a stdout with no file descriptor (a test's capture) has nothing to flush at exit
 
 
 if __name__ == "__main__":

@@ -2,13 +2,14 @@
 
 The plan goes to stdout (or to ``--out FILE``) in the IPC plan format, one ``(operator args)``
 a line and a ``; cost`` comment, as VAL and other planners' tools read it; the outcome
-(length and time, or why there is no plan) and warnings go to stderr.
+(length and time, or why there is no plan) and warnings go to stderr. ``--json`` prints one
+JSON document on stdout instead (:func:`as_json`); the exit status is the same.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
+import json
 import sys
 
 from kb_agent.commands._args import add_domain_arguments, add_planner_arguments, domain_files
@@ -17,16 +18,12 @@ from kb_agent.pddl import read
 from kb_agent.planning import Planner
 from kb_agent.planning.result import EXIT_STATUS, PlanStatus
 
-# The status of a command whose reader went away (``plan ... | head -2``): as if killed by
-# SIGPIPE, what a shell reports for other unix tools there.
-CLOSED_STDOUT = 141
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_domain_arguments(parser)
     add_planner_arguments(parser)
     parser.add_argument("--out", metavar="FILE", help="write the plan to FILE (IPC plan format) instead of stdout; "
                                                       "nothing is written when there is no plan")
+    parser.add_argument("--json", action="store_true", help="print the outcome and the plan as one JSON document")
 
 
 def print_warnings(result) -> None:
@@ -51,6 +48,16 @@ def outcome(result, planner: Planner) -> str:
     return f"{result.status.value}: {result.message}{searches}"
 
 
+def as_json(result, kb) -> dict:
+    """A result as ``--json`` prints it: status, the plan's steps as text, its length and cost
+    (unit cost; None where the task has a metric of its own, which is not computed, or no plan
+    was found), planning seconds, engine, message and warnings."""
+    length = len(result.plan) if result.solved else None
+    return {"status": result.status.value, "plan": [str(step) for step in result.plan], "length": length,
+            "cost": length if kb.task.metric is None else None, "seconds": round(result.seconds, 3),
+            "engine": result.engine, "message": result.message, "warnings": list(result.warnings)}
+
+
 def run(args: argparse.Namespace) -> int:
     kb = read(*domain_files(args))
     planner = Planner(args.engine, args.timeout)
@@ -58,12 +65,11 @@ def run(args: argparse.Namespace) -> int:
     print_warnings(result)
     if result.solved and args.out:
         write_text(args.out, plan_text(result))
-    elif result.solved:
-        try:
-            sys.stdout.write(plan_text(result))
-            sys.stdout.flush()
-        except BrokenPipeError:  # the reader stopped reading: end quietly, as unix tools do
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so exit's flush is quiet too
-            return CLOSED_STDOUT
+    if args.json:
+        print(json.dumps(as_json(result, kb), indent=2))
+        return EXIT_STATUS[result.status]
+    if result.solved and not args.out:
+        sys.stdout.write(plan_text(result))  # a reader gone (``| head -1``) ends quietly: see cli.main
+        sys.stdout.flush()
     print(outcome(result, planner), file=sys.stderr)
     return EXIT_STATUS[result.status]

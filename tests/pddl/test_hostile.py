@@ -265,7 +265,7 @@ def test_a_closed_stdout_ends_plan_quietly(tmp_path, capsys, monkeypatch):
     status = main(["plan", str(tmp_path)])
     monkeypatch.undo()
     pipe.file.close()
-    assert status == plan_command.CLOSED_STDOUT
+    assert status == 0  # as the Python docs recommend for a reader gone: quiet, not an error
     assert capsys.readouterr().err == ""
 
 
