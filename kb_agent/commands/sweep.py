@@ -36,7 +36,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=at_least(1),
                         help="runs at a time (default: one per core; on a Ray cluster, what it schedules)")
     parser.add_argument("--backend", choices=("local", "ray"), default="local",
-                        help="local processes, or Ray tasks (pip install 'kb-agent[ray]')")
+                        help="local processes, or Ray tasks (pip install 'ray==2.60.1', or pip install -e '.[ray]' "
+                             "in a checkout)")
     parser.add_argument("--address", help="a Ray cluster: HOST:PORT, ray://HOST:PORT or auto "
                                           "(default: start a local Ray instance)")
     parser.add_argument("--sweep-dir", help="where the runs are kept (default sweeps/<curriculum name>)")

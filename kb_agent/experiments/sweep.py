@@ -34,6 +34,10 @@ from kb_agent.experiments.curriculum import Curriculum
 from kb_agent.experiments.runner import RunConfig, check_run, identity, load_results, run_curriculum, stage_dir
 from kb_agent.files import read_json
 
+# how to get Ray: kb-agent is on no package index, so ``kb-agent[ray]`` resolves nowhere; the
+# version is the one pyproject.toml's ``ray`` extra pins
+RAY_INSTALL = "the ray backend needs Ray: pip install 'ray==2.60.1' (or pip install -e '.[ray]' in a checkout)"
+
 
 @dataclass(frozen=True)
 class SweepRun:
@@ -172,7 +176,7 @@ def check_backend(backend: str, address: str | None) -> None:
         try:
             import ray  # noqa: F401
         except ImportError:
-            raise KBAgentError("the ray backend needs Ray: pip install 'kb-agent[ray]'") from None
+            raise KBAgentError(RAY_INSTALL) from None
         if address not in (None, "auto", "local"):
             check_address(address)
 
