@@ -90,18 +90,21 @@ def test_a_one_transition_effect_change_is_adopted_with_no_rl(planner):
 @pytest.mark.parametrize("novelty,action,amount", [("heavy_pogo", "craft_pogo_stick", "(inventory stick) 8"),
                                                     ("heavy_tap", "craft_tree_tap", "(inventory plank) 8")])
 def test_a_higher_requirement_is_found_by_an_amount_experiment(planner, novelty, action, amount):
-    """From a real env run: an action now takes more of an ingredient than the KB says, so
-    it does nothing where the KB's precondition holds and nothing new is there to try; the
-    amount experiment gathers twice what it consumes, and the one transition where it works
-    shows how much it takes, with no RL step."""
+    """From a real env run: an action now takes more of an ingredient than the KB says.
+    Where the plan has too little at hand, it does nothing where the KB's precondition holds
+    and nothing new is there to try: the amount experiment gathers twice what it consumes,
+    and the one transition where it works shows how much it takes. Where the plan happens to
+    carry enough (the tap's 8 planks on the way to the stick's), the action works with a
+    surprise that shows it. Either way, no RL step."""
     agent = Agent.from_domain("pogostick", method="infogain", planner=planner,
                               budget=LearningBudget(total_steps=2_000))
     agent.enter_novelty(novelty)
     env = make_env("pogostick", [novelty])
     result = agent.run_episode(env, seed=2)
-    [record] = [r for r in agent.records if r.closed_by != "surprise"]  # (deselections are surprises too)
-    assert result.success and record.closed_by == "experiments" and record.failed_operator == action
-    assert record.steps == 0 and 1 <= record.experiments <= 3
+    [record] = [r for r in agent.records if any(agent.kb.operators[n].meta.action == action for n in r.operators)]
+    assert result.success and record.steps == 0
+    assert (record.closed_by, record.failed_operator) == ("experiments", action) and 1 <= record.experiments <= 3 \
+        or record.closed_by == "surprise" and record.experiments == 0
     learned = [agent.kb.operators[n] for n in record.operators if agent.kb.operators[n].meta.action == action]
     assert learned and all(f"(>= {amount})" in format_operator(op) for op in learned)
     again = agent.run_episode(env, seed=3, learn=False)
@@ -221,9 +224,14 @@ def test_a_target_that_walked_off_is_approached_again_before_anything_is_learned
     assert any((f.operator, f.kind) == ("approach", FailureKind.MISSING_EFFECT) for r in results for f in r.failures)
     assert all(r.success for r in results) and all(r.steps == 0 for r in agent.records)  # no RL
     # learning off, the trader is approached again as long as the plans last, as FF-Replan
-    # does: on this map it walks off 14 times, and the 15th plan catches it
-    result = agent.run_episode(env, seed=417, learn=False)
-    assert result.success and result.plans > REPLANS
+    # does: on the first map where it walks off more often than a learning episode replans,
+    # a later plan still catches it
+    for seed in range(400, 480):
+        result = agent.run_episode(env, seed=seed, learn=False)
+        if result.plans > REPLANS:
+            break
+    assert result.plans > REPLANS, "no map made the trader walk off that often: the test proved nothing"
+    assert result.success, seed
 
 
 def test_a_state_an_experiment_shows_joins_the_kb_and_what_it_changed_is_tried_again(planner):

@@ -38,8 +38,11 @@ def one_line(capsys, code: int) -> str:
 
 def test_an_empty_novelty_name_is_refused_before_anything_is_written(capsys, tmp_path):
     run_dir = tmp_path / "run"
-    err = one_line(capsys, main(["run", "pogostick", "--novelty", "", "--run-dir", str(run_dir)]))
-    assert "--novelty: expected a novelty's name or the path of a .yaml file, got an empty name" in err
+    with pytest.raises(SystemExit) as exit_:
+        main(["run", "pogostick", "--novelty", "", "--run-dir", str(run_dir)])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and len(err.splitlines()) == 1
+    assert "--novelty: expected a novelty's name or the path of a .yaml file, got ''" in err
     assert not run_dir.exists()
     with pytest.raises(KBAgentError, match="empty name"):
         from_novelties("pogostick", ["axe_to_break", " "])
