@@ -133,6 +133,6 @@ def add_engine_argument(parser: argparse.ArgumentParser) -> None:
 def add_planner_arguments(parser: argparse.ArgumentParser) -> None:
     add_engine_argument(parser)
     parser.add_argument("--timeout", type=positive_float, default=10.0,
-                        help="time limit of each engine search in seconds, wall clock (default: 10); "
-                             "where one times out the engine's next search is tried (ENHSP has 3), so a "
-                             "problem no search solves takes that many times as long")
+                        help="time limit of the whole command in seconds, wall clock (default: 10): reading "
+                             "the PDDL and every engine search (where one times out the engine's next search "
+                             "gets what is left; ENHSP has 3); the planner's start, once per process, apart")

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import time
 
 from kb_agent.commands._args import add_domain_arguments, add_planner_arguments, domain_files
 from kb_agent.commands.plan import print_warnings
@@ -34,6 +35,7 @@ def run(args: argparse.Namespace) -> int:
 def check(args: argparse.Namespace, facts: dict, say) -> int:
     """Check a domain step by step, each step's outcome put in ``facts`` and said as a line;
     the exit status. ``facts["fault"]`` is what is wrong, or None."""
+    start = time.perf_counter()
     domain, problem = domain_files(args)
     kb = read(domain, problem)
     counts = {"types": len(kb.types), "entities": len(kb.entities), "predicates": len(kb.predicates),
@@ -48,7 +50,7 @@ def check(args: argparse.Namespace, facts: dict, say) -> int:
         say(f"round trip FAILED: written and read back, the KB differs:\n{kb.diff(again)}")
         return 1
     say("round trip ok: read(write(kb)) == kb")
-    result = Planner(args.engine, args.timeout).solve(kb)
+    result = Planner(args.engine, args.timeout, deadline=start + args.timeout).solve(kb)
     print_warnings(result)
     facts["planning"] = {"status": result.status.value, "length": len(result.plan) if result.solved else None,
                          "seconds": round(result.seconds, 3), "engine": result.engine, "message": result.message,

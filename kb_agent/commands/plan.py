@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 
 from kb_agent.commands._args import add_domain_arguments, add_planner_arguments, domain_files
 from kb_agent.files import write_text
@@ -39,7 +40,7 @@ def plan_text(result) -> str:
 
 def outcome(result, planner: Planner) -> str:
     """The one line saying how planning ended (for a timeout: how many searches were made,
-    each within ``--timeout``, and their time in all)."""
+    all within ``--timeout``, and their time in all)."""
     if result.solved:
         return (f"plan length {len(result.plan)}, planning time {result.seconds:.2f} s"
                 + (" (cached)" if result.cached else "") + f", engine {result.engine}")
@@ -59,8 +60,9 @@ def as_json(result, kb) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
+    start = time.perf_counter()
     kb = read(*domain_files(args))
-    planner = Planner(args.engine, args.timeout)
+    planner = Planner(args.engine, args.timeout, deadline=start + args.timeout)
     result = planner.solve(kb)
     print_warnings(result)
     if result.solved and args.out:

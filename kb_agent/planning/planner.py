@@ -97,13 +97,14 @@ class Planner:
 
     def __init__(self, engine: str = "enhsp", timeout: float = 10.0, cache: PlanCache | None = None,
                  patience: float | None = None, retry_timeouts: bool = True,
-                 backend: PlanningBackend | str | None = None):
+                 backend: PlanningBackend | str | None = None, deadline: float | None = None):
         if timeout <= 0:
             raise ValueError("the planner timeout must be positive")
         self.engine, self.timeout = engine, float(timeout)
         self.profile = profile(engine)
         self.backend = backend if hasattr(backend, "solve") else backend_for(engine, backend)
         self.patience = max(self.timeout, float(patience or 0.0))
+        self.deadline = deadline  # a time.perf_counter() no engine call runs past (None: none)
         self.cache = cache if cache is not None else PlanCache()
         self.calls = 0  # plans asked for (cached answers included)
         self.engine_runs = self.timeouts = 0  # calls to the engine; of them, calls that timed out
@@ -213,11 +214,23 @@ class Planner:
         return replace(result, seconds=seconds)
 
     def _engine(self, domain: str, problem: str, limit: float, search: str):
-        """One engine run by the backend, counted."""
+        """One engine run by the backend, counted; within what is left before ``deadline``
+        (none once it has passed), a timeout then told as the whole limit's."""
+        if self.deadline is not None:
+            limit = min(limit, self.deadline - time.perf_counter())
+            if limit <= 0:
+                self.timeouts += 1
+                return PlanStatus.TIMEOUT, [], self._past_deadline()
         self.engine_runs += 1
         answer = self.backend.solve(domain, problem, self.engine, limit, search)
         self.timeouts += answer[0] is PlanStatus.TIMEOUT
+        if answer[0] is PlanStatus.TIMEOUT and self.deadline is not None:
+            return PlanStatus.TIMEOUT, [], self._past_deadline()
         return answer
+
+    def _past_deadline(self) -> str:
+        spent = time.perf_counter() - (self.deadline - self.timeout)
+        return f"no plan within the {self.timeout:g} s timeout (stopped after {spent:.2f} s)"
 
     def _search(self, domain: str, problem: str, kb: KnowledgeBase,
                 alternative: Callable[[], PlanResult | None] | None) -> PlanResult:

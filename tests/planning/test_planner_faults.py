@@ -310,6 +310,17 @@ def test_real_outcomes_exit_with_their_status(case, argv, timeout, code, line, t
     assert (out.splitlines()[-1].startswith("; cost = ") if code == 0 else out == "")
 
 
+def test_plans_timeout_bounds_the_whole_command_not_each_search(tmp_path, capsys, warm_worker):
+    """A problem no search solves: ``plan --timeout 2`` ends after about 2 s, not 2 s a search
+    of the portfolio, and says so once."""
+    start = time.perf_counter()
+    assert main(["plan", *write_pddl(tmp_path, ticks(10)), "--timeout", "2"]) == 3
+    elapsed = time.perf_counter() - start
+    err = capsys.readouterr().err
+    assert re.fullmatch(r"timeout: no plan within the 2 s timeout \(stopped after 2\.\d\d s\)\n", err), err
+    assert elapsed < 2 * len(profile("enhsp").searches), elapsed  # the worker is started: what is left is 2 s
+
+
 _WRITE = ("import sys; from kb_agent.planning import up_bridge; up_bridge._quiet_environment(); "
           "from unified_planning.io import PDDLReader, PDDLWriter; "
           "print(PDDLWriter(PDDLReader().parse_problem(sys.argv[1], sys.argv[2])).get_domain())")
