@@ -6,6 +6,13 @@ down) once some reachable ground operator may increase (or decrease) it. Each of
 adds what is reachable, so a fact it calls unreachable is unreachable for any planner: a
 proof, not a guess. A conditional effect is relaxed to fire whenever its operator does.
 
+One thing deletes do tell is kept (:func:`never_applicable`): an atom no reachable operator
+deletes is, once true, true for good. An operator that needs it false can then run only
+where it was never made true: never, if it holds at the start; else only after operators
+that do not surely add it, so what else it needs must be reachable with those alone (a
+recipe that needs the table not on fire, where the only source of an ingredient sets it on
+fire and nothing reachable puts fires out).
+
 A fact is a string node: an atom as PDDL (``(holding axe)``), or a count and a direction
 (``(inventory plank) up``).
 
@@ -20,7 +27,7 @@ import itertools
 from dataclasses import dataclass
 from typing import Iterator
 
-from kb_agent.kb.effects import Add, ForallEffect, NumericEffect, When
+from kb_agent.kb.effects import Add, Delete, ForallEffect, NumericEffect, When
 from kb_agent.kb.formulas import And, Atom, Compare, FluentRef, Not, Num, Or, conjuncts
 from kb_agent.kb.state import State, bindings, holds
 
@@ -36,6 +43,9 @@ class Ground:
     key: tuple[str, tuple[str, ...]]
     needs: dict[str, object]
     gives: frozenset[str]
+    forbids: frozenset[str] = frozenset()  # atoms its precondition needs false
+    adds: frozenset[str] = frozenset()  # atoms it surely makes true (not conditionally)
+    deletes: frozenset[str] = frozenset()  # atoms it may make false
 
 
 def fact(part) -> str | None:
@@ -68,6 +78,23 @@ def _given(effects, universe) -> Iterator[str]:
                 yield from _given(tuple(e.bind(binding) for e in effect.effects), universe)
 
 
+def _deleted(effects, universe) -> Iterator[str]:
+    """Every atom a ground effect list may make false (conditional effects as if they fire)."""
+    for effect in effects:
+        if isinstance(effect, Delete):
+            yield str(effect.atom)
+        elif isinstance(effect, When):
+            yield from _deleted(effect.effects, universe)
+        elif isinstance(effect, ForallEffect):
+            for binding in bindings(effect.params, universe):
+                yield from _deleted(tuple(e.bind(binding) for e in effect.effects), universe)
+
+
+def _negated(parts) -> frozenset[str]:
+    """The atoms a conjunction's parts need false."""
+    return frozenset(str(p.body) for p in parts if isinstance(p, Not) and isinstance(p.body, Atom))
+
+
 def _directions(effect: NumericEffect) -> tuple[str, ...]:
     """Which ways a numeric effect may move its count (both where the amount is not a constant)."""
     if isinstance(effect.value, Num) and effect.op in ("increase", "decrease"):
@@ -86,27 +113,70 @@ def ground_operators(kb) -> list[Ground] | None:
             if len(ground) >= MAX_GROUNDINGS:
                 return None
             binding = op.binding(args)
-            needs = {f: part for p in conjuncts(op.precondition) if (f := fact(part := p.bind(binding))) is not None}
-            gives = frozenset(_given(tuple(e.bind(binding) for e in op.effects), universe))
-            ground.append(Ground((op.name, args), needs, gives))
+            parts = [p.bind(binding) for p in conjuncts(op.precondition)]
+            effects = tuple(e.bind(binding) for e in op.effects)
+            ground.append(Ground((op.name, args), {f: part for part in parts if (f := fact(part)) is not None},
+                                 frozenset(_given(effects, universe)), _negated(parts),
+                                 frozenset(str(e.atom) for e in effects if isinstance(e, Add)),
+                                 frozenset(_deleted(effects, universe))))
     return ground
 
 
 def reached(ground: list[Ground], state: State) -> set[str]:
     """Every fact the relaxation reaches from ``state`` (a fixpoint over ``ground``)."""
+    return _fixpoint(ground, state)[0]
+
+
+def _fixpoint(ground: list[Ground], state: State) -> tuple[set[str], list[Ground]]:
+    """The facts the relaxation reaches from ``state``, and the operators it reaches."""
     facts = {str(a) for a in state.atoms}
-    waiting = list(ground)
+    waiting, fired = list(ground), []
     changed = True
     while changed:
         changed, left = False, []
         for op in waiting:
-            if all(f in facts or holds(p, state) for f, p in op.needs.items()):
+            if _ready(op.needs, facts, state):
                 changed |= not op.gives <= facts
                 facts |= op.gives
+                fired.append(op)
             else:
                 left.append(op)
         waiting = left
-    return facts
+    return facts, fired
+
+
+def _ready(needs: dict[str, object], facts: set[str], state: State) -> bool:
+    return all(f in facts or holds(p, state) for f, p in needs.items())
+
+
+def never_applicable(ground: list[Ground], state: State, goal=None) -> tuple[list[Ground], list[tuple[Ground, str]]]:
+    """The operators of ``ground`` left once those that can never run are taken out, and
+    those taken out with the atom that stops them: each needs an atom false that no
+    remaining reachable operator deletes, and it holds in ``state`` or what else the
+    operator needs cannot be reached without an operator that surely adds it (repeated
+    until nothing more is taken out: a removed operator deletes nothing). ``goal``: a
+    pseudo-operator (``Ground``) for the goal, checked the same way (its removal is then in
+    the list)."""
+    alive, removed = list(ground), []
+    checked = [*ground, *([goal] if goal is not None else [])]
+    while True:
+        _, fired = _fixpoint(alive, state)
+        deletable = frozenset().union(*(op.deletes for op in fired))
+        without: dict[str, set[str]] = {}  # atom -> what is reached with no operator that surely adds it
+        out = []
+        for op in checked:
+            for atom in sorted(op.forbids - deletable):
+                if atom not in without and atom not in {str(a) for a in state.atoms}:
+                    without[atom] = reached([o for o in alive if atom not in o.adds], state)
+                if atom in {str(a) for a in state.atoms} or not _ready(op.needs, without[atom], state):
+                    out.append((op, atom))
+                    break
+        if not out:
+            return alive, removed
+        gone = {id(op) for op, _ in out}
+        alive = [op for op in alive if id(op) not in gone]
+        checked = [op for op in checked if id(op) not in gone]
+        removed += out
 
 
 def missing_goals(kb, state: State, facts: set[str]) -> list[tuple[str, object]]:
@@ -152,5 +222,14 @@ def refutation(kb, state: State) -> str | None:
     ground = ground_operators(kb)
     if ground is None:
         return None
-    missing = missing_goals(kb, state, reached(ground, state))
-    return f"relaxed-unreachable: {', '.join(str(p) for _, p in missing)}" if missing else None
+    parts = list(conjuncts(kb.task.goal))
+    goal = Ground(("goal", ()), {f: p for p in parts if (f := fact(p)) is not None}, frozenset(), _negated(parts))
+    alive, removed = never_applicable(ground, state, goal)
+    plain = {id(op) for op in _fixpoint(ground, state)[1]}  # named: those the plain relaxation had running
+    stopped = [f"{' '.join((op.key[0], *op.key[1]))} needs (not {atom})" for op, atom in removed if id(op) in plain]
+    because = f" (never applicable: {', '.join(stopped[:3])}{', ...' if len(stopped) > 3 else ''})" if stopped else ""
+    if any(op is goal for op, _ in removed):
+        atom = next(atom for op, atom in removed if op is goal)
+        return f"relaxed-unreachable: (not {atom}) with the rest of the goal{because}"
+    missing = missing_goals(kb, state, reached(alive, state))
+    return f"relaxed-unreachable: {', '.join(str(p) for _, p in missing)}{because}" if missing else None
