@@ -12,6 +12,9 @@ from kb_agent.commands._args import add_budget_arguments, add_engine_argument, a
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("domain", nargs="?", help="domain folder (or give --curriculum)")
     add_novelty_argument(parser, "a novelty to inject; repeat to stack them in order", default=[])
+    parser.add_argument("--remove", action="append", dest="novelty", metavar="NAME", type=lambda name: f"-{name}",
+                        help="a novelty in force that goes away at this stage (the world before it comes back); "
+                             "in order with --novelty (also written --novelty=-NAME)")
     parser.add_argument("--curriculum", help="a curriculum YAML file instead of DOMAIN and --novelty")
     parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS),
                         help="how the agent closes a gap (see docs/cli.md)")

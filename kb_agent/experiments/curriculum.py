@@ -1,7 +1,8 @@
 """Curricula: the order in which novelties are injected, as data.
 
 A curriculum file (YAML) names a domain folder and its stages; each stage adds novelties
-on top of those before (they stack, as in the paper: axe, then dynamite, then fire)::
+on top of those before (they stack, as in the paper: axe, then dynamite, then fire), or
+takes one in force away (``remove:``, the world without it comes back)::
 
     domain: domains/pogostick
     stages:
@@ -10,6 +11,7 @@ on top of those before (they stack, as in the paper: axe, then dynamite, then fi
       - novelty: fire
         episodes: 5        # task episodes the agent may learn in (default 3)
         confirm: 20        # then, if RL learned an executor, episodes it is used in (default 20)
+      - remove: fire       # the dynamite world again
 
 An optional ``sweep:`` block says who runs it and how it is measured (:class:`SweepSpec`);
 ``kb-agent sweep`` reads it, ``kb-agent run`` ignores it, and it is no part of a run's
@@ -22,7 +24,7 @@ from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-from pydantic import Field, field_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
 from kb_agent.agent.methods import LearningBudget, get_method
 from kb_agent.datafiles import DataModel, load
@@ -33,6 +35,7 @@ from kb_agent.resources import domain_dir, novelty_file, novelty_name
 class Stage(DataModel):
     # a novelty's name or file (resources.NOVELTY_RULE); None: the world as the domain folder describes it
     novelty: str | None = Field(None, min_length=1)
+    remove: str | None = Field(None, min_length=1)  # a novelty in force that goes away at this stage
     episodes: int = Field(3, ge=1)
     # an executor learned by RL passed its greedy test in the MDP posed at its failure, whose
     # starts are that failure's inventory on new maps; where plans on other maps reach it
@@ -45,7 +48,15 @@ class Stage(DataModel):
         """The stage's name (its knowledge folder, the provenance of what it learns): a novelty
         file's stem or a novelty's name, as one safe folder name; two stages of the same name
         are told apart by their index."""
+        if self.remove is not None:
+            return f"without_{novelty_name(self.remove)}"
         return "initial" if self.novelty is None else novelty_name(self.novelty)
+
+    @model_validator(mode="after")
+    def _one_change(self) -> Stage:
+        if self.novelty is not None and self.remove is not None:
+            raise ValueError("a stage adds a novelty or removes one, not both")
+        return self
 
 
 class SweepSpec(DataModel):
@@ -107,8 +118,23 @@ class Curriculum(DataModel):
     sweep: SweepSpec | None = Field(None, exclude=True)  # for kb-agent sweep; not part of a run's identity
 
     def novelties_at(self, index: int) -> list[str]:
-        """The novelties in force at stage ``index``: its own and every earlier one."""
-        return [s.novelty for s in self.stages[: index + 1] if s.novelty]
+        """The novelties in force at stage ``index``: its own and every earlier one, less those
+        a stage removed."""
+        active: list[str] = []
+        for stage in self.stages[: index + 1]:
+            if stage.novelty:
+                active.append(stage.novelty)
+            elif stage.remove:
+                active = [n for n in active if novelty_name(n) != novelty_name(stage.remove)]
+        return active
+
+    @model_validator(mode="after")
+    def _removes_what_is_in_force(self) -> Curriculum:
+        for index, stage in enumerate(self.stages):
+            if stage.remove and novelty_name(stage.remove) not in map(novelty_name, self.novelties_at(index - 1)):
+                raise ValueError(f"stage {index} removes {stage.remove!r}, which is not in force there "
+                                 f"(in force: {', '.join(self.novelties_at(index - 1)) or 'none'})")
+        return self
 
     def domain_dir(self) -> Path:
         return domain_dir(self.domain)
@@ -116,12 +142,17 @@ class Curriculum(DataModel):
 
 def from_novelties(domain: str | Path, novelties: list[str], episodes: int = 3, confirm: int = 20,
                    with_initial: bool = True) -> Curriculum:
-    """A curriculum of the plain world (optionally) then the novelties in order."""
-    if any(not str(n).strip() for n in novelties):  # else a stage with no novelty: the plain world again
+    """A curriculum of the plain world (optionally) then the novelties in order; a name with a
+    leading ``-`` (``-fire``) is a stage that removes that novelty."""
+    if any(not str(n).strip(" -") for n in novelties):  # else a stage with no novelty: the plain world again
         raise KBAgentError("--novelty: expected a novelty's name or the path of a .yaml file, got an empty name")
     stages = ([Stage(novelty=None, episodes=1, confirm=confirm)] if with_initial else [])
-    stages += [Stage(novelty=str(n), episodes=episodes, confirm=confirm) for n in novelties]
-    return Curriculum(domain=str(domain), stages=stages)
+    stages += [Stage(remove=str(n)[1:], episodes=episodes, confirm=confirm) if str(n).startswith("-")
+               else Stage(novelty=str(n), episodes=episodes, confirm=confirm) for n in novelties]
+    try:
+        return Curriculum(domain=str(domain), stages=stages)
+    except ValidationError as err:
+        raise KBAgentError(f"--novelty: {err.errors()[0]['msg'].removeprefix('Value error, ')}") from None
 
 
 def load_curriculum(path: str | Path) -> Curriculum:

@@ -119,7 +119,7 @@ def cost(runs: list[SweepRun]) -> Cost:
                             "schedule_episodes", "schedule_steps"), 0)
     for run in runs:
         budget, stages = run.config.learning_budget(), run.curriculum.stages
-        learning = len(stages) if not get_method(run.config.method).planning else sum(bool(s.novelty) for s in stages)
+        learning = len(stages) if not get_method(run.config.method).planning else sum(bool(s.novelty or s.remove) for s in stages)
         every = run.eval_every
         schedule = learning * (budget.total_steps // every) * run.config.eval_episodes if every else 0
         for name, value in (("stages", len(stages)), ("learning_stages", learning),
