@@ -31,6 +31,7 @@ def run(args: argparse.Namespace) -> int:
 
     from kb_agent.agent import Reporter
     from kb_agent.experiments.curriculum import from_novelties
+    from kb_agent.experiments.probes import read_forgetting
     from kb_agent.experiments.report import print_summary, write_report
     from kb_agent.experiments.runner import RunConfig, run_curriculum
 
@@ -45,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
                        engine=args.engine)
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=True), resume=True)
     print()
-    print_summary(results)
+    print_summary(results, read_forgetting(run_dir))
     for r in results[1:]:
         print(f"\nknowledge added by {r.stage}:\n{r.diff}")
     from kb_agent.experiments.knowledge_graph import draw_stages

@@ -37,6 +37,7 @@ def run(args: argparse.Namespace) -> int:
     from kb_agent.agent import Reporter
     from kb_agent.errors import KBAgentError
     from kb_agent.experiments.curriculum import from_novelties, load_curriculum
+    from kb_agent.experiments.probes import read_forgetting
     from kb_agent.experiments.report import print_summary, write_report
     from kb_agent.experiments.runner import RunConfig, run_curriculum
 
@@ -59,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     run_dir = Path(args.run_dir or Path("runs") / name)
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=not args.quiet),
                              resume=args.resume)
-    print_summary(results)
+    print_summary(results, read_forgetting(run_dir))
     report = write_report([run_dir], run_dir / "report.html")
     print(f"run directory: {run_dir}\nreport: {report}")
     return 0 if all(r.recovered for r in results) else 1

@@ -19,7 +19,7 @@ import warnings
 from pathlib import Path
 
 from kb_agent.errors import KBAgentError
-from kb_agent.experiments.probes import EPISODE_GIF
+from kb_agent.experiments.probes import EPISODE_GIF, read_forgetting
 from kb_agent.experiments.runner import StageResult, load_results, stage_dir
 from kb_agent.experiments.stats import joined
 
@@ -29,21 +29,30 @@ QUARTILES = (25, 75)
 BAND = "median; band: middle half of seeds"
 
 
-def print_summary(results: list[StageResult]) -> None:
+def print_summary(results: list[StageResult], forgetting: dict[str, float] | None = None) -> None:
+    """The run's table, a row per stage; ``forgetting`` (``forgetting.json``): the success of
+    the KB the curriculum ended with back in each earlier stage's world, its own column."""
     from rich.table import Table
 
     from kb_agent.terminal import console
 
     table = Table(title="knowledge growth, stage by stage")
-    for column in ("stage", "method", "jump-start", "env steps", "of them RL", "recovered", "eval success", "operators",
-                   "learned", "time"):
+    for column in ("stage", "method", "jump-start", "env steps", "of them RL", "recovered", "eval success",
+                   "final KB here", "operators", "learned", "time"):
         table.add_column(column)
     for r in results:
         jump = "-" if r.jump_start is None else f"{r.jump_start:.2f}"
         table.add_row(r.stage, r.method, jump, f"{r.env_steps:,}", f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
-                      f"{r.eval_success:.2f} / {r.eval_episodes}", str(r.operators),
+                      f"{r.eval_success:.2f} / {r.eval_episodes}", _after(r, forgetting), str(r.operators),
                       _learned(r), f"{r.wall_time:.0f} s")
     console().print(table)
+
+
+def _after(r: StageResult, forgetting: dict[str, float] | None) -> str:
+    """The final KB's success in stage ``r``'s world ("-" where it was not measured: the last
+    stage is its own world, or the check has not run)."""
+    value = (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
+    return "-" if value is None else f"{value:.2f}"
 
 
 def _learned(r: StageResult) -> str:
@@ -290,17 +299,20 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
              "white-space:pre-wrap}p.closed{margin-left:2em}</style></head><body><h1>kb-agent report</h1>"]
     parts += [_img(plot, "png", "max-width:100%", "plot") for plot in plots if plot]
     for name, results in runs.items():
+        run_dir = next(Path(d) for d in run_dirs if Path(d).name == name)
+        forgetting = read_forgetting(run_dir)
         parts.append(f"<h2>{html.escape(name)}</h2><table><tr><th>stage</th><th>novelties</th><th>jump-start</th>"
-                     "<th>env steps</th><th>of them RL</th><th>recovered</th><th>eval success</th><th>operators</th>"
-                     "<th>learned</th></tr>")
+                     "<th>env steps</th><th>of them RL</th><th>recovered</th><th>eval success</th>"
+                     "<th title='the KB the curriculum ended with, learning off, back in this stage&#39;s world'>"
+                     "final KB here</th><th>operators</th><th>learned</th></tr>")
         for r in results:
             jump = "-" if r.jump_start is None else f"{r.jump_start:.2f}"
             parts.append(f"<tr><td>{r.stage}</td><td>{', '.join(r.novelties) or '-'}</td><td>{jump}</td>"
                          f"<td>{r.env_steps:,}</td><td>{r.learning_steps:,}</td><td>{'yes' if r.recovered else 'no'}</td>"
-                         f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{r.operators}</td>"
-                         f"<td>{html.escape(_learned(r))}</td></tr>")
-        parts.append("</table><h3>knowledge growth</h3>")
-        run_dir = next(Path(d) for d in run_dirs if Path(d).name == name)
+                         f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{_after(r, forgetting)}</td>"
+                         f"<td>{r.operators}</td><td>{html.escape(_learned(r))}</td></tr>")
+        parts.append("</table><p>final KB here: the KB the curriculum ended with, learning off, on this stage's "
+                     "evaluation maps (backward transfer; the last stage is its own world)</p><h3>knowledge growth</h3>")
         graphs = _graphs([stage_dir(run_dir, r.index, r.stage) for r in results])
         for r in results:
             parts.append(f"<h4>{r.index:02d} {html.escape(r.stage)}</h4><pre>{html.escape(r.diff)}</pre>")
