@@ -157,26 +157,27 @@ def never_applicable(ground: list[Ground], state: State, goal=None) -> tuple[lis
     until nothing more is taken out: a removed operator deletes nothing). ``goal``: a
     pseudo-operator (``Ground``) for the goal, checked the same way (its removal is then in
     the list)."""
-    alive, removed = list(ground), []
-    checked = [*ground, *([goal] if goal is not None else [])]
+    alive, removed, start = list(ground), [], {str(a) for a in state.atoms}
     while True:
-        _, fired = _fixpoint(alive, state)
+        facts, fired = _fixpoint(alive, state)
         deletable = frozenset().union(*(op.deletes for op in fired))
         without: dict[str, set[str]] = {}  # atom -> what is reached with no operator that surely adds it
         out = []
-        for op in checked:
-            for atom in sorted(op.forbids - deletable):
-                if atom not in without and atom not in {str(a) for a in state.atoms}:
+        for op in [*fired, *([goal] if goal is not None else [])]:  # the others cannot run anyway
+            # an atom never true (not at the start, never given) is false for good: no bar
+            for atom in sorted(a for a in op.forbids - deletable if a in start or a in facts):
+                if atom not in without and atom not in start:
                     without[atom] = reached([o for o in alive if atom not in o.adds], state)
-                if atom in {str(a) for a in state.atoms} or not _ready(op.needs, without[atom], state):
+                if atom in start or not _ready(op.needs, without[atom], state):
                     out.append((op, atom))
                     break
         if not out:
             return alive, removed
         gone = {id(op) for op, _ in out}
         alive = [op for op in alive if id(op) not in gone]
-        checked = [op for op in checked if id(op) not in gone]
         removed += out
+        if goal is not None and id(goal) in gone:
+            return alive, removed
 
 
 def missing_goals(kb, state: State, facts: set[str]) -> list[tuple[str, object]]:
