@@ -30,19 +30,25 @@ class QuietReporter:
 
 
 class Reporter(QuietReporter):
-    """Prints each event as it happens, with a progress bar while a learner runs."""
+    """Prints each event as it happens, with a progress bar while a learner runs; not
+    ``verbose``, only warnings (on stderr)."""
 
     def __init__(self, verbose: bool = True) -> None:
         super().__init__()
         from rich.console import Console
 
         self.console = Console(highlight=False)
+        self.errors = Console(highlight=False, stderr=True)
         self.verbose = verbose
         self._progress = None
 
     def emit(self, kind: str, payload: Any) -> None:
         super().emit(kind, payload)
-        if kind == "plan" and self.verbose:
+        if kind == "warning":
+            (self.console if self.verbose else self.errors).print(f"[yellow]{kind}[/] {payload}")
+        elif not self.verbose:
+            return
+        elif kind == "plan":
             steps = " ".join(str(s) for s in payload.plan)
             cached = " (cached)" if payload.cached else ""
             self.console.print(f"[bold]plan[/] {len(payload.plan)} steps{cached}: {steps}")
@@ -50,7 +56,7 @@ class Reporter(QuietReporter):
             self.console.print(f"[bold red]diagnosis[/]\n{payload}")
         elif kind == "learned":
             self.console.print(f"[bold green]written back[/]\n{payload}")
-        elif kind in ("event", "warning") and (self.verbose or kind == "warning"):
+        elif kind == "event":
             self.console.print(f"[yellow]{kind}[/] {payload}")
         elif kind == "message":
             self.console.print(payload)
@@ -58,6 +64,8 @@ class Reporter(QuietReporter):
             self.console.print(f"[dim]{payload}[/]")
 
     def learning(self, label: str, total_steps: int):
+        if not self.verbose:
+            return super().learning(label, total_steps)
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
         self._progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(),

@@ -146,7 +146,9 @@ def test_a_stage_whose_evaluation_falls_short_is_not_recovered(tmp_path, capsys)
     assert code == 1 and stage["stage"] == "fence"
     assert stage["recovered"] is False and stage["eval_success"] < 0.99
     assert stage["jump_start"] == 0.0  # the KB the stage began with fails on its maps, before any learning
-    assert "not recovered" in capsys.readouterr().out
+    out, err = capsys.readouterr()
+    assert "not recovered" in err and "NO" in out  # --quiet: the warning on stderr, the table on stdout
+    assert "diagnosis" not in out and ":action" not in out  # and nothing else
 
 
 def test_how_a_gap_was_closed_reads_as_one_clause_with_what_was_written_back(pogostick_kb):
