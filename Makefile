@@ -11,10 +11,10 @@ demo: $(STAMP) java
 	$(VENV)/bin/kb-agent demo
 
 test: $(STAMP) java
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto
 
 test-slow: $(STAMP) java
-	$(PY) -m pytest -q -m slow
+	$(PY) -m pytest -q -n auto -m slow
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)

@@ -18,3 +18,10 @@ def pogostick_kb():
     from kb_agent.pddl import read_dir
 
     return read_dir(POGOSTICK)
+
+
+@pytest.fixture(autouse=True)
+def _no_terminal_width(monkeypatch):
+    """Output sized as on a pipe, whoever runs the suite: pytest-xdist's workers set COLUMNS=80,
+    a terminal sets its own; a test that wants a width sets COLUMNS itself."""
+    monkeypatch.delenv("COLUMNS", raising=False)

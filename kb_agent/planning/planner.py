@@ -216,16 +216,17 @@ class Planner:
     def _engine(self, domain: str, problem: str, limit: float, search: str):
         """One engine run by the backend, counted; within what is left before ``deadline``
         (none once it has passed), a timeout then told as the whole limit's."""
-        if self.deadline is not None:
-            limit = min(limit, self.deadline - time.perf_counter())
+        cut = self.deadline is not None and self.deadline - time.perf_counter() < limit
+        if cut:
+            limit = self.deadline - time.perf_counter()
             if limit <= 0:
                 self.timeouts += 1
                 return PlanStatus.TIMEOUT, [], self._past_deadline()
         self.engine_runs += 1
         answer = self.backend.solve(domain, problem, self.engine, limit, search)
         self.timeouts += answer[0] is PlanStatus.TIMEOUT
-        if answer[0] is PlanStatus.TIMEOUT and self.deadline is not None:
-            return PlanStatus.TIMEOUT, [], self._past_deadline()
+        if answer[0] is PlanStatus.TIMEOUT and cut and time.perf_counter() >= self.deadline:
+            return PlanStatus.TIMEOUT, [], self._past_deadline()  # the command's limit, not the search's, ran out
         return answer
 
     def _past_deadline(self) -> str:

@@ -58,7 +58,7 @@ def test_plan_json_is_one_document_with_the_plan(capsys):
 class TimedOut:
     """A planner that answers without an engine: no plan within its limit."""
 
-    def __init__(self, engine, timeout):
+    def __init__(self, engine, timeout, deadline=None):
         pass
 
     def solve(self, kb):

@@ -202,7 +202,7 @@ class Solved:
 
     engine_runs, seconds = 1, 0.5
 
-    def __init__(self, engine, timeout):
+    def __init__(self, engine, timeout, deadline=None):
         pass
 
     def solve(self, kb):
