@@ -14,6 +14,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 from dataclasses import asdict
 from pathlib import Path
 
@@ -87,6 +88,33 @@ def test_the_command_line_refuses_a_run_directory_in_use_with_exit_2(capsys, tmp
         code, err = run(capsys, "run", "pogostick", "--novelty", "double_logs", "--run-dir", str(run_dir))
         assert_one_clean_line(code, err, f"run directory {run_dir} is in use by process {os.getpid()}")
         assert contents(run_dir) == before and not (run_dir / "config.json").exists()
+
+
+def test_two_runs_at_once_on_one_directory_the_second_refused_the_first_as_a_lone_run(capsys, tmp_path):
+    """A real run holds its directory; a second ``run`` on it meanwhile is refused and writes
+    nothing, and the first ends with the metrics and knowledge of the same run alone."""
+    argv = ["run", "pogostick", "--eval-episodes", "2", "--quiet", "--resume"]  # two resumes, as a user would
+    shared, lone = tmp_path / "shared", tmp_path / "lone"
+    first = subprocess.Popen([sys.executable, "-m", "kb_agent", *argv, "--run-dir", str(shared)], cwd=ROOT,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        while first.poll() is None and not (shared / "lock").is_file():
+            time.sleep(0.05)
+        while first.poll() is None and not (shared / "lock").read_text().strip():
+            time.sleep(0.05)  # the lock is taken, then its holder's pid written
+        assert first.poll() is None, "the first run ended before the second could try"
+        code, err = run(capsys, *argv, "--run-dir", str(shared))
+        assert_one_clean_line(code, err, f"run directory {shared} is in use by process {first.pid}")
+        assert first.wait(300) == 0, first.stderr.read()
+    finally:
+        first.kill()
+    assert main([*argv, "--run-dir", str(lone)]) == 0
+    capsys.readouterr()
+    same = lambda d: [{k: v for k, v in json.loads(line).items() if k not in StageResult.MACHINE_DEPENDENT}  # noqa: E731
+                      for line in (d / "metrics.jsonl").read_text().splitlines()]
+    assert same(shared) == same(lone)
+    knowledge = lambda d: {str(p.relative_to(d)): p.read_text() for p in sorted((d / "knowledge").rglob("*.pddl"))}  # noqa: E731
+    assert knowledge(shared) == knowledge(lone)
 
 
 # --- 2. a resume never deletes a record -------------------------------------------------------
