@@ -11,7 +11,7 @@ takes one in force away (``remove:``, the world without it comes back)::
       - novelty: fire
         episodes: 5        # task episodes the agent may learn in (default 3)
         confirm: 20        # then, if RL learned an executor, episodes it is used in (default 20)
-      - remove: fire       # the dynamite world again
+      - remove: fire       # the world of the two before it again
 
 An optional ``sweep:`` block says who runs it and how it is measured (:class:`SweepSpec`);
 ``kb-agent sweep`` reads it, ``kb-agent run`` ignores it, and it is no part of a run's
@@ -143,7 +143,7 @@ class Curriculum(DataModel):
 def from_novelties(domain: str | Path, novelties: list[str], episodes: int = 3, confirm: int = 20,
                    with_initial: bool = True) -> Curriculum:
     """A curriculum of the plain world (optionally) then the novelties in order; a name with a
-    leading ``-`` (``-fire``) is a stage that removes that novelty."""
+    leading ``-`` (``-NAME``) is a stage that removes that novelty."""
     if any(not str(n).strip(" -") for n in novelties):  # else a stage with no novelty: the plain world again
         raise KBAgentError("--novelty: expected a novelty's name or the path of a .yaml file, got an empty name")
     stages = ([Stage(novelty=None, episodes=1, confirm=confirm)] if with_initial else [])

@@ -10,8 +10,8 @@ One thing deletes do tell is kept (:func:`never_applicable`): an atom no reachab
 deletes is, once true, true for good. An operator that needs it false can then run only
 where it was never made true: never, if it holds at the start; else only after operators
 that do not surely add it, so what else it needs must be reachable with those alone (a
-recipe that needs the table not on fire, where the only source of an ingredient sets it on
-fire and nothing reachable puts fires out).
+recipe that needs a station unharmed, where the only source of an ingredient harms the
+station and nothing reachable repairs it).
 
 A fact is a string node: an atom as PDDL (``(holding axe)``), or a count and a direction
 (``(inventory plank) up``).
