@@ -10,11 +10,12 @@ TORCH  := torch==2.13.0
 demo: $(STAMP) java
 	$(VENV)/bin/kb-agent demo
 
+# two pytest-xdist workers: the parallelism the suite was checked at, busy cores included
 test: $(STAMP) java
-	$(PY) -m pytest -q -n auto
+	$(PY) -m pytest -q -n 2
 
 test-slow: $(STAMP) java
-	$(PY) -m pytest -q -n auto -m slow
+	$(PY) -m pytest -q -n 2 -m slow
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || python3 -m venv $(VENV)
