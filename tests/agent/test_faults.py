@@ -8,13 +8,22 @@ import pytest
 
 from kb_agent.agent import Agent
 from kb_agent.errors import KBAgentError
-from kb_agent.planning import Planner
+from kb_agent.planning import Planner, PlanStatus
 from kb_agent.world import make_env
 from tests.conftest import POGOSTICK
 
 
+class TimesOut:
+    """A planner backend whose every search times out (real timeouts: tests/planning)."""
+
+    name = "times-out"
+
+    def solve(self, domain, problem, engine, timeout, search=""):
+        return PlanStatus.TIMEOUT, [], f"no plan within the {timeout:g} s timeout"
+
+
 def test_planner_timeout_is_a_logged_event(tmp_path):
-    agent = Agent.from_domain(POGOSTICK, planner=Planner(timeout=0.01))
+    agent = Agent.from_domain(POGOSTICK, planner=Planner(timeout=0.01, backend=TimesOut()))
     result = agent.run_episode(make_env(POGOSTICK), seed=0)
     assert not result.success
     assert any(e.startswith("planning timeout") for e in result.events)
