@@ -216,9 +216,10 @@ class Planner:
     def _engine(self, domain: str, problem: str, limit: float, search: str):
         """One engine run by the backend, counted; within what is left before ``deadline``
         (none once it has passed), a timeout then told as the whole limit's."""
-        cut = self.deadline is not None and self.deadline - time.perf_counter() < limit
+        left = None if self.deadline is None else self.deadline - time.perf_counter()
+        cut = left is not None and left < limit
         if cut:
-            limit = self.deadline - time.perf_counter()
+            limit = left
             if limit <= 0:
                 self.timeouts += 1
                 return PlanStatus.TIMEOUT, [], self._past_deadline()
