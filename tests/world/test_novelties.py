@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from world_helpers import NOVELTIES, ROOT, make, with_requirements
-from kb_agent.world import build_world, load_novelty
+from world_helpers import NOVELTIES, ROOT, make, shipped_novelty, with_requirements
+from kb_agent.world import build_world
 
 
 def start(novelties, **options):
@@ -20,7 +20,7 @@ def act(env, name):
 
 @pytest.mark.parametrize("name", NOVELTIES)
 def test_ground_truth_matches_the_patched_world(name):
-    novelty = load_novelty(name)
+    novelty = shipped_novelty(name)
     domain = ROOT / "domains" / novelty.world
     base, world = build_world(domain), build_world(domain, with_requirements(name))
     truth = novelty.ground_truth

@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from world_helpers import NOVELTIES, TRADING_PLAN, executors, make, run_plan
-from kb_agent.world import load_novelty
+from world_helpers import NOVELTIES, TRADING_PLAN, executors, make, run_plan, shipped_novelty
 
 AIR, TREE, TABLE = {"from": "air", "to": "tree"}, "tree", "crafting_table"
 
@@ -47,7 +46,7 @@ BAKERY_PLAN = [
 
 
 # Each world's plan its novelties' ground truths are about.
-PLANS = {"pogostick": POGOSTICK_PLAN, "trading": TRADING_PLAN}
+PLANS = {"pogostick": POGOSTICK_PLAN, "trading": TRADING_PLAN, "bakery": BAKERY_PLAN}
 
 
 @pytest.mark.parametrize("domain,plan", [("pogostick", POGOSTICK_PLAN),
@@ -66,7 +65,7 @@ def test_plan_reaches_goal_on_100_seeds(domain, plan):
     (["axe_to_break"], "break"), (["dynamite"], "craft_pogo_stick"),
     (["dynamite", "fire"], "craft_pogo_stick"), (["axe_to_break", "dynamite", "fire"], "break")])
 def test_first_novelties_fail_at_expected_operator(novelties, expected):
-    assert load_novelty(novelties[-1]).ground_truth.expected_failure == expected or len(novelties) == 3
+    assert shipped_novelty(novelties[-1]).ground_truth.expected_failure == expected or len(novelties) == 3
     env, mapping = make("pogostick", novelties), executors("pogostick")
     for seed in range(100):
         failed, info = run_plan(env, POGOSTICK_PLAN, mapping, seed)
@@ -121,11 +120,11 @@ def replay_until_it_works(env, solution, tries: int = 30) -> bool:
     return any([step_named(env, action)[-1]["action_effect"] for action in solution][-1] for _ in range(tries))
 
 
-@pytest.mark.parametrize("name", [n for n in NOVELTIES if load_novelty(n).ground_truth.expected_failure])
+@pytest.mark.parametrize("name", [n for n in NOVELTIES if shipped_novelty(n).ground_truth.expected_failure])
 def test_solution_recovers_from_failure_state(name):
     """From where the plan fails, the ground truth's solution makes the failed step work
     (where the map has the room it needs; for a chance failure, repeated)."""
-    novelty = load_novelty(name)
+    novelty = shipped_novelty(name)
     stack = [*novelty.requires, name]
     plan, mapping = PLANS[novelty.world], executors(novelty.world)
     env, solution = make(novelty.world, stack), novelty.ground_truth.solution
@@ -136,7 +135,7 @@ def test_solution_recovers_from_failure_state(name):
             continue
         assert failed == novelty.ground_truth.expected_failure, f"seed {seed}: {failed} failed"
         if name == "fire":  # get the iron first (dynamite's solution) so the blast sets the fire
-            for action in load_novelty("dynamite").ground_truth.solution[:-2]:
+            for action in shipped_novelty("dynamite").ground_truth.solution[:-2]:
                 info = step_named(env, action)[-1]
             assert info["states"] == {"crafting_table": ["on_fire"]}
         if name in BY_CHANCE:

@@ -8,11 +8,10 @@ from dataclasses import replace
 
 import pytest
 
-from world_helpers import ROOT, TRADING_PLAN, executors, make, run_plan, run_plan_steps
+from world_helpers import ROOT, TRADING_PLAN, executors, make, run_plan, run_plan_steps, shipped_novelty
 from kb_agent.kb import FluentRef
 from kb_agent.pddl import read_dir
 from kb_agent.planning import Planner, PlanStatus
-from kb_agent.world import load_novelty
 
 TRADING = ROOT / "domains" / "trading"
 MAPPING = executors("trading")
@@ -98,7 +97,7 @@ ALWAYS = {
 @pytest.mark.parametrize("name", list(ALWAYS))
 def test_the_plan_fails_where_the_ground_truth_says(name):
     index, reason = ALWAYS[name]
-    assert TRADING_PLAN[index][0] == load_novelty(name).ground_truth.expected_failure
+    assert TRADING_PLAN[index][0] == shipped_novelty(name).ground_truth.expected_failure
     env = make("trading", [name])
     for seed in range(100):
         failed, info = run_plan_steps(env, TRADING_PLAN, MAPPING, seed)
@@ -183,7 +182,7 @@ def test_two_rooms_fail_the_plan_exactly_where_it_needs_the_other_room():
 
 def test_two_rooms_always_connect_through_the_opened_door():
     env = make("trading", ["two_rooms"])
-    solution = load_novelty("two_rooms").ground_truth.solution
+    solution = shipped_novelty("two_rooms").ground_truth.solution
     for seed in range(40):
         _, info = env.reset(seed=seed)
         assert info["world"]["door"] == 1 and info["world"]["wall"] == 44 + 9  # the dividing wall

@@ -15,20 +15,27 @@ from kb_agent.world import load_novelty, make_env
 
 ROOT = Path(__file__).resolve().parents[2]
 DOMAINS = sorted(p.parent.name for p in (ROOT / "domains").glob("*/world.yaml"))
-NOVELTIES = sorted(p.stem for p in (ROOT / "novelties").glob("*.yaml"))
+# every novelty file shipped: the shared ones and each domain's own (names are unique over all)
+SOURCES = {p.stem: p for p in [*(ROOT / "novelties").glob("*.yaml"), *(ROOT / "domains").glob("*/novelties/*.yaml")]}
+NOVELTIES = sorted(SOURCES)
+
+
+def shipped_novelty(name: str):
+    """The shipped novelty of a name, wherever it is kept."""
+    return load_novelty(SOURCES[name])
 
 
 def with_requirements(name: str) -> list[str]:
     """The novelty preceded by everything it requires, in order."""
     chain: list[str] = []
-    for required in load_novelty(name).requires:
+    for required in shipped_novelty(name).requires:
         chain += [n for n in with_requirements(required) if n not in chain]
     return [*chain, name]
 
 
 # (domain, novelty stack) for every world the tests run on: each novelty in its own world
 CURRICULUM = ["axe_to_break", "dynamite", "fire"]
-WORLDS = [(d, []) for d in DOMAINS] + [(load_novelty(n).world, with_requirements(n)) for n in NOVELTIES] \
+WORLDS = [(d, []) for d in DOMAINS] + [(shipped_novelty(n).world, with_requirements(n)) for n in NOVELTIES] \
     + [("pogostick", CURRICULUM)]
 WORLD_IDS = [d if not n else f"{d}+{'+'.join(n)}" for d, n in WORLDS]
 
