@@ -97,6 +97,7 @@ NEEDS_ROOM = {
     "trade_at_arms_length": open_behind(1, 0),   # a free cell to step back into
     "crowded_saplings": open_behind(1, 1),       # free 3x3 around the cell behind
     "crowded_saplings_wide": open_behind(3, 2),  # free 5x5 around the cell 3 behind
+    "sown_wheat": open_behind(1, 1),             # free 3x3 around the cell behind, to sow in
 }
 # Failures by chance: the plan may also succeed, and the solution, repeated, recovers.
 BY_CHANCE = {"busy_trader", "wandering_trader"}
