@@ -97,12 +97,16 @@ NEEDS_ROOM = {
     "trade_at_arms_length": open_behind(1, 0),   # a free cell to step back into
     "crowded_saplings": open_behind(1, 1),       # free 3x3 around the cell behind
     "crowded_saplings_wide": open_behind(3, 2),  # free 5x5 around the cell 3 behind
+    "build_table": open_behind(1, 1),            # free 3x3 around the cell behind, for the table
+    "rubber_saplings": open_behind(1, 0),        # a free cell behind to plant in
 }
 # Failures by chance: the plan may also succeed, and the solution, repeated, recovers.
 BY_CHANCE = {"busy_trader", "wandering_trader"}
-# Where the plan may also succeed: two_rooms where the agent's room holds all it needs, and
-# the chance ones where the draws favour it (tests/world/test_trading.py checks how often).
-SOME_MAPS = {"two_rooms", *BY_CHANCE}
+# Where the plan may also succeed: two_rooms where the agent's room holds all it needs,
+# thorny_table where a tree the plan fells stood beside the table (its cell opens the ring of
+# thorns), and the chance ones where the draws favour it (tests/world/test_trading.py checks
+# how often).
+SOME_MAPS = {"two_rooms", "thorny_table", *BY_CHANCE}
 
 
 def replay(env, solution) -> str | None:
