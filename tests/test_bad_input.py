@@ -97,7 +97,7 @@ def test_a_folder_where_a_file_is_expected(capsys, tmp_path):
 def test_a_mistyped_domain_writes_nothing(capsys, tmp_path):
     run_dir = tmp_path / "run"
     assert_one_clean_line(*run(capsys, "run", str(tmp_path / "pogostik"), "--run-dir", str(run_dir)),
-                          "no such domain folder; shipped domains: bakery, pogostick, trading")
+                          "no such domain folder; shipped domains: bakery, pogostick, pottery, trading")
     assert not run_dir.exists()
 
 

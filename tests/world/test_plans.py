@@ -45,14 +45,25 @@ BAKERY_PLAN = [
 ]
 
 
+# The plan ENHSP returned for domains/pottery.
+POTTERY_PLAN = [
+    ("approach", {"from": "air", "to": "clay_pit"}), ("dig", {}), ("dig", {}),
+    ("approach", {"from": "clay_pit", "to": "tree"}), ("chop", {}),
+    ("approach", {"from": "air", "to": "wheel"}), ("select", {"from": "air", "item": "wood"}), ("shape", {}),
+    ("approach", {"from": "wheel", "to": "feldspar"}), ("grind", {}),
+    ("approach", {"from": "feldspar", "to": "kiln"}), ("fire", {}), ("dip", {}),
+]
+
+
 # Each world's plan its novelties' ground truths are about.
-PLANS = {"pogostick": POGOSTICK_PLAN, "trading": TRADING_PLAN, "bakery": BAKERY_PLAN}
+PLANS = {"pogostick": POGOSTICK_PLAN, "trading": TRADING_PLAN, "bakery": BAKERY_PLAN, "pottery": POTTERY_PLAN}
 
 
 @pytest.mark.parametrize("domain,plan", [("pogostick", POGOSTICK_PLAN),
                                          ("pogostick", ENHSP_POGOSTICK_PLAN),
-                                         ("bakery", BAKERY_PLAN), ("trading", TRADING_PLAN)],
-                         ids=["hand", "enhsp", "bakery", "trading"])
+                                         ("bakery", BAKERY_PLAN), ("trading", TRADING_PLAN),
+                                         ("pottery", POTTERY_PLAN)],
+                         ids=["hand", "enhsp", "bakery", "trading", "pottery"])
 def test_plan_reaches_goal_on_100_seeds(domain, plan):
     env, mapping = make(domain), executors(domain)
     for seed in range(100):
