@@ -87,8 +87,8 @@ def novelty_file(name_or_path: str | Path, domain: str | Path | None = None) -> 
                               f"write ./{text} for the file", file=text)
         return Path(text)
     if found is None:
-        where = f" in {local}/" if local is not None else ""
-        raise SourceError(f"no such novelty{where}; shipped novelties: {', '.join(shipped_novelties())} "
+        own = f" in {local}/ ({', '.join(sorted(p.stem for p in local.glob('*.yaml')))})" if local is not None else ""
+        raise SourceError(f"no such novelty{own}; shipped novelties: {', '.join(shipped_novelties())} "
                           "(or give the path of a .yaml file)", file=text)
     return found
 

@@ -104,7 +104,8 @@ def test_a_mistyped_domain_writes_nothing(capsys, tmp_path):
 def test_an_unknown_novelty_writes_nothing(capsys, tmp_path):
     run_dir = tmp_path / "run"
     code, err = run(capsys, "run", "pogostick", "--novelty", "axe_to_brake", "--run-dir", str(run_dir))
-    assert_one_clean_line(code, err, "axe_to_brake: no such novelty; shipped novelties:")
+    assert_one_clean_line(code, err, "axe_to_brake: no such novelty in ")
+    assert "shipped novelties: axe_to_break," in err
     assert not run_dir.exists()
 
 

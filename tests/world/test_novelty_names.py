@@ -5,6 +5,7 @@ file's stem, as one safe folder name."""
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -117,7 +118,7 @@ def test_a_name_is_looked_up_in_the_domains_own_novelties_first(tmp_path):
     assert build_world(folder, ["double_logs"]).novelties == ["own_logs"]
     assert build_world(folder, ["axe_to_break"]).novelties == ["axe_to_break"]  # else the shipped one
     assert build_world("pogostick", ["double_logs"]).novelties == ["double_logs"]
-    with pytest.raises(SourceError, match=f"no such novelty in {folder / 'novelties'}/; shipped novelties: "):
+    with pytest.raises(SourceError, match=re.escape(f"no such novelty in {folder / 'novelties'}/ (") + r"[^)]*\bmine\b[^)]*\); shipped novelties: "):
         novelty_file("nope", folder)
 
 
