@@ -53,9 +53,17 @@ class Session:
         self.obs, self.info = self.env.reset(seed=seed, options=options)
         self.steps, self.done = 0, False
 
+    _read: tuple | None = field(default=None, repr=False, compare=False)  # (info, KB names, its state)
+
     @property
     def state(self) -> State:
-        return self.detector.state(self.info)
+        """The symbolic state of the last info, read once per info and the KB's names (the KB
+        may learn a name between two reads of one info)."""
+        kb = self.detector.kb
+        names = (tuple(kb.entities), tuple(kb.predicates), tuple(kb.fluents))
+        if self._read is None or self._read[0] is not self.info or self._read[1] != names:
+            self._read = (self.info, names, self.detector.state(self.info))
+        return self._read[2]
 
     def step(self, action: str) -> bool:
         """Take a named action; False when this world has no such action."""

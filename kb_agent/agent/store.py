@@ -168,14 +168,16 @@ class ExecutorStore:
                 self.kb.set_operator_meta(name, executor=f"executors/{name}.pt")
 
     def load(self, directory: Path) -> None:
-        """Executors for the observed and learned operators of a KB read from ``directory``."""
-        from kb_agent.learning import load_learner
-
+        """Executors for the observed and learned operators of a KB read from ``directory``
+        (torch is imported only when one has a checkpoint: a KB of observed operators loads
+        without it)."""
         for name, op in self.kb.operators.items():  # disabled ones too: a world they held in may come back
             if op.meta.action is not None:
                 self.bind_observed(name)
             if op.meta.executor is None:
                 continue
+            from kb_agent.learning import load_learner
+
             learner = load_learner(inside(directory, op.meta.executor, file=str(directory / "domain.pddl")))
             evidence = Evidence.load(directory / "executors" / f"{name}.evidence.json")
             self.add_learned(name, learner, evidence, [])

@@ -14,7 +14,7 @@ import hashlib
 import json
 import re
 import time
-from collections import Counter
+from collections import Counter, deque
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
@@ -73,6 +73,28 @@ def uncommented(text: str) -> str:
 _COMMENT = re.compile(r";[^\n]*")
 
 
+class DomainTexts:
+    """A KB's domain as the engine reads it (:func:`uncommented`), kept for the last few KBs
+    written: the KB's parts are immutable, so a KB made of the very same part objects (its
+    name, declared requirements, types, entities, predicates, fluents, raw sections,
+    operators and goal: all the text depends on) has the same text. An unchanged KB is then
+    not written again for every episode's plan, nor its requirements worked out again."""
+
+    def __init__(self, size: int = 8):
+        self._kept: deque[tuple[tuple, str]] = deque(maxlen=size)
+
+    def text(self, kb: KnowledgeBase) -> str:
+        parts = (kb.domain, kb.declared_requirements, kb.task.goal, *kb.types.values(), None,
+                 *kb.entities.values(), None, *kb.predicates.values(), None, *kb.fluents.values(), None,
+                 *kb.raw_sections, None, *kb.operators.values())
+        for kept, text in self._kept:
+            if len(kept) == len(parts) and all(a is b for a, b in zip(kept, parts)):
+                return text
+        text = uncommented(format_domain(kb))
+        self._kept.append((parts, text))
+        return text
+
+
 class Planner:
     """A one-shot planner over a KnowledgeBase.
 
@@ -106,6 +128,7 @@ class Planner:
         self.patience = max(self.timeout, float(patience or 0.0))
         self.deadline = deadline  # a time.perf_counter() no engine call runs past (None: none)
         self.cache = cache if cache is not None else PlanCache()
+        self._domains = DomainTexts()
         self.calls = 0  # plans asked for (cached answers included)
         self.engine_runs = self.timeouts = 0  # calls to the engine; of them, calls that timed out
         self.refuted = 0  # plans asked for that the relaxation proved unsolvable, no engine asked
@@ -140,7 +163,7 @@ class Planner:
         UP cannot take is left out of the problem text, and the result warns that it was."""
         warning = metric_warning(kb)
         start = kb.task.init if init is None else init
-        domain, problem = format_domain(kb), format_problem(kb, init, metric=warning is None)
+        domain, problem = self._domains.text(kb), format_problem(kb, init, metric=warning is None)
         # an optimal engine's answer on the projection need not be optimal on the model
         projecting = not self.profile.optimal
         alternative = (lambda: self._projected(kb, problem, start)) if projecting else None
