@@ -53,6 +53,10 @@ class RunConfig:
     planner_patience: float = 60.0
     max_steps: int = 400  # env steps per task episode
     engine: str = "enhsp"  # the UP planning engine (any one-shot planner UP has installed)
+    # the probes a run's report shows and its metrics do not need, each a fresh agent on many
+    # maps: jump-start (off: ``jump_start`` is None), the episode GIF, forgetting.json; what
+    # the stages learn and measure is the same either way
+    extras: bool = True
 
     def __post_init__(self) -> None:
         get_method(self.method)
@@ -60,6 +64,8 @@ class RunConfig:
             value = getattr(self, name)
             if not isinstance(value, int) or value < least:
                 raise KBAgentError(f"run setting {name} must be an integer >= {least}, got {value!r}")
+        if not isinstance(self.extras, bool):
+            raise KBAgentError(f"run setting extras must be true or false, got {self.extras!r}")
         if not isinstance(self.engine, str) or not self.engine.strip():
             raise KBAgentError(f"run setting engine must name a planning engine, got {self.engine!r}")
         if not 0 < self.planner_timeout <= self.planner_patience:
@@ -121,16 +127,18 @@ def _run(curriculum: Curriculum, config: RunConfig, run_dir: Path, reporter: Qui
             continue
         novelties = curriculum.novelties_at(index)
         began = stage_dir(run_dir, index - 1, results[-1].stage) if results else domain
-        jump = probe_success(began, make_env(domain, novelties, max_steps=config.max_steps), index, config, probes)
+        jump = (probe_success(began, make_env(domain, novelties, max_steps=config.max_steps), index, config, probes)
+                if config.extras else None)
         env = make_env(domain, novelties, max_steps=config.max_steps)
         result = run_stage(agent, env, index, stage, novelties, config, reporter)
         result.jump_start = jump
         out = stage_dir(run_dir, index, stage.label)
         save_knowledge(agent, out, domain, previous=results[-1] if results else None, result=result)
-        film_episode(out, domain, novelties, index, config, probes, out / EPISODE_GIF)
+        if config.extras:
+            film_episode(out, domain, novelties, index, config, probes, out / EPISODE_GIF)
         results.append(result)
         append_record(run_dir / "metrics.jsonl", asdict(result))
-    if len(results) > 1:
+    if config.extras and len(results) > 1:
         last = results[-1]
         measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, probes)
     return results
