@@ -17,6 +17,8 @@ TARGETS: dict[str, tuple[str, str]] = {
               "precision and recall of the operators learned per novelty against the world's rules"),
     "refused": ("kb_agent.commands.bench.refused",
                 "a run's KB on the maps where an env action does nothing at the start (its executors' rare case)"),
+    "suite": ("kb_agent.commands.bench.suite",
+              "every shipped novelty of every world on N seeds: recovered, 0 RL, env steps, scores per world"),
     "curriculum": ("kb_agent.commands.bench.curriculum",
                    "statistics over seeds of a sweep: median, mean, 95% bootstrap CI per novelty and method"),
 }
