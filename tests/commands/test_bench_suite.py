@@ -17,6 +17,7 @@ from kb_agent.experiments.rundir import StageResult
 from kb_agent.experiments.runner import RunConfig, load_results, run_curriculum
 from kb_agent.experiments.scoring import Ratio, StageScore, score_run
 from kb_agent.experiments.sweep import RunOutcome, grid
+from kb_agent.resources import shipped_domains
 from kb_agent.world import load_novelty
 from tests.conftest import ROOT
 
@@ -52,7 +53,7 @@ def test_a_domain_folders_own_novelties_are_in_the_suite_and_a_name_twice_is_ref
 
 
 @pytest.mark.parametrize("options,message", [
-    (["--world", "atlantis"], "no such world; shipped worlds: bakery, pogostick, trading"),
+    (["--world", "atlantis"], f"no such world; shipped worlds: {', '.join(shipped_domains())}"),
     (["--novelty", "dragons"], "no such shipped novelty; shipped: pogostick: axe_to_break"),
     (["--world", "trading", "--novelty", "fire"], "a novelty of pogostick, not of --world trading"),
 ])
