@@ -1,68 +1,117 @@
-"""Amount experiments: the failed operator tried again carrying more of what it consumes.
+"""Amount experiments: the refused step tried again carrying more of what it consumes.
 
-A novelty may raise how much of an ingredient an action takes (8 sticks for a pogo stick, not
-4). The world then refuses the operator where the KB's precondition holds, and nothing new is
-there to face or hold: the one hypothesis left that the KB can state is that the amounts are
-wrong. The experiment's context is the operator's precondition with every count it lowers
-raised to ``factor`` times its threshold (2, then 4), reached with the planner (the KB's
-own operators gather the ingredients); there the operator's action is tried once. If it
-works, the outcome shows the true amounts (a count that fell by 8 was at least 8), and the
-action models learn it from that one transition.
+A novelty may raise how much of an ingredient an action takes. The world then refuses the
+operator where the KB's precondition holds, and nothing new is there to face or hold: one
+hypothesis the KB can state is that the amounts are wrong. The experiment's context is the
+failed grounding's precondition with every lower bound on a count its effects lower raised,
+reached with the planner (the KB's own operators gather the ingredients); there the action is
+tried once. If it works, the outcome shows the true amounts (a count that fell by 8 was at
+least 8), and the action models learn them from that one transition.
 
-Only operators without parameters carried out by one env action are probed, each factor
-once per impasse. Nothing here knows any item's name.
+How much more is a search, not a factor. Each count starts from its *base*, the most of it
+that was carried when the step was refused (never below the KB's bound), and is raised by
+``d`` units of the largest base, in proportion: ``ceil(base * (B + d) / B)``, so one unit
+of the largest count is the finest step, and every count grows alike. ``d`` doubles (1, 2,
+4, ...) while the world refuses in a context the planner reached, until a context is out of
+reach (no plan: the world cannot supply that much, as far as the KB knows); then ``d`` is
+bisected between the largest refused and the smallest out of reach. A search ends when the
+action works, when no ``d`` is left between the two, or at the impasse's end. So a
+requirement ``n`` times the KB's is found in about ``log2((n - 1) * B)`` experiments, and an
+amount the world cannot supply costs as many plans, not env steps.
+
+Any operator carried out by one env action is searched, parameters bound as in the failed
+step. Nothing here knows any item's name.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-from kb_agent.agent.store import ExecutorStore
-from kb_agent.kb import And, Compare, Formula, KnowledgeBase, Num, NumericEffect, conjuncts
-
-FACTORS = (2, 4)  # how much more of each consumed item is tried, in turn
+from kb_agent.agent.sources import Impasse, ProbeOutcome, one_action
+from kb_agent.kb import And, Compare, FluentRef, Formula, KnowledgeBase, Num, NumericEffect, State, conjuncts
 
 
 @dataclass(frozen=True)
 class AmountProbe:
-    """Try ``operator``'s ``action`` where each count it lowers is ``factor`` times its need."""
+    """Try ``operator``'s ``action`` where each count it lowers is raised ``step`` units."""
 
     operator: str
     action: str
-    factor: int
+    step: int
     context: Formula
 
     def __str__(self) -> str:
-        return f"{self.action} carrying {self.factor}x what {self.operator} consumes (does it need more?)"
+        return f"{self.action} carrying {self.step} unit(s) more of what {self.operator} consumes (does it need more?)"
 
 
-def raised(kb: KnowledgeBase, name: str, factor: int) -> Formula | None:
-    """``name``'s precondition with each lower bound on a count its effects lower multiplied
-    by ``factor`` (None: it lowers no count it requires)."""
+def bases(kb: KnowledgeBase, name: str, args: tuple[str, ...], before: State | None) -> dict[FluentRef, int]:
+    """The counts the grounding's effects lower and its precondition bounds below, each with
+    the most of it known to be refused: the bound, or what ``before`` carried if more."""
     op = kb.operators[name]
-    lowered = {e.fluent for e in op.effects if isinstance(e, NumericEffect) and e.op == "decrease"}
-    parts, changed = [], False
-    for part in conjuncts(op.precondition):
+    binding = op.binding(args)
+    lowered = {e.fluent.bind(binding) for e in op.effects if isinstance(e, NumericEffect) and e.op == "decrease"}
+    found = {}
+    for part in conjuncts(op.precondition.bind(binding)):
         if (isinstance(part, Compare) and part.op == ">=" and part.left in lowered and isinstance(part.right, Num)
                 and part.right.value > 0):
-            part, changed = Compare(">=", part.left, Num(part.right.value * factor)), True
+            seen = before.values.get(part.left, 0) if before is not None else 0
+            found[part.left] = max(math.ceil(part.right.value), int(seen))
+    return found
+
+
+def raised(kb: KnowledgeBase, name: str, args: tuple[str, ...], base: dict[FluentRef, int], step: int) -> Formula:
+    """The grounding's precondition with each count of ``base`` at least
+    ``ceil(base * (B + step) / B)``, B the largest base."""
+    op = kb.operators[name]
+    largest = max(base.values())
+    parts = []
+    for part in conjuncts(op.precondition.bind(op.binding(args))):
+        if isinstance(part, Compare) and part.op == ">=" and part.left in base:
+            part = Compare(">=", part.left, Num(math.ceil(base[part.left] * (largest + step) / largest)))
         parts.append(part)
-    return And(tuple(parts)) if changed else None
+    return And(tuple(parts))
 
 
-def next_amount(kb: KnowledgeBase, store: ExecutorStore, failed: str, made: set[tuple[str, int]]) -> AmountProbe | None:
-    """The next amount experiment on the failed operator not ``made`` yet (it joins ``made``)."""
-    op = kb.operators.get(failed)
-    executor = store.get(failed) if op is not None and not op.params else None
-    actions = executor.actions(()) if executor is not None else []
-    if len(actions) != 1:
-        return None
-    for factor in FACTORS:
-        context = raised(kb, failed, factor)
-        if context is not None and (failed, factor) not in made:
-            made.add((failed, factor))
-            return AmountProbe(failed, actions[0], factor, context)
-    return None
+class AmountSource:
+    """The amount search on the refused step (see the module docstring), per impasse."""
+
+    kind, lifelong = "amount", False
+
+    def __init__(self) -> None:
+        self.refused = 0  # the largest step tried where the world refused
+        self.beyond: int | None = None  # the smallest step whose context was out of reach
+        self.done = False  # the action worked: the models know the amounts now
+        self.detoured: set[int] = set()  # steps whose way there surprised once
+
+    def next_step(self) -> int | None:
+        if self.done:
+            return None
+        if self.beyond is None:
+            return max(1, 2 * self.refused)
+        middle = (self.refused + self.beyond) // 2
+        return middle if middle > self.refused else None
+
+    def candidates(self, impasse: Impasse) -> list[AmountProbe]:
+        failure = impasse.failure
+        if failure is None or failure.operator not in impasse.kb.operators:
+            return []
+        action = one_action(impasse.kb, impasse.store, failure.operator, failure.args)
+        base = bases(impasse.kb, failure.operator, failure.args, failure.before)
+        step = self.next_step()
+        if action is None or not base or step is None:
+            return []
+        return [AmountProbe(failure.operator, action, step, raised(impasse.kb, failure.operator, failure.args, base, step))]
+
+    def observe(self, probe: AmountProbe, outcome: ProbeOutcome) -> None:
+        if not outcome.reached and outcome.planned and probe.step not in self.detoured:
+            self.detoured.add(probe.step)  # surprised on the way: the same step once more
+        elif not outcome.reached:
+            self.beyond = probe.step if self.beyond is None else min(self.beyond, probe.step)
+        elif outcome.effect:
+            self.done = True
+        else:
+            self.refused = max(self.refused, probe.step)
 
 
-__all__ = ["FACTORS", "AmountProbe", "next_amount", "raised"]
+__all__ = ["AmountProbe", "AmountSource", "bases", "raised"]

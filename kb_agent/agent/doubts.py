@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from kb_agent.agent.action_models.rules import Condition, Rule, implied_conditions
+from kb_agent.agent.sources import Impasse, ProbeOutcome
 from kb_agent.kb import And, Formula
 
 
@@ -66,4 +67,21 @@ def next_doubt(rules: list[Rule], actions: set[str], anchored: set[str], made: s
     return None
 
 
-__all__ = ["DoubtProbe", "doubt_probes", "negation", "next_doubt"]
+class DoubtSource:
+    """Doubt experiments on the rules of the actions worth experimenting with, each doubt
+    once in the agent's life (a condition settled stays settled)."""
+
+    kind, lifelong = "doubt", True
+
+    def __init__(self) -> None:
+        self.made: set[tuple] = set()
+
+    def candidates(self, impasse: Impasse) -> list[DoubtProbe]:
+        return [probe for probe in doubt_probes(impasse.rules, impasse.worth(), {impasse.names.facing})
+                if probe.key not in self.made]
+
+    def observe(self, probe: DoubtProbe, outcome: ProbeOutcome) -> None:
+        self.made.add(probe.key)
+
+
+__all__ = ["DoubtProbe", "DoubtSource", "doubt_probes", "negation", "next_doubt"]

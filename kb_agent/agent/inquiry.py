@@ -37,11 +37,9 @@ from dataclasses import replace
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.action_models.closing import Gate, ModelGaps, explains, observed
 from kb_agent.agent.action_models.rules import suspicions
-from kb_agent.agent.amounts import next_amount
 from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import diagnose
-from kb_agent.agent.doubts import next_doubt
 from kb_agent.agent.executors import (
     ScriptedExecutor, Session, groundings, lifted_template, template_match, template_params,
 )
@@ -52,8 +50,9 @@ from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.agent.roles import next_probe, run_probe
+from kb_agent.agent.sources import Impasse, run_probe, sources
 from kb_agent.kb import And, Atom, Equals, FluentRef, KnowledgeBase, Or, Provenance, State, conjuncts, walk
+from kb_agent.kb.reachability import depth, fact_layers, ground_operators
 from kb_agent.planning import Planner
 
 REPLAN_EVERY = 5  # experiments between plans when the models did not change (the state did)
@@ -73,7 +72,8 @@ class Inquiry:
         self._spared: dict[str, tuple[dict[str, str], ...]] = {}  # their failed groundings (see _scopes)
         self._gates: dict[str, Gate] = {}  # what blocks lifted operators, for all their groundings (see _gated)
         self.curiosity = Curiosity(kb, detector, store, log)
-        self._doubted: set[tuple] = set()  # the doubt experiments made (see kb_agent.agent.doubts)
+        self._lifelong: dict = {}  # the experiment sources kept for the agent's life (see kb_agent.agent.sources)
+        self._sources: list = []
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
@@ -85,8 +85,7 @@ class Inquiry:
         # the KB operators that failed here, with their arguments: those groundings go, the rest stands
         self._failing = {failure.operator: [failure.args]} if failure is not None else {}
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
-        probed: set[tuple[str, str]] = set()  # role experiments made: (operator, new entity)
-        amounts: set[tuple[str, int]] = set()  # amount experiments made: (operator, factor)
+        self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self.models(failed, provenance, self._failing)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
@@ -101,23 +100,10 @@ class Inquiry:
             if experiment is None and planned[1] != session.state:
                 planned = None  # nothing left to try here: plan once more from where it is
                 continue
-            if experiment is None and (probe := next_probe(trial, self.store, session.state, self.curiosity.new(),
-                                                           self.detector.names.world, probed)) is not None:
+            if experiment is None and (probe := self._probe(rules, trial, session, failure)) is not None:
                 experiments += 1
-                self.reporter.emit("event", f"role experiment: {probe}")
-                run_probe(trial, probe, session, self.planner, self._follow)
-                planned = None
-                continue
-            if experiment is None and (amount := next_amount(self.kb, self.store, failed, amounts)) is not None:
-                experiments += 1
-                self.reporter.emit("event", f"amount experiment: {amount}")
-                run_probe(trial, amount, session, self.planner, self._follow)
-                planned = None
-                continue
-            if experiment is None and (doubt := self._doubt(rules, trial, session, failure)) is not None:
-                experiments += 1
-                self.reporter.emit("event", f"doubt experiment: {doubt}")
-                run_probe(trial, doubt, session, self.planner, self._follow)
+                self.reporter.emit("event", f"{probe[0].kind} experiment: {probe[1]}")
+                probe[0].observe(probe[1], run_probe(trial, probe[1], session, self.planner, self._follow))
                 planned = None
                 continue
             if experiment is None:
@@ -212,11 +198,25 @@ class Inquiry:
                 families.update({a: name for a in self.log.actions() if template_match(template, a)})
         return families
 
-    def _doubt(self, rules, trial: KnowledgeBase, session: Session, failure: Failure | None):
-        """The next doubt experiment (:mod:`kb_agent.agent.doubts`) on a rule of an action
-        worth experimenting with, each doubt tried once in the agent's life."""
-        ranks = self.curiosity.ranks(trial, [a for a in session.info["action_names"] if a not in self.log.chance], failure)
-        return next_doubt(rules, {a for a, r in ranks.items() if r}, {self.detector.names.facing}, self._doubted)
+    def _probe(self, rules, trial: KnowledgeBase, session: Session, failure: Failure | None):
+        """The next experiment of the sources (:mod:`kb_agent.agent.sources`), with its source:
+        the candidate whose context is fewest relaxed steps away, ties to the earlier source
+        (None: none left, or none within the relaxation's reach)."""
+        names = self.detector.names
+        worth = lambda: {a for a, r in self.curiosity.ranks(  # noqa: E731
+            trial, [a for a in session.info["action_names"] if a not in self.log.chance], failure).items() if r}
+        impasse = Impasse(self.kb, trial, self.store, failure, session.state, tuple(session.info["action_names"]),
+                          self.curiosity.new(), names, rules, worth, self.log.tried)
+        ground = ground_operators(trial)
+        layers = fact_layers(ground, session.state) if ground is not None else None
+        best = None
+        for order, source in enumerate(self._sources):
+            for rank, probe in enumerate(source.candidates(impasse)):
+                cost = depth(layers, probe.context, session.state) if layers is not None else 0
+                # out of the relaxation's reach now; the models may reach it after the next step
+                if cost is not None and (best is None or (cost, order, rank) < best[0]):
+                    best = ((cost, order, rank), source, probe)
+        return None if best is None else best[1:]
 
     # --- acting ---------------------------------------------------------------------------
 

@@ -14,11 +14,11 @@ entity is a candidate while the world counts some. Nothing here knows any entity
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
-from kb_agent.agent.reachability import unreachable
+from kb_agent.agent.sources import Impasse, ProbeOutcome
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.kb import INITIAL, Atom, Formula, KnowledgeBase, State, conjuncts, holds
+from kb_agent.kb import INITIAL, Atom, Formula, KnowledgeBase, State, conjuncts
 
 
 @dataclass(frozen=True)
@@ -55,42 +55,20 @@ def role_probes(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[
     return probes
 
 
-def next_probe(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[str], world: str,
-               made: set[tuple[str, str]]) -> RoleProbe | None:
-    """The first role experiment not ``made`` yet at this impasse (it joins ``made``)."""
-    for probe in role_probes(kb, store, state, new, world):
-        if (probe.operator, probe.new) not in made:
-            made.add((probe.operator, probe.new))
-            return probe
-    return None
+class RoleSource:
+    """Role experiments, each (operator, new entity) once per impasse."""
+
+    kind, lifelong = "role", False
+
+    def __init__(self) -> None:
+        self.made: set[tuple[str, str]] = set()
+
+    def candidates(self, impasse: Impasse) -> list[RoleProbe]:
+        return [probe for probe in role_probes(impasse.trial, impasse.store, impasse.state, impasse.new,
+                                               impasse.names.world) if (probe.operator, probe.new) not in self.made]
+
+    def observe(self, probe: RoleProbe, outcome: ProbeOutcome) -> None:
+        self.made.add((probe.operator, probe.new))
 
 
-def run_probe(kb: KnowledgeBase, probe, session, planner, follow) -> None:
-    """Plan to the probe's context with the KB's operators, go there (``follow``: the
-    inquiry's monitored plan following), and try the action once. A context the relaxed
-    reachability already shows out of reach costs no planner call (proving it unsolvable
-    can take ENHSP minutes: every count combination is a state)."""
-    way = context_kb(kb, probe)
-    if not in_context(way, probe, session.state):
-        if unreachable(way, session.state)[0]:
-            return
-        plan = planner.solve(way, init=session.state)
-        if not plan.solved:
-            return
-        follow(way, plan, session)
-    if in_context(way, probe, session.state) and not session.done:
-        session.step(probe.action)
-
-
-def context_kb(kb: KnowledgeBase, probe: RoleProbe) -> KnowledgeBase:
-    """A copy of ``kb`` whose goal is the probe's context (to plan the way there)."""
-    copy = kb.snapshot()
-    copy.set_task(replace(copy.task, goal=probe.context))
-    return copy
-
-
-def in_context(kb: KnowledgeBase, probe: RoleProbe, state: State) -> bool:
-    return holds(probe.context, state, kb.universe())
-
-
-__all__ = ["RoleProbe", "context_kb", "in_context", "next_probe", "role_probes", "run_probe"]
+__all__ = ["RoleProbe", "RoleSource", "role_probes"]

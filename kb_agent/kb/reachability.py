@@ -145,6 +145,41 @@ def _fixpoint(ground: list[Ground], state: State) -> tuple[set[str], list[Ground
     return facts, fired
 
 
+def fact_layers(ground: list[Ground], state: State) -> dict[str, int]:
+    """Each fact the relaxation reaches from ``state``, with the first layer it is reached in:
+    0 for what holds, else one more than the latest fact its earliest operator needs (the
+    relaxed plan graph's levels: a lower bound on the steps of any plan that makes it true)."""
+    layers = {str(a): 0 for a in state.atoms}
+    waiting, layer = list(ground), 0
+    while waiting:
+        facts, left, new = set(layers), [], {}
+        for op in waiting:
+            if _ready(op.needs, facts, state):
+                new.update({f: layer + 1 for f in op.gives if f not in layers})
+            else:
+                left.append(op)
+        if not new and len(left) == len(waiting):
+            break
+        layers.update(new)
+        waiting, layer = left, layer + 1
+    return layers
+
+
+def depth(layers: dict[str, int], formula, state: State) -> int | None:
+    """The relaxed layer by which every part of ``formula`` that reads as a fact holds (0:
+    all hold in ``state``; None: a part the relaxation never reaches)."""
+    deepest = 0
+    for part in conjuncts(formula):
+        if holds(part, state):
+            continue
+        node = fact(part)
+        if node is not None:
+            if node not in layers:
+                return None
+            deepest = max(deepest, layers[node])
+    return deepest
+
+
 def _ready(needs: dict[str, object], facts: set[str], state: State) -> bool:
     return all(f in facts or holds(p, state) for f, p in needs.items())
 

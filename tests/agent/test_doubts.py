@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from kb_agent.agent import Agent, LearningBudget
 from kb_agent.agent.doubts import next_doubt
-from kb_agent.agent.roles import run_probe
+from kb_agent.agent.sources import run_probe
 from kb_agent.kb import Provenance
 from kb_agent.world import make_env
 

@@ -92,8 +92,9 @@ def test_a_one_transition_effect_change_is_adopted_with_no_rl(planner):
 def test_a_higher_requirement_is_found_by_an_amount_experiment(planner, novelty, action, amount):
     """From a real env run: an action now takes more of an ingredient than the KB says.
     Where the plan has too little at hand, it does nothing where the KB's precondition holds
-    and nothing new is there to try: the amount experiment gathers twice what it consumes,
-    and the one transition where it works shows how much it takes. Where the plan happens to
+    and nothing new is there to try: the amount search gathers more and more of what it
+    consumes (a few experiments: 5, 6, then 8 sticks, after the items at hand were each tried
+    held), and the one transition where it works shows how much it takes. Where the plan happens to
     carry enough (the tap's 8 planks on the way to the stick's), the action works with a
     surprise that shows it. Either way, no RL step."""
     agent = Agent.from_domain("pogostick", method="infogain", planner=planner,
@@ -103,7 +104,7 @@ def test_a_higher_requirement_is_found_by_an_amount_experiment(planner, novelty,
     result = agent.run_episode(env, seed=2)
     [record] = [r for r in agent.records if any(agent.kb.operators[n].meta.action == action for n in r.operators)]
     assert result.success and record.steps == 0
-    assert (record.closed_by, record.failed_operator) == ("experiments", action) and 1 <= record.experiments <= 3 \
+    assert (record.closed_by, record.failed_operator) == ("experiments", action) and 1 <= record.experiments <= 10 \
         or record.closed_by == "surprise" and record.experiments == 0
     learned = [agent.kb.operators[n] for n in record.operators if agent.kb.operators[n].meta.action == action]
     assert learned and all(f"(>= {amount})" in format_operator(op) for op in learned)

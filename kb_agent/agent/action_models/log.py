@@ -140,6 +140,11 @@ class TransitionLog:
             return None
         return before if seen.effect is None else after(before, seen.effect)
 
+    def tried(self, action: str) -> list[State]:
+        """The states ``action`` was taken from in the current era, with an effect or without."""
+        return [state for table in (self.effective.get(action, {}), self.ineffective.get(action, {}))
+                for state, seen in table.items() if seen.era == self.era]
+
     def __len__(self) -> int:
         return sum(map(len, self.effective.values())) + sum(map(len, self.ineffective.values()))
 
