@@ -8,16 +8,15 @@ reached with the planner (the KB's own operators gather the ingredients); there 
 tried once. If it works, the outcome shows the true amounts (a count that fell by 8 was at
 least 8), and the action models learn them from that one transition.
 
-How much more is a search, not a factor. Each count starts from its *base*, the most of it
-that was carried when the step was refused (never below the KB's bound), and is raised by
-``d`` units of the largest base, in proportion: ``ceil(base * (B + d) / B)``, so one unit
-of the largest count is the finest step, and every count grows alike. ``d`` doubles (1, 2,
-4, ...) while the world refuses in a context the planner reached, until a context is out of
-reach (no plan: the world cannot supply that much, as far as the KB knows); then ``d`` is
-bisected between the largest refused and the smallest out of reach. A search ends when the
-action works, when no ``d`` is left between the two, or at the impasse's end. So a
-requirement ``n`` times the KB's is found in about ``log2((n - 1) * B)`` experiments, and an
-amount the world cannot supply costs as many plans, not env steps.
+How much more is a search, not a factor. Every count is raised by the same ``d`` units over
+the KB's bound (any one of them, or several, may be short: a requirement of 3 where 1 was
+written, beside others unchanged). ``d`` doubles (1, 2, 4, ...) while the world refuses in a
+context the planner reached, until a context is out of reach (no plan: the world cannot supply
+that much, as far as the KB knows); then ``d`` is bisected between the largest refused and the
+smallest out of reach. A search ends when the action works, when no ``d`` is left between the
+two, or at the impasse's end. So a requirement ``r`` where the KB says ``k`` is found in
+about ``log2(r - k) + 1`` experiments, and an amount the world cannot supply costs plans,
+not env steps.
 
 Any operator carried out by one env action is searched, parameters bound as in the failed
 step. Nothing here knows any item's name.
@@ -29,12 +28,12 @@ import math
 from dataclasses import dataclass
 
 from kb_agent.agent.sources import Impasse, ProbeOutcome, one_action
-from kb_agent.kb import And, Compare, FluentRef, Formula, KnowledgeBase, Num, NumericEffect, State, conjuncts
+from kb_agent.kb import And, Compare, FluentRef, Formula, KnowledgeBase, Num, NumericEffect, conjuncts
 
 
 @dataclass(frozen=True)
 class AmountProbe:
-    """Try ``operator``'s ``action`` where each count it lowers is raised ``step`` units."""
+    """Try ``operator``'s ``action`` where each count it lowers is ``step`` more than the KB says."""
 
     operator: str
     action: str
@@ -42,33 +41,27 @@ class AmountProbe:
     context: Formula
 
     def __str__(self) -> str:
-        return f"{self.action} carrying {self.step} unit(s) more of what {self.operator} consumes (does it need more?)"
+        return f"{self.action} carrying {self.step} more of each thing {self.operator} consumes (does it need more?)"
 
 
-def bases(kb: KnowledgeBase, name: str, args: tuple[str, ...], before: State | None) -> dict[FluentRef, int]:
-    """The counts the grounding's effects lower and its precondition bounds below, each with
-    the most of it known to be refused: the bound, or what ``before`` carried if more."""
+def bases(kb: KnowledgeBase, name: str, args: tuple[str, ...]) -> dict[FluentRef, int]:
+    """The counts the grounding's effects lower and its precondition bounds below, with the
+    bound."""
     op = kb.operators[name]
     binding = op.binding(args)
     lowered = {e.fluent.bind(binding) for e in op.effects if isinstance(e, NumericEffect) and e.op == "decrease"}
-    found = {}
-    for part in conjuncts(op.precondition.bind(binding)):
-        if (isinstance(part, Compare) and part.op == ">=" and part.left in lowered and isinstance(part.right, Num)
-                and part.right.value > 0):
-            seen = before.values.get(part.left, 0) if before is not None else 0
-            found[part.left] = max(math.ceil(part.right.value), int(seen))
-    return found
+    return {part.left: math.ceil(part.right.value) for part in conjuncts(op.precondition.bind(binding))
+            if isinstance(part, Compare) and part.op == ">=" and part.left in lowered and isinstance(part.right, Num)
+            and part.right.value > 0}
 
 
 def raised(kb: KnowledgeBase, name: str, args: tuple[str, ...], base: dict[FluentRef, int], step: int) -> Formula:
-    """The grounding's precondition with each count of ``base`` at least
-    ``ceil(base * (B + step) / B)``, B the largest base."""
+    """The grounding's precondition with each count of ``base`` at least ``step`` more."""
     op = kb.operators[name]
-    largest = max(base.values())
     parts = []
     for part in conjuncts(op.precondition.bind(op.binding(args))):
         if isinstance(part, Compare) and part.op == ">=" and part.left in base:
-            part = Compare(">=", part.left, Num(math.ceil(base[part.left] * (largest + step) / largest)))
+            part = Compare(">=", part.left, Num(base[part.left] + step))
         parts.append(part)
     return And(tuple(parts))
 
@@ -97,7 +90,7 @@ class AmountSource:
         if failure is None or failure.operator not in impasse.kb.operators:
             return []
         action = one_action(impasse.kb, impasse.store, failure.operator, failure.args)
-        base = bases(impasse.kb, failure.operator, failure.args, failure.before)
+        base = bases(impasse.kb, failure.operator, failure.args)
         step = self.next_step()
         if action is None or not base or step is None:
             return []
