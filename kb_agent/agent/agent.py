@@ -79,7 +79,7 @@ class Agent:
             kb.reserve_slots(entity=p.entities, action=p.actions, goal=p.goals)
         self.trainer = ExecutorTrainer(kb, self.detector, self.method, self.budget,
                                        self.models if self.budget.action_models else None, self.reporter, seed)
-        gaps = ModelGaps(kb, self.store, self.models, self.planner)
+        gaps = ModelGaps(kb, self.store, self.models, self.planner, presence=(self.detector.names.world,))
         inquiry = Inquiry(kb, self.detector, self.store, self.models, gaps, self.planner, self.budget, self.reporter,
                           self.luck)
         self.recovery = Recovery(kb, self.detector, self.store, self.models, gaps, self.trainer, inquiry,

@@ -18,8 +18,10 @@ two, or at the impasse's end. So a requirement ``r`` where the KB says ``k`` is 
 about ``log2(r - k) + 1`` experiments, and an amount the world cannot supply costs plans,
 not env steps.
 
-Any operator carried out by one env action is searched, parameters bound as in the failed
-step. Nothing here knows any item's name.
+The refused steps are the failed one (any operator carried out by one env action, parameters
+bound as in the failed step) and each role experiment the world refused (the KB's operator
+with a new entity in a gone one's place may need more too). Nothing here knows any item's
+name.
 """
 
 from __future__ import annotations
@@ -27,49 +29,47 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from kb_agent.agent.sources import Impasse, ProbeOutcome, one_action
+from kb_agent.agent.sources import Impasse, ProbeOutcome, Refusal
 from kb_agent.kb import And, Compare, FluentRef, Formula, KnowledgeBase, Num, NumericEffect, conjuncts
 
 
 @dataclass(frozen=True)
 class AmountProbe:
-    """Try ``operator``'s ``action`` where each count it lowers is ``step`` more than the KB says."""
+    """Try the refused step where each count it lowers is ``step`` more than the KB says."""
 
-    operator: str
-    action: str
+    refusal: Refusal
     step: int
     context: Formula
 
+    @property
+    def action(self) -> str:
+        return self.refusal.action
+
     def __str__(self) -> str:
-        return f"{self.action} carrying {self.step} more of each thing {self.operator} consumes (does it need more?)"
+        return (f"{self.action} carrying {self.step} more of each thing {self.refusal.operator} consumes "
+                "(does it need more?)")
 
 
-def bases(kb: KnowledgeBase, name: str, args: tuple[str, ...]) -> dict[FluentRef, int]:
-    """The counts the grounding's effects lower and its precondition bounds below, with the
-    bound."""
-    op = kb.operators[name]
-    binding = op.binding(args)
+def bases(kb: KnowledgeBase, refusal: Refusal) -> dict[FluentRef, int]:
+    """The counts the refused grounding's effects lower and its precondition bounds below,
+    with the bound."""
+    op = kb.operators[refusal.operator]
+    binding = op.binding(refusal.args)
     lowered = {e.fluent.bind(binding) for e in op.effects if isinstance(e, NumericEffect) and e.op == "decrease"}
-    return {part.left: math.ceil(part.right.value) for part in conjuncts(op.precondition.bind(binding))
+    return {part.left: math.ceil(part.right.value) for part in conjuncts(refusal.precondition)
             if isinstance(part, Compare) and part.op == ">=" and part.left in lowered and isinstance(part.right, Num)
             and part.right.value > 0}
 
 
-def raised(kb: KnowledgeBase, name: str, args: tuple[str, ...], base: dict[FluentRef, int], step: int) -> Formula:
-    """The grounding's precondition with each count of ``base`` at least ``step`` more."""
-    op = kb.operators[name]
-    parts = []
-    for part in conjuncts(op.precondition.bind(op.binding(args))):
-        if isinstance(part, Compare) and part.op == ">=" and part.left in base:
-            part = Compare(">=", part.left, Num(base[part.left] + step))
-        parts.append(part)
-    return And(tuple(parts))
+def raised(precondition: Formula, base: dict[FluentRef, int], step: int) -> Formula:
+    """``precondition`` with each count of ``base`` at least ``step`` more."""
+    return And(tuple(Compare(">=", part.left, Num(base[part.left] + step))
+                     if isinstance(part, Compare) and part.op == ">=" and part.left in base else part
+                     for part in conjuncts(precondition)))
 
 
-class AmountSource:
-    """The amount search on the refused step (see the module docstring), per impasse."""
-
-    kind, lifelong = "amount", False
+class Search:
+    """One refused step's search (see the module docstring)."""
 
     def __init__(self) -> None:
         self.refused = 0  # the largest step tried where the world refused
@@ -85,26 +85,36 @@ class AmountSource:
         middle = (self.refused + self.beyond) // 2
         return middle if middle > self.refused else None
 
-    def candidates(self, impasse: Impasse) -> list[AmountProbe]:
-        failure = impasse.failure
-        if failure is None or failure.operator not in impasse.kb.operators:
-            return []
-        action = one_action(impasse.kb, impasse.store, failure.operator, failure.args)
-        base = bases(impasse.kb, failure.operator, failure.args)
-        step = self.next_step()
-        if action is None or not base or step is None:
-            return []
-        return [AmountProbe(failure.operator, action, step, raised(impasse.kb, failure.operator, failure.args, base, step))]
-
-    def observe(self, probe: AmountProbe, outcome: ProbeOutcome) -> None:
-        if not outcome.reached and outcome.planned and probe.step not in self.detoured:
-            self.detoured.add(probe.step)  # surprised on the way: the same step once more
+    def observe(self, step: int, outcome: ProbeOutcome) -> None:
+        if not outcome.reached and outcome.planned and step not in self.detoured:
+            self.detoured.add(step)  # surprised on the way: the same step once more
         elif not outcome.reached:
-            self.beyond = probe.step if self.beyond is None else min(self.beyond, probe.step)
+            self.beyond = step if self.beyond is None else min(self.beyond, step)
         elif outcome.effect:
             self.done = True
         else:
-            self.refused = max(self.refused, probe.step)
+            self.refused = max(self.refused, step)
 
 
-__all__ = ["AmountProbe", "AmountSource", "bases", "raised"]
+class AmountSource:
+    """The amount searches on the steps refused at an impasse, one per step, per impasse."""
+
+    kind, lifelong = "amount", False
+
+    def __init__(self) -> None:
+        self.searches: dict[Refusal, Search] = {}
+
+    def candidates(self, impasse: Impasse) -> list[AmountProbe]:
+        probes = []
+        for refusal in impasse.refused:
+            base = bases(impasse.kb, refusal) if refusal.operator in impasse.kb.operators else {}
+            step = self.searches.setdefault(refusal, Search()).next_step()
+            if base and step is not None:
+                probes.append(AmountProbe(refusal, step, raised(refusal.precondition, base, step)))
+        return probes
+
+    def observe(self, probe: AmountProbe, outcome: ProbeOutcome) -> None:
+        self.searches[probe.refusal].observe(probe.step, outcome)
+
+
+__all__ = ["AmountProbe", "AmountSource", "Search", "bases", "raised"]

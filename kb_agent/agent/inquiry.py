@@ -50,7 +50,7 @@ from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.agent.sources import Impasse, run_probe, sources
+from kb_agent.agent.sources import Impasse, Refusal, one_action, run_probe, sources
 from kb_agent.kb import And, Atom, Equals, FluentRef, KnowledgeBase, Or, Provenance, State, conjuncts, walk
 from kb_agent.kb.reachability import depth, fact_layers, ground_operators
 from kb_agent.planning import Planner
@@ -74,6 +74,7 @@ class Inquiry:
         self.curiosity = Curiosity(kb, detector, store, log)
         self._lifelong: dict = {}  # the experiment sources kept for the agent's life (see kb_agent.agent.sources)
         self._sources: list = []
+        self._refused: list[Refusal] = []  # the steps refused at this impasse where the KB's precondition held
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
@@ -86,6 +87,7 @@ class Inquiry:
         self._failing = {failure.operator: [failure.args]} if failure is not None else {}
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
+        self._refused = self._refusal(failure)
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self.models(failed, provenance, self._failing)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
@@ -103,7 +105,10 @@ class Inquiry:
             if experiment is None and (probe := self._probe(rules, trial, session, failure)) is not None:
                 experiments += 1
                 self.reporter.emit("event", f"{probe[0].kind} experiment: {probe[1]}")
-                probe[0].observe(probe[1], run_probe(trial, probe[1], session, self.planner, self._follow))
+                outcome = run_probe(trial, probe[1], session, self.planner, self._follow)
+                probe[0].observe(probe[1], outcome)
+                if outcome.reached and not outcome.effect and hasattr(probe[1], "as_refusal"):
+                    self._refused.append(probe[1].as_refusal())  # refused there too: may need more
                 planned = None
                 continue
             if experiment is None:
@@ -198,6 +203,16 @@ class Inquiry:
                 families.update({a: name for a in self.log.actions() if template_match(template, a)})
         return families
 
+    def _refusal(self, failure: Failure | None) -> list[Refusal]:
+        """The failed step as refused where the KB's precondition held (none: no failure, or
+        not one env action)."""
+        if failure is None or failure.operator not in self.kb.operators:
+            return []
+        op = self.kb.operators[failure.operator]
+        action = one_action(self.kb, self.store, failure.operator, failure.args)
+        return [] if action is None else [Refusal(failure.operator, failure.args, action,
+                                                  op.precondition.bind(op.binding(failure.args)))]
+
     def _probe(self, rules, trial: KnowledgeBase, session: Session, failure: Failure | None):
         """The next experiment of the sources (:mod:`kb_agent.agent.sources`), with its source:
         the candidate whose context is fewest relaxed steps away, ties to the earlier source
@@ -206,7 +221,7 @@ class Inquiry:
         worth = lambda: {a for a, r in self.curiosity.ranks(  # noqa: E731
             trial, [a for a in session.info["action_names"] if a not in self.log.chance], failure).items() if r}
         impasse = Impasse(self.kb, trial, self.store, failure, session.state, tuple(session.info["action_names"]),
-                          self.curiosity.new(), names, rules, worth, self.log.tried)
+                          self.curiosity.new(), names, rules, worth, self.log.tried, self._refused)
         ground = ground_operators(trial)
         layers = fact_layers(ground, session.state) if ground is not None else None
         best = None

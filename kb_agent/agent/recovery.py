@@ -102,7 +102,7 @@ class Recovery:
             # a rule from one surprise may hold a condition by coincidence (a sapling held when
             # a break dropped two logs, by chance): in the operator's place it left no plan,
             # from here or from where the episode began, where the operator had one: beside it
-            self.kb.restore(snapshot)
+            self.kb.restore(snapshot, keep_names=True)
             adopted = self.gaps.adopt(rules, "", used, provenance)
         self._closed(LearningRecord(label, failure.operator, None, 0, 0, True, time.perf_counter() - started, [],
                                     operators=adopted, evaluation=float("nan"), closed_by="surprise"))
@@ -138,7 +138,7 @@ class Recovery:
         goal = layout.goal(before, self.kb.apply(root, failure.args, before))
         if not (goal.at_least.any() or goal.at_most.any()):
             self.reporter.emit("warning", f"{name}: its effects give no learnable goal")
-            self.kb.restore(snapshot)
+            self.kb.restore(snapshot, keep_names=True)
             return False
         # in the KB's new terms: where the episode began, where the operator began, and now
         states = list(dict.fromkeys(self.detector.state(i) for i in infos))
@@ -184,7 +184,7 @@ class Recovery:
                                        else (Evidence(), 0.0))
         if not evidence.runs:
             self._unfinished[(label, name)] = learner
-            self.kb.restore(snapshot)
+            self.kb.restore(snapshot, keep_names=True)
             self.reporter.emit("warning", f"learning for {name} used {result.steps} of its "
                                f"{self.budget.total_steps} steps without reaching {self.budget.success_threshold}: "
                                "the KB is left as it was")

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from kb_agent.agent.sources import Impasse, ProbeOutcome
+from kb_agent.agent.sources import Impasse, ProbeOutcome, Refusal
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.kb import INITIAL, Atom, Formula, KnowledgeBase, State, conjuncts
 
@@ -33,6 +33,10 @@ class RoleProbe:
 
     def __str__(self) -> str:
         return f"{self.action} with {self.new} in the place of {self.gone} (as {self.operator} needs)"
+
+    def as_refusal(self) -> Refusal:
+        """The step this experiment takes, as refused where its context held."""
+        return Refusal(self.operator, (), self.action, self.context)
 
 
 def role_probes(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[str], world: str) -> list[RoleProbe]:

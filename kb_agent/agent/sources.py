@@ -51,13 +51,26 @@ class ProbeOutcome:
     planned: bool = False
 
 
+@dataclass(frozen=True)
+class Refusal:
+    """A step the world refused where the KB's precondition for it held: the operator, its
+    arguments, the env action, and the precondition that held (the operator's own, or a role
+    experiment's, with a new entity in a gone one's place)."""
+
+    operator: str
+    args: tuple[str, ...]
+    action: str
+    precondition: Formula
+
+
 @dataclass
 class Impasse:
     """What a source may look at: the KB as written (``kb``), the trial KB with the action
     models (``trial``: plans to a context use it), the failure (None: no plan from the start),
     the state, the env's action names, the new things of the novelty, the learned rules, the
-    actions worth experimenting with (``worth``, asked only by the sources that need it), and
-    the states an action was tried from since the novelty (``tried``)."""
+    actions worth experimenting with (``worth``, asked only by the sources that need it), the
+    states an action was tried from since the novelty (``tried``), and the steps refused
+    where the KB's precondition held (``refused``)."""
 
     kb: KnowledgeBase
     trial: KnowledgeBase
@@ -70,6 +83,7 @@ class Impasse:
     rules: list[Rule]
     worth: Callable[[], set[str]] = field(default=lambda: set())
     tried: Callable[[str], list[State]] = field(default=lambda action: [])  # where an action was tried since the novelty
+    refused: list[Refusal] = field(default_factory=list)  # the failed step's, then refused role experiments'
 
 
 class Source(Protocol):
@@ -145,5 +159,5 @@ def sources(lifelong: dict[str, Source]) -> list[Source]:
     return made
 
 
-__all__ = ["SOURCES", "Impasse", "Probe", "ProbeOutcome", "Source", "context_kb", "in_context", "one_action",
+__all__ = ["SOURCES", "Impasse", "Probe", "ProbeOutcome", "Refusal", "Source", "context_kb", "in_context", "one_action",
            "run_probe", "sources"]

@@ -302,12 +302,17 @@ class KnowledgeBase:
         kb.history = list(self.history)
         return kb
 
-    def restore(self, snapshot: KnowledgeBase) -> None:
+    def restore(self, snapshot: KnowledgeBase, keep_names: bool = False) -> None:
         """Make this KB equal to an earlier snapshot of it, in place (for objects holding it),
-        recording the rollback in the history."""
+        recording the rollback in the history. With ``keep_names``, what it named since (types,
+        entities, predicates, fluents, actions, the slots they fill) stays: a rollback undoes
+        hypotheses (operators, the task), not what was seen, which the agent's evidence names."""
         kept = self.history
+        names = (self.types, self.entities, self.predicates, self.fluents, self.actions, self.slots)
         copy_of = snapshot.snapshot()
         self.__dict__.update(copy_of.__dict__)
+        if keep_names:
+            self.types, self.entities, self.predicates, self.fluents, self.actions, self.slots = names
         self.history = kept + [Change("restored", "kb", snapshot.domain, Provenance("rollback"))]
 
     def _content(self) -> tuple:

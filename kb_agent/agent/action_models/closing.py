@@ -48,8 +48,10 @@ Gates = Mapping[str, Gate]  # operator -> its gate
 class ModelGaps:
     """The planner closes gaps with rules learned from the transition log."""
 
-    def __init__(self, kb: KnowledgeBase, store: ExecutorStore, log: TransitionLog, planner: Planner):
+    def __init__(self, kb: KnowledgeBase, store: ExecutorStore, log: TransitionLog, planner: Planner,
+                 presence: tuple[str, ...] = ()):
         self.kb, self.store, self.log, self.planner = kb, store, log, planner
+        self.presence = presence  # fluents whose counts rules test for presence only (see learn_rules)
 
     def close(self, failed: str, states: list[State], provenance: Provenance) -> list[str]:
         """Learn action models from all evidence; if the planner, with them and without the
@@ -70,6 +72,7 @@ class ModelGaps:
         """Rules from all evidence (``learning``: :func:`learn_rules`' options) and a trial copy
         of the KB with them, without the failed operator (``spared`` and ``gates``: see
         :func:`apply_rules`)."""
+        learning.setdefault("presence", self.presence)
         rules = learn_rules(self.log, lambda *t: self.explained(*t, failed=failed), **learning)
         trial = self.kb.snapshot()
         apply_rules(trial, rules, failed, None, provenance, spared, gates)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Iterable
 
 import numpy as np
 
@@ -118,16 +119,19 @@ class Features:
 def cover(features: Features, positive: np.ndarray, negative: np.ndarray, effect: Effect,
            times: np.ndarray, min_support: int, anchored: set[str] = frozenset(),
            cautious: set[str] = frozenset(), held: set[str] = frozenset(),
-           nothing: str = "", suspected: Condition | None = None) -> list[tuple[tuple[Condition, ...], int]]:
+           nothing: str = "", suspected: Condition | None = None,
+           presence: Iterable[str] = ()) -> list[tuple[tuple[Condition, ...], int]]:
     """Sequential covering: rules until the positives are covered (or too few are left);
     support counts every time a state was seen. A count the effect does not change is
     tested only for being there or not: thresholds are for what an action uses up or makes
     (5 units of water), while a threshold on another count tells states apart by the map
     they were seen on (the air cells of two rooms, the trees left), which the next map
-    contradicts. A ``suspected`` condition (:func:`suspect_condition`) is every rule's first, and
-    the positives without it are left out."""
+    contradicts; so is every count of a ``presence`` fluent, changed or not. A ``suspected``
+    condition (:func:`suspect_condition`) is every rule's first, and the positives without it
+    are left out."""
     rules = []
-    untouched = {c for c in features.fluents if c not in _touched(effect)}
+    presence = set(presence)
+    untouched = {c for c in features.fluents if c not in _touched(effect) or c.fluent in presence}
     uncovered = positive.copy()
     everywhere = np.ones(len(positive), dtype=bool)
     suspicion = [(suspected, features.mask(suspected))] if suspected is not None else []

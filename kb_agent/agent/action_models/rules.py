@@ -60,7 +60,7 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
                 min_support: int = 3, actions: Iterable[str] | None = None,
                 anchored: Iterable[str] = (), cautious: Iterable[str] = (), held: Iterable[str] = (),
                 nothing: str = "", by_chance: Iterable[str] = (),
-                suspected: Mapping[str, Condition] | None = None) -> list[Rule]:
+                suspected: Mapping[str, Condition] | None = None, presence: Iterable[str] = ()) -> list[Rule]:
     """Rules for every deterministic action of the log (see the module docstring).
 
     ``explained(action, before, after)`` says whether the KB already predicts a transition;
@@ -87,7 +87,11 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
     replans on a miss, as FF-Replan does. A state it was blocked in differs from those it
     worked in by what the KB cannot see (two rooms: the target behind the closed door), and
     covering finds what else sets them apart that the KB can say (the door still there);
-    an action's ``suspected`` condition (:func:`suspicions`) comes first in every rule."""
+    an action's ``suspected`` condition (:func:`suspicions`) comes first in every rule. A
+    count of a ``presence`` fluent (the world's counts of entity types on the map) is tested
+    only for being there or not, even where the action changes it: its amount is the map's,
+    and a threshold on it tells apart the maps the states were seen on, which the next map
+    contradicts."""
     anchored, cautious = set(anchored), set(cautious)
     held = set(held)
     rules = []
@@ -118,7 +122,8 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
                 positive = np.zeros(len(states), dtype=bool)
                 positive[group] = True
                 for conditions, covered in cover(features, positive, negative, effect, times, min_support, anchored,
-                                                  cautious, held, nothing, (suspected or {}).get(action)):
+                                                  cautious, held, nothing, (suspected or {}).get(action),
+                                                  presence):
                     if all(c.holds_now(log.era) for c in conditions if c.feature is ERA):  # else: outdated
                         rules.append(Rule(action, tuple(c for c in conditions if c.feature is not ERA), effect,
                                           covered))

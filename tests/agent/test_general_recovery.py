@@ -1,0 +1,77 @@
+"""Recovery by experiments on held-out novelties (each domain folder's own ``novelties/``),
+written past the edges the method was first built on: a requirement that is no power of two,
+a tool made by a new action several steps away and needed held, a role moved in another
+world, and a placing action whose true condition is spatial. Each from a real env run."""
+
+from __future__ import annotations
+
+import re
+
+from kb_agent.agent import Agent, LearningBudget
+from kb_agent.pddl import format_operator
+from kb_agent.world import make_env
+
+
+def recover(planner, domain: str, novelty: str, seed: int = 0):
+    """One episode in the world before the novelty (the agent meets its actions there, as a
+    run's first stage does), then one in the novelty's: (agent, env, the second's result)."""
+    agent = Agent.from_domain(domain, method="infogain", planner=planner, budget=LearningBudget(total_steps=500))
+    assert agent.run_episode(make_env(domain), seed=seed).success
+    agent.enter_novelty(novelty)
+    env = make_env(domain, [novelty])
+    result = agent.run_episode(env, seed=seed)
+    return agent, env, result
+
+
+def novel(agent) -> list:
+    """The records of what the agent learned in the novelty."""
+    return [r for r in agent.records if r.label == agent.label]
+
+
+def learned(agent, records) -> list:
+    return [agent.kb.operators[n] for r in records for n in r.operators]
+
+
+def test_a_requirement_three_times_the_kb_s_is_found_with_no_rl(planner):
+    """The pogo stick now takes 3 rubber where the KB says 1 (and the rest as before): the
+    amount search raises what the refused step consumes by 1, then 2, and the transition
+    where it works shows the 3."""
+    agent, env, result = recover(planner, "pogostick", "rubber_hungry_pogo")
+    assert result.success and novel(agent) and all(r.steps == 0 for r in novel(agent))  # no RL step
+    crafted = [op for op in learned(agent, novel(agent)) if op.meta.action == "craft_pogo_stick"]
+    assert crafted and all("(>= (inventory rubber) 3)" in format_operator(op) for op in crafted)
+    assert agent.run_episode(env, seed=1, learn=False).success  # the KB plans a fresh map
+
+
+def test_a_tool_made_by_a_new_action_and_held_is_found_with_no_rl(planner):
+    """The tap is now crafted only with a saw selected, and the saw is made by a new action
+    at the table from planks and a stick: the new action is tried, and the refused step
+    tried with each item it can hold, the saw made on the way by the planner."""
+    agent, env, result = recover(planner, "pogostick", "saw_for_tap")
+    assert result.success and novel(agent) and all(r.steps == 0 for r in novel(agent))
+    tapping = [op for op in learned(agent, novel(agent)) if op.meta.action == "craft_tree_tap"]
+    assert tapping and all("(holding saw)" in format_operator(op) for op in tapping)
+    assert agent.run_episode(env, seed=1, learn=False).success
+
+
+def test_a_role_moved_in_the_bakery_is_recovered_with_more_of_what_it_takes(planner):
+    """No mill; a quern grinds, and takes 3 grain where the mill took 2: the role experiment
+    is refused with 2 grain, and the amount search on it finds the 3."""
+    agent, env, result = recover(planner, "bakery", "stone_quern")
+    assert result.success and novel(agent) and all(r.steps == 0 for r in novel(agent))
+    grinding = [op for op in learned(agent, novel(agent)) if op.meta.action == "grind"]
+    assert grinding and all("(facing quern)" in format_operator(op) for op in grinding)
+    assert all("(>= (inventory grain) 3)" in format_operator(op) for op in grinding)
+    assert agent.run_episode(env, seed=1, learn=False).success
+
+
+def test_no_learned_rule_tests_an_amount_of_the_map(planner):
+    """A placing action works only on clear ground, which the KB cannot say; the map's counts
+    (free cells, entities) differ between maps, so a rule may test them only for presence,
+    never a threshold the states seen happened to share."""
+    agent, _, _ = recover(planner, "pogostick", "build_table")
+    rules = learned(agent, novel(agent))
+    assert rules
+    for op in rules:
+        for bound in re.findall(r"\((?:>=|<=) \(world [^)]*\) (\d+)\)", format_operator(op)):
+            assert bound in ("0", "1"), format_operator(op)
