@@ -1,7 +1,8 @@
-"""The shipped domains and novelties, found as package data wherever kb-agent is installed.
+"""The shipped domains, novelties and curricula, found as package data wherever kb-agent is
+installed.
 
 A domain or novelty is named by a path (a folder with ``domain.pddl``, a ``.yaml`` file) or
-by a bare name of a shipped one (``pogostick``, ``axe_to_break``); a novelty's name is looked
+by a bare name of a shipped one (``pogostick``, or a file stem of ``novelties/``); a novelty's name is looked
 up in the domain folder's own ``novelties/`` first (:data:`NOVELTY_RULE`). In a source checkout,
 ``domains/`` and ``novelties/`` at the top are links to the same folders, so the paths the
 docs show (``domains/pogostick``) work from there, and from anywhere else as names.
@@ -17,7 +18,8 @@ from pathlib import Path
 from kb_agent.errors import SourceError
 
 DATA = Path(str(files("kb_agent") / "data"))
-DOMAINS, NOVELTIES = DATA / "domains", DATA / "novelties"
+DOMAINS, NOVELTIES, CURRICULA = DATA / "domains", DATA / "novelties", DATA / "curricula"
+DEFAULT_CURRICULUM = CURRICULA / "paper.yaml"  # what demo and bench agent run without --novelty
 
 
 def shipped_domains() -> list[str]:

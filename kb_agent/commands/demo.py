@@ -1,8 +1,10 @@
-"""`kb-agent demo`: a short novelty curriculum on the built-in pogostick domain.
+"""`kb-agent demo`: a short novelty curriculum on a built-in domain (by default the shipped
+paper curriculum, :data:`kb_agent.resources.DEFAULT_CURRICULUM`).
 
-The agent plans the task, meets `axe_to_break` (trees need an axe), diagnoses the failed
-operator, learns an executor with HER + transfer, writes it back into its PDDL domain and
-finishes the task; then it prints how its knowledge grew and writes a report.
+The agent plans the task, meets the first novelty, diagnoses the failed operator, learns
+what it lacks (by experiments and action models, or an executor with HER + transfer),
+writes it back into its PDDL domain and finishes the task, novelty after novelty; then it
+prints how its knowledge grew and writes a report.
 """
 
 from __future__ import annotations
@@ -15,7 +17,11 @@ from kb_agent.commands._args import (add_budget_arguments, add_engine_argument, 
                                      budget_of)
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_novelty_argument(parser, "novelties to inject, in order (default: axe_to_break dynamite fire)")
+    from kb_agent.experiments.curriculum import default_curriculum
+
+    shipped = default_curriculum()
+    add_novelty_argument(parser, f"novelties to inject, in order, in {shipped.domain} "
+                                 f"(default: {' '.join(shipped.novelties())})")
     parser.add_argument("--method", default=DEFAULT_METHOD, choices=sorted(METHODS),
                         help="how the agent closes a gap (see docs/cli.md)")
     add_budget_arguments(parser)
@@ -30,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
     import shutil
 
     from kb_agent.agent import Reporter
-    from kb_agent.experiments.curriculum import from_novelties
+    from kb_agent.experiments.curriculum import default_curriculum, from_novelties
     from kb_agent.experiments.probes import read_forgetting
     from kb_agent.experiments.report import print_summary, write_report
     from kb_agent.experiments.runner import RunConfig, run_curriculum
@@ -41,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
     if args.fresh and run_dir.is_dir():
         with RunLock(run_dir):  # not under a run another process is writing
             shutil.rmtree(run_dir)
-    curriculum = from_novelties("pogostick", args.novelty or ["axe_to_break", "dynamite", "fire"], episodes=3)
+    shipped = default_curriculum()
+    curriculum = from_novelties(shipped.domain, args.novelty or shipped.novelties(), episodes=3)
     config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget=budget_of(args),
                        engine=args.engine)
     results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=True), resume=True)

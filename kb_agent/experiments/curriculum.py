@@ -1,17 +1,19 @@
 """Curricula: the order in which novelties are injected, as data.
 
 A curriculum file (YAML) names a domain folder and its stages; each stage adds novelties
-on top of those before (they stack, as in the paper: axe, then dynamite, then fire), or
-takes one in force away (``remove:``, the world without it comes back)::
+on top of those before (they stack, as in the paper), or takes one in force away
+(``remove:``, the world without it comes back)::
 
-    domain: domains/pogostick
+    domain: domains/DOMAIN
     stages:
-      - novelty: axe_to_break
-      - novelty: dynamite
-      - novelty: fire
+      - novelty: A
+      - novelty: B
+      - novelty: C
         episodes: 5        # task episodes the agent may learn in (default 3)
         confirm: 20        # then, if RL learned an executor, episodes it is used in (default 20)
-      - remove: fire       # the world of the two before it again
+      - remove: C          # the world of the two before it again
+
+The paper's own is shipped (``kb_agent/data/curricula/paper.yaml``, :func:`default_curriculum`).
 
 An optional ``sweep:`` block says who runs it and how it is measured (:class:`SweepSpec`);
 ``kb-agent sweep`` reads it, ``kb-agent run`` ignores it, and it is no part of a run's
@@ -29,7 +31,7 @@ from pydantic import Field, ValidationError, field_validator, model_validator
 from kb_agent.agent.methods import LearningBudget, get_method
 from kb_agent.datafiles import DataModel, load
 from kb_agent.errors import KBAgentError, SourceError
-from kb_agent.resources import domain_dir, novelty_file, novelty_name
+from kb_agent.resources import DEFAULT_CURRICULUM, domain_dir, novelty_file, novelty_name
 
 
 class Stage(DataModel):
@@ -39,7 +41,7 @@ class Stage(DataModel):
     episodes: int = Field(3, ge=1)
     # an executor learned by RL passed its greedy test in the MDP posed at its failure, whose
     # starts are that failure's inventory on new maps; where plans on other maps reach it
-    # (other counts, other sides of the trader) it is put to use in this many more task
+    # (other counts, other sides of a target) it is put to use in this many more task
     # episodes, learning on, so that a failure there is refined before the evaluation
     confirm: int = Field(20, ge=0)
 
@@ -136,6 +138,10 @@ class Curriculum(DataModel):
                                  f"(in force: {', '.join(self.novelties_at(index - 1)) or 'none'})")
         return self
 
+    def novelties(self) -> list[str]:
+        """The novelties in force at its last stage."""
+        return self.novelties_at(len(self.stages) - 1)
+
     def domain_dir(self) -> Path:
         return domain_dir(self.domain)
 
@@ -153,6 +159,12 @@ def from_novelties(domain: str | Path, novelties: list[str], episodes: int = 3, 
         return Curriculum(domain=str(domain), stages=stages)
     except ValidationError as err:
         raise KBAgentError(f"--novelty: {err.errors()[0]['msg'].removeprefix('Value error, ')}") from None
+
+
+def default_curriculum() -> Curriculum:
+    """The shipped curriculum the commands run when no novelty is given
+    (:data:`kb_agent.resources.DEFAULT_CURRICULUM`)."""
+    return load_curriculum(DEFAULT_CURRICULUM)
 
 
 def load_curriculum(path: str | Path) -> Curriculum:

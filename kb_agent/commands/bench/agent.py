@@ -13,8 +13,12 @@ from kb_agent.agent.methods import METHODS
 from kb_agent.commands._args import add_budget_arguments, add_novelty_argument, at_least, budget_of
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--domain", default="pogostick", help="domain folder or shipped name (default: pogostick)")
-    add_novelty_argument(parser, "novelties in order (default: axe_to_break dynamite fire)")
+    from kb_agent.experiments.curriculum import default_curriculum
+
+    shipped = default_curriculum()
+    parser.add_argument("--domain", default=shipped.domain,
+                        help=f"domain folder or shipped name (default: {shipped.domain})")
+    add_novelty_argument(parser, f"novelties in order (default: {' '.join(shipped.novelties())})")
     parser.add_argument("--method", action="append", choices=sorted(METHODS),
                         help="methods to compare (default: all of them)")
     parser.add_argument("--seeds", type=at_least(1), default=1, help="run seeds 0 .. N-1 of each method")
@@ -28,12 +32,12 @@ def run(args: argparse.Namespace) -> int:
     from rich.table import Table
 
     from kb_agent.agent import QuietReporter
-    from kb_agent.experiments.curriculum import from_novelties
+    from kb_agent.experiments.curriculum import default_curriculum, from_novelties
     from kb_agent.experiments.report import write_report
     from kb_agent.experiments.runner import RunConfig, run_curriculum
     from kb_agent.terminal import console as terminal_console
 
-    novelties = args.novelty or ["axe_to_break", "dynamite", "fire"]
+    novelties = args.novelty or default_curriculum().novelties()
     methods = args.method or list(METHODS)
     curriculum = from_novelties(args.domain, novelties)
     out = Path(args.out)
