@@ -1,8 +1,8 @@
 """The agent: plan, execute operator by operator, monitor, and hand failures to recovery.
 
 >>> agent = Agent.from_domain("domains/pogostick", method="rapid_her_tl")   # doctest: +SKIP
->>> agent.enter_novelty("axe_to_break")                                     # doctest: +SKIP
->>> result = agent.run_episode(make_env("domains/pogostick", ["axe_to_break"]), seed=0)  # doctest: +SKIP
+>>> agent.enter_novelty(novelty)                                            # doctest: +SKIP
+>>> result = agent.run_episode(make_env("domains/pogostick", [novelty]), seed=0)  # doctest: +SKIP
 
 Each episode: plan with ENHSP from the detected state; run each operator's executor; the
 monitor compares the KB's expected effects with what the detector sees; a blocking failure
@@ -38,7 +38,7 @@ from kb_agent.planning import Planner, PlanResult
 
 REPLANS = 12  # plans per learning episode before the agent gives the episode up
 # learning off, a chance step is tried again as long as the plans last, as FF-Replan does:
-# a trader that stays put one step in five is caught within 40 tries but for 1 in 7,500
+# a target that stays put one step in five is caught within 40 tries but for 1 in 7,500
 EVAL_REPLANS = 40
 
 

@@ -6,21 +6,19 @@ options, as the failure state is) and explore from there. Go-Explore picks *cell
 states, and its cells say what matters (in Montezuma's Revenge: room, level, keys held).
 Ours say what the KB knows is new: a state's facts about the novelty's new entities and
 states, the new items it carries (with how many), what it faces when a new state is on it,
-and a new state gone from where it was seen (the fire put out); see
-:func:`kb_agent.agent.novel.new_facts`. Every other difference (planks crafted on the way, a
-tree broken) falls into the same cell.
+and a new state gone from where it was seen; see :func:`kb_agent.agent.novel.new_facts`.
+Every other difference (known items crafted on the way, a known entity removed) falls into
+the same cell.
 
 A cell is drawn with weight 1/sqrt(its visits), then a state in it the same way; a state
 tried from three times or more keeps its weight if it was solved sometimes but not always,
 a tenth of it otherwise (a reverse curriculum: intermediate difficulty first). Where the
 novelty brought nothing new, there is one cell, and the choice is the states' own.
 
-Why cells: on fire's MDP (RL only; the chain is a bowl, water five times, the burning table,
-then the pogo stick), 10k steps reached 1,400 distinct states, each its own entry; the few
-with the table burning and five units carried were rarely drawn, and the agent faced the
-burning table with five units in 3-12 steps (seeds 0-1), never finishing. With these cells it
-did so in 64-67 steps, and seed 1 reached the goal 7 times. Over 100k steps, seed 2 reached
-the stop rule at 49.6k (greedy 1.00) and seed 0 did not (6 successes).
+Why cells, not states: where the goal sits at the end of a long chain through new facts, the
+states reached number in the thousands and the few far along the chain are rarely drawn;
+a cell per combination of new facts draws them as often as any other. The measurement:
+docs/decisions/evidence.md.
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ class Unknowns:
     """Things the world shows that the KB has no name for."""
 
     entities: set[str] = field(default_factory=set)
-    states: set[str] = field(default_factory=set)  # entity states, e.g. on_fire
+    states: set[str] = field(default_factory=set)  # entity states (info's states)
     actions: set[str] = field(default_factory=set)
 
     def __bool__(self) -> bool:

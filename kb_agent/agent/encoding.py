@@ -6,7 +6,7 @@ instead, and a network trained before the novelty can be transferred after it.
 
 Goals (HER's ``desired_goal``) are ``[targets | at_least | at_most]`` over the *goal
 features* (each unary fluent and predicate of the KB on each entity slot, then the goal
-slots for novel ground atoms such as ``on_fire crafting_table``): a feature with
+slots for novel ground atoms such as ``S X``, a new state S of entity X): a feature with
 ``at_least`` set must be >= its target, with ``at_most`` <= it, with both equal, with
 neither it is free. ``achieved_goal`` carries the feature values with the same masks, so
 hindsight relabelling keeps the masks and swaps the targets.
@@ -123,10 +123,10 @@ class Layout:
         touches, as at-least (it grew), at-most (it shrank) or equal (a fact turned over).
 
         What shrinks is what the change costs, not what it is for: where something grows or
-        a fact turns over, counts that shrink are left free. As absolute bounds (at most 3
-        sticks, from the 7 held at the failure) they would make the goal unreachable from
-        any state holding more, which exploration makes all the time (craft sticks on the
-        way, then the pogo stick: still 7 after it), and no hindsight goal would teach it."""
+        a fact turns over, counts that shrink are left free. As absolute bounds (at most
+        what remains of an item held at the failure) they would make the goal unreachable
+        from any state holding more, which exploration makes all the time (crafting more of
+        the item on the way), and no hindsight goal would teach it."""
         before, after = self.feature_values(start), self.feature_values(expected)
         at_least = np.zeros_like(after)
         at_most = np.zeros_like(after)
@@ -175,8 +175,8 @@ class Goal:
     def achieved(self, values: np.ndarray, start: np.ndarray | None = None) -> np.ndarray:
         """The achieved goal: the feature values, with this goal's masks widened (when the
         episode's ``start`` values are given) to every feature changed since the start, so
-        hindsight goals are the sub-goals the episode actually reached (got the dynamite,
-        got iron ...), not only new values of the goal's own features."""
+        hindsight goals are the sub-goals the episode actually reached (an item collected on
+        the way to the goal's own ...), not only new values of the goal's own features."""
         at_least, at_most = self.at_least, self.at_most
         if start is not None:
             at_least = np.maximum(at_least, (values > start).astype(np.float32))

@@ -2,12 +2,12 @@
 misses is too long to be luck.
 
 An action seen both to work and to miss from one KB state (the transition log's ``chance``)
-may be unlucky, or blocked by what the KB's facts cannot say: a target behind the wall of a
-second room misses every time from a state in which, on another map, it worked. The agent
+may be unlucky, or blocked by what the KB's facts cannot say: a target the map closes off
+misses every time from a state in which, on another map, it worked. The agent
 counts, per novelty and env action, the single-action steps that did what their operator
 said and those that did not. A run of misses is luck while the action's own rate before the
 run makes it likelier than ``SIGNIFICANCE``: at an even rate 7 misses in a row are a gap, at
-one in five (a trader that stays put a step in five) 21, at nine in ten 2. Learning off, a
+one in five (a target that stays put a step in five) 21, at nine in ten 2. Learning off, a
 chance step is tried again as long as the episode's plans last (FF-Replan).
 
 :class:`Chance` holds the agent's decisions on a failed step that may be luck: try it again,
@@ -59,8 +59,8 @@ class Luck:
 
     def blocked(self, action: str, misses: int) -> None:
         """The last ``misses`` misses were a block, not luck: they leave the count. Else every
-        state found blocked lowers the rate, and the next one takes longer to find (two
-        rooms: 3 misses, then 7, then 15, from one state after another behind the door)."""
+        state found blocked lowers the rate, and the next one takes longer to find (see
+        docs/decisions/evidence.md)."""
         self.tries[action] -= min(misses, self.tries[action] - self.hits[action])
 
 
@@ -107,8 +107,8 @@ class Chance:
         """True when the failed step's action works by chance and its run of misses from this
         state is still luck: not a gap, the agent tries again (FF-Replan replans, so does it).
         Learning off, it always is. A run too long for the action's rate is a block: the
-        world seemed to decide by chance where the KB's state hides why (two rooms: the target
-        behind the wall on this map), and the log is told so."""
+        world seemed to decide by chance where the KB's state hides why (a target the map
+        closes off), and the log is told so."""
         if (action := self.action(failure)) is None:
             return False
         step = (failure.operator, failure.args, failure.before)
@@ -126,7 +126,7 @@ class Chance:
         otherwise from the same state is tried again, up to RETRIES times, before anything
         is learned: a surprise is repeated before it is believed. True when the world did it
         after all (the transition log then holds two outcomes from one state in this
-        novelty: chance). A trader that walked off as it was approached is approached again
+        novelty: chance). A target that moved off as it was approached is approached again
         from where the agent stands."""
         executor = self.store.get(failure.operator)
         if not self.retries or executor is None or self.store.learned(failure.operator) is not None:
@@ -134,7 +134,7 @@ class Chance:
         actions = executor.actions(failure.args)
         if len(actions) != 1 or not self.log.conflicts.get(actions[0]):
             return False
-        # the same env action, its other arguments read from where the agent is (approach from air now)
+        # the same env action, its other arguments read from where the agent is (what it faces now)
         op, template = self.kb.operators[failure.operator], executor.template[0]
         candidates = [failure.args, *groundings(op, template, actions[0], sorted(self.kb.entities))]
         for _ in range(RETRIES):
@@ -148,7 +148,7 @@ class Chance:
             executor.run(session, args)
             effect = any(t.effect for t in session.transitions[taken:])
             # what the step said came (more may have): an effect the KB cannot see is no success
-            # (raw latex: the tap gives latex, not rubber, and the KB's state did not change)
+            # (an action giving an item the KB has no name for, instead of the one it expects)
             again = check(self.kb, failure.operator, args, before, session.state, effect) if effect else failure
             if again is None or not again.blocking:
                 return True

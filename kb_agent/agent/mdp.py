@@ -160,16 +160,12 @@ class ExecutorMDP(gym.Env):
 
     def _reset_world(self, start: StartState | None, seed: int):
         """The world at ``start`` on a new map (:meth:`_set_up`), and where the start has a first
-        try, where that try leaves it: the policy is used only where the try falls short
-        (fence: `approach crafting_table` has a path on most maps, and the policy, trained
-        there, never met the table in a pocket the fences close off, where it was used), so
+        try, where that try leaves it: the policy is used only where the try falls short (a
+        policy trained where the try already works never meets the maps it is used on), so
         maps where it reaches the goal are drawn again, up to ``first_maps``, then the start
         as set up, without the try. A try that seldom falls short so gets about twice its
-        share of episodes, not all of them: with 40 maps, fence seed 1's pockets took most
-        of its episodes and training stopped at 0.90 after 20,000 steps; with 4, fence seeds
-        0-4 took 47,101 env steps and their KBs won 182 of 200 pocket maps (``kb-agent bench
-        refused``), with 2, 32,674 and 196 of 200 (193 without first tries). Each step of a
-        try is an env step, counted."""
+        share of episodes, not all of them (why ``first_maps`` is small:
+        docs/decisions/evidence.md). Each step of a try is an env step, counted."""
         for _ in range(self.first_maps if start is not None and start.first else 0):
             tried = self._first_try(start.first, *self._set_up(start, seed))
             if tried is not None:
@@ -212,8 +208,8 @@ class ExecutorMDP(gym.Env):
     def practice_share(self) -> float:
         """The share of episodes that return to a reached state: ``return_share`` scaled by
         how often the task as posed failed of late. Go-Explore explores, then robustifies:
-        once real episodes succeed, practice only halves the episodes that count (a 4-step
-        trade from 2 steps away reached 0.99 in 4,623 steps without it, not in 6,000 with it)."""
+        once real episodes succeed, practice only halves the episodes that count (the
+        measurement: docs/decisions/evidence.md)."""
         if not self._outcomes:
             return self.return_share
         return self.return_share * (1.0 - sum(self._outcomes) / len(self._outcomes))

@@ -107,12 +107,9 @@ EXECUTOR_SETTINGS: dict[str, Any] = dict(exploration_steps=2_000, learning_start
 
 # HER's own settings for the executors. One hindsight goal per real one (k = 1; HER's paper
 # and HERConfig use 4): an executor's hindsight goals are everything an episode changed, so
-# with k = 4 the one goal that matters (the pogo stick) was a fifth of each batch, and on
-# dynamite's MDP 20k steps learned nothing (seed 0; k = 2: nothing on seeds 1 and 2); with
-# k = 1 the greedy policy reached 1.00 on 2 of seeds 0-2. Half of each batch replays the
-# episodes that reached the real goal (success_share): on the same MDP, seeds 0-2 reached the
-# stop rule at 8.6k, 4.5k and 4.5k steps, greedy 1.00 on all three (a quarter: 11.5k, 6.5k,
-# 4.0k; none: 15.9k, not reached, not reached, and seed 2 had found the chain 13 times).
+# with k = 4 the one goal that matters is a fifth of each batch. Half of each batch replays
+# the episodes that reached the real goal (success_share), so a goal found rarely is not
+# drowned by the hindsight ones. Measured: docs/decisions/evidence.md.
 HER_SETTINGS: dict[str, Any] = dict(n_sampled_goal=1, success_share=0.5)
 
 

@@ -42,8 +42,9 @@ def new_facts(state: State, new: set[str], marked: set[Atom | FluentRef], facing
     where it was seen: ``marked`` holds the atoms of new states seen so far, and the world
     counts of new entities seen in the world), the new items carried (with how many), and
     what is faced when it is one of those things: an action acts on what is faced, so facing
-    the burning table is another context than facing a tree while the table burns, and the
-    table approached with the door broken is another than with the door shut."""
+    an entity in a new state is another context than facing something else while it is in
+    that state, and a target approached with a new obstacle gone is another than with it
+    there."""
     atoms = {m for m in marked if isinstance(m, Atom)}
     facts = {(atom.predicate, *atom.args) for atom in state.atoms if atom.predicate in new or new & set(atom.args)}
     facts |= {("lacks", atom.predicate, *atom.args) for atom in atoms - state.atoms}

@@ -51,8 +51,8 @@ class Practice:
     def reserve(self, failure: Failure, before: State) -> Reserve:
         """What the executor must leave for the plan: for each fluent, the least amount at
         ``before`` from which the failed step and the KB's plan after it still apply, by the
-        KB's own model (with less, that plan breaks: the pogo stick's planks crafted into
-        sticks on the way). Nothing where no plan follows."""
+        KB's own model (with less, that plan breaks: an item the plan still needs spent by
+        the executor on the way). Nothing where no plan follows."""
         step = (failure.operator, tuple(failure.args))
         plan = self.planner.solve(self.kb, init=self.kb.apply(*step, before))
         if not plan.solved:
@@ -72,9 +72,8 @@ class Practice:
         """The failed task as the task reaches it: on new maps, the steps of the KB's plan from
         where the episode began up to the failed one, each carried out by its executor
         (:meth:`reach`). A map drawn round a faced entity seldom has what the plans' own paths
-        lead to (trade at arm's length, seed 2: ending beside the trader with the crafting
-        table where the learned way out stepped, on 3 of 100 evaluation maps; never met in
-        training). ``plan``: the KB's plan from where the episode began."""
+        lead to (the case: docs/decisions/evidence.md). ``plan``: the KB's plan from where the
+        episode began."""
         steps: list[tuple[str, tuple[str, ...]]] = []
         for step in plan:
             if step.operator == failure.operator and tuple(step.args) == tuple(failure.args):
@@ -99,20 +98,18 @@ class Practice:
                  infos: tuple[dict, dict, dict], plan: list) -> list:
         """More (start, goal) tasks where the failed operator's executor is one env action
         naming a parameter (``approach {to}``): what RL learns for it stands for every
-        grounding, so it is trained on each, not on the failed one alone (fence, seed 0:
-        trained to face a tree from where it failed, the executor then failed on 42 of 100
-        maps). They are the operator's other groundings from where it failed, and every step of
-        it in the KB's plan from where the episode began, from the state the plan reaches
-        there (toward a tree from the table: 3 of the last 100 maps failed so without it).
-        Each begins where the written-back executor's first try (the refused template, grounded)
-        falls short, as where its policy is used: that try was never seen to fail for these
-        groundings, and on most maps it works (fence, seed 1: the table in a pocket of fences,
-        2 of 100 evaluation maps, never met in training)."""
+        grounding, so it is trained on each, not on the failed one alone. They are the
+        operator's other groundings from where it failed, and every step of it in the KB's
+        plan from where the episode began, from the state the plan reaches there. Each begins
+        where the written-back executor's first try (the refused template, grounded) falls
+        short, as where its policy is used: that try was never seen to fail for these
+        groundings, and on most maps it works, so the maps where it does not are the ones to
+        train on. The cases: docs/decisions/evidence.md."""
         executor, op = self.store.get(failure.operator), self.kb.operators[failure.operator]
         if lifted_template(executor) is None:
             return []
         if failure_scope(op, failure.args, executor.actions(failure.args), set(self.kb.actions)):
-            return []  # what it learns stands for the failed grounding only (``approach air``)
+            return []  # what it learns stands for the failed grounding only (one the world lacks)
         steps = [(before, args) for action in sorted(self.kb.actions)
                  for name, args in self.store.carried_out_by(self.kb, action, before)
                  if name == failure.operator and args != failure.args]

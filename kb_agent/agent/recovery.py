@@ -14,8 +14,8 @@ One failure, top to bottom (:meth:`Recovery.recover`):
 4. **write back** the learned executor as an operator (:mod:`kb_agent.agent.writeback`), or
    refine the one it was, or leave the KB as it was when learning fell short. It stands for
    every grounding of the failed operator, or only for the failed one's arguments where they
-   name an env action the world does not have (``approach air``: ``learned_approach_air_1``,
-   beside ``approach`` for the rest).
+   name an env action the world does not have (``approach F`` for the free-space type F:
+   ``learned_approach_F_1``, beside ``approach`` for the rest).
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ class Recovery:
         self.practice = Practice(kb, detector, store, gaps.planner)
         self.records: list[LearningRecord] = []
         # (novelty, operator) -> the learner of an attempt that fell short: nothing it learned is
-        # lost (crowded saplings: 0.85 and then 0.93 training success in two 5,000-step attempts)
+        # lost when the next attempt goes on from it (docs/decisions/evidence.md)
         self._unfinished: dict[tuple[str, str], Learner] = {}
 
     def no_plan(self, label: str, session: Session, episode_start: dict) -> bool:
@@ -99,8 +99,8 @@ class Recovery:
         adopted = self.gaps.adopt(rules, replaced, used, provenance)
         if replaced and not all(self.gaps.planner.solve(self.kb, init=state).solved
                                 for state in dict.fromkeys((failure.observed, transitions[0].before))):
-            # a rule from one surprise may hold a condition by coincidence (a sapling held when
-            # a break dropped two logs, by chance): in the operator's place it left no plan,
+            # a rule from one surprise may hold a condition by coincidence (an item that happened
+            # to be held when the action did more, by chance): in the operator's place it left no plan,
             # from here or from where the episode began, where the operator had one: beside it
             self.kb.restore(snapshot)
             adopted = self.gaps.adopt(rules, "", used, provenance)
@@ -145,9 +145,9 @@ class Recovery:
         started = time.perf_counter()
         observed = Provenance("observed", label)
         # an executor learned in this novelty that failed from a new state is refined, not
-        # experimented around: its evidence (99 of 100 maps) outweighs one episode's, and the rules
-        # an inquiry adopted in its place were read from that episode (fence, seed 0: a rule for
-        # the table that asks for a fence, another that moves forward to face a tree; 0.00)
+        # experimented around: its evidence (all but a few of its test maps) outweighs one
+        # episode's, and the rules an inquiry adopted in its place were read from that episode
+        # (docs/decisions/evidence.md)
         if self.method.experiments and session is not None and not session.done and not escalate and not refine:
             record = self.inquiry.recover(label, failure, session, infos[0])
             if record is not None:

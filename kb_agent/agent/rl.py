@@ -44,11 +44,9 @@ class ExecutorTrainer:
         """A learner trained on an MDP of ``tasks`` ((start, goal) pairs) until the threshold,
         the budget, or ``stop(steps)`` says a check closed the gap. With ``transfer`` it starts
         from ``previous``'s weights. ``refine``: ``previous`` is this executor, failed from a new
-        state; it trains on from its weights, exploring from ``REFINE_EPSILON``, not 1. From
-        1, the random episodes of its first 2,000 steps undid what it knew (fire, seed 2, on
-        the captured call: two of its three tasks solved greedily before, 0.05 training
-        success after 6,000 steps, and 0.00 after 133,000 in the run); from 0.3, 0.90 after
-        9,200 steps, the new task solved 53 times. ``hold``: the env actions held back in a state
+        state; it trains on from its weights, exploring from ``REFINE_EPSILON``, not 1: from
+        1, the random episodes of its first steps undo what it knew (measured:
+        docs/decisions/evidence.md). ``hold``: the env actions held back in a state
         (the executor's ``Reserve``), as where it will run; ``reach`` carries a start's prefix out
         on a new map (:class:`ExecutorMDP`)."""
         seed = self.seed + attempt
@@ -73,11 +71,11 @@ class ExecutorTrainer:
         """Greedy evaluation of a learner that reached the threshold while exploring; while it
         falls short greedily and budget is left, it trains on with exploration at its floor,
         each round at least as long as the greedy test before it (and ``ROUND`` steps). The
-        greedy episodes count against the budget too: with a one-step goal (turn away from a
-        tree) that greedy runs kept missing, the window refilled in 105 steps, and the
-        rounds, each with 30 greedy episodes uncounted, ran 750k env steps in a 133k budget.
-        Each test draws new maps: trained on until the same 30 passed, a fire executor met 2 of
-        50 new maps it could not finish."""
+        greedy episodes count against the budget too: with a one-step goal that greedy runs
+        keep missing, the window refills within a few hundred steps, and uncounted greedy
+        rounds would run many times the budget. Each test draws new maps: trained on until
+        the same maps pass, an executor meets new ones it cannot finish (both measured:
+        docs/decisions/evidence.md)."""
         episodes, total = self.budget.evidence_episodes, self.budget.total_steps
         threshold = self.budget.success_threshold
         evidence, rate, tested = collect_evidence(learner, mdp, episodes, seed=self.seed, threshold=threshold)
@@ -150,9 +148,9 @@ def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
 
     Known actions that no operator uses keep their weight: those are the moves (forward,
     left, right), which no operator names because ``approach`` hides them, and which are
-    what a novelty about *where* the agent stands needs (trade from 2 steps away, plant
-    where there is room). Disfavoured, they were 1 random action in 28 there, and a
-    4-step solution was found in 17 of 160 episodes."""
+    what a novelty about *where* the agent stands needs (an action that works only at a
+    distance, or only where there is room). Disfavoured, they become rare among random
+    actions and a short solution of moves is seldom found (docs/decisions/evidence.md)."""
     new = new_entities(kb)
     weights = np.ones(layout.n_actions, dtype=np.float64)
     for i, action in enumerate(layout.actions):
@@ -163,9 +161,10 @@ def exploration_weights(layout: Layout, kb: KnowledgeBase, boost: float = 5.0,
 
 def focus(kb: KnowledgeBase, store: ExecutorStore, failure: Failure) -> set[str]:
     """The failed operator's own actions and those acting on the entities whose facts
-    (predicates, not counts) it tests, e.g. ``approach crafting_table``. A learned operator's
-    policy names no actions ahead: the operator of the domain it supersedes (whose parameters
-    it keeps) names them, e.g. ``craft_pogo_stick`` for the executor that blasts and crafts."""
+    (predicates, not counts) it tests, e.g. ``approach X`` for an operator testing
+    ``(facing X)``. A learned operator's policy names no actions ahead: the operator of the
+    domain it supersedes (whose parameters it keeps) names them, its own env actions for
+    the executor that learned to do more before them."""
     own: set[str] = set()
     for name in dict.fromkeys((failure.operator, root_operator(kb, failure.operator))):
         executor = store.get(name)

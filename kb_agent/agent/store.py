@@ -113,12 +113,11 @@ class ExecutorStore:
         env actions that carry out, by the KB, an applicable operator (not its own) after which
         the plan's ``rest`` (its steps after this one) no longer applies from where the step's
         effects leave it, where it did before. The reserve is read once, where the executor
-        was learned, and keeps nothing there was none of (fence, seed 2: the planks crafted
-        on the way to the second tree, spent into sticks by a policy that could not find that
-        tree); the plan it runs in says what it needs from here. The step's effects are applied
-        to the state the action leaves, so a fact faced or held on the way that the effects do
-        not undo counts too (reading counts alone, trade at arm's length seed 3 fell back from
-        0.99 to 0.97). None without a rest; each state is judged once (the KB does not change
+        was learned, and keeps nothing there was none of (an item crafted on the way, spent
+        by a policy that could not find what the plan needed it for); the plan it runs in says
+        what it needs from here. The step's effects are applied to the state the action leaves,
+        so a fact faced or held on the way that the effects do not undo counts too, not counts
+        alone (the cases: docs/decisions/evidence.md). None without a rest; each state is judged once (the KB does not change
         while a policy runs)."""
         if not rest:
             return None

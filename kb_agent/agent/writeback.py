@@ -13,12 +13,13 @@ executor (start state, end state):
 - the number of runs that support it, kept in the operator's meta.
 
 Every new successful run refines the model (an effect not seen again is dropped), so a
-side effect of the first run (e.g. picking up the axe) does not stay an effect for ever.
+side effect of the first run (e.g. an item picked up on the way) does not stay an effect
+for ever.
 Arguments of the superseded operator are lifted back to its parameters.
 
 A learned operator stands for every grounding of the one it supersedes, unless the failure
 was the grounding's own (:func:`failure_scope`): where the grounding names an env action
-the world does not have, it is *scoped* to those arguments (``(= ?to air)``), and the
+the world does not have, it is *scoped* to those arguments (``(= ?to F)``), and the
 superseded operator stays for the rest, narrowed by the same equalities negated.
 """
 
@@ -71,7 +72,8 @@ def root_operator(kb: KnowledgeBase, name: str) -> str:
 def learned_name(kb: KnowledgeBase, superseded: str, args: tuple[str, ...], before: State, inventory: str,
                  scope: dict[str, str] | None = None) -> str:
     """``learned_<operator>[_<what it yields>][_<its scope>]_<n>``, unique in the KB (e.g.
-    ``learned_break_tree_log_1``, ``learned_approach_air_1``): what it yields is the item
+    ``learned_op_X_1`` for an ``op`` that yields item X, ``learned_approach_F_1`` scoped to
+    ``?to = F``): what it yields is the item
     whose ``inventory`` count the superseded operator grows from ``before``."""
     root = root_operator(kb, superseded)
     base, gain = f"learned_{root}", _gain(kb, root, args, before, inventory)
@@ -84,15 +86,15 @@ def learned_name(kb: KnowledgeBase, superseded: str, args: tuple[str, ...], befo
 def failure_scope(op: Operator, args: tuple[str, ...], script: list[str], known: set[str]) -> dict[str, str]:
     """The arguments a failure of ``op`` under ``args`` is theirs only: where its executor's
     ``script`` (the env actions it takes there) names an action the world does not have (of
-    ``known``: ``approach air`` beside ``approach tree``), the parameters whose values that
-    action names. No such grounding is ever carried out, whatever the state; any other
-    failure may be the state's (a door, a fence, a trader's distance), and what RL learns
-    for it stands for every grounding, refined where it fails under others.
+    ``known``: ``approach F`` for the free-space type F, beside ``approach X``), the
+    parameters whose values that action names. No such grounding is ever carried out,
+    whatever the state; any other failure may be the state's (an obstacle, a distance), and
+    what RL learns for it stands for every grounding, refined where it fails under others.
 
     >>> approach = Operator("approach", (("?from", "object"), ("?to", "object")))
-    >>> failure_scope(approach, ("tree", "air"), ["approach air"], {"approach tree", "approach crafting_table"})
-    {'?to': 'air'}
-    >>> failure_scope(approach, ("air", "tree"), ["approach tree"], {"approach tree", "approach crafting_table"})
+    >>> failure_scope(approach, ("X", "F"), ["approach F"], {"approach X", "approach Y"})
+    {'?to': 'F'}
+    >>> failure_scope(approach, ("F", "X"), ["approach X"], {"approach X", "approach Y"})
     {}
     """
     if not known:  # before first contact every action is unknown, and none is missing
@@ -175,9 +177,9 @@ def _lifted_runs(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...],
     """Each run lifted with the arguments it was run with: the failure's ``args`` where the
     superseded operator applied at the run's start and its effects fit the run, else the
     first grounding that did so.
-    A learned ``approach`` refined from a run toward the crafting table, after runs toward a
-    tree, lifts both ends to ``(facing ?to)``; lifted by one grounding, the two ends
-    differed and SAM's rule dropped the add."""
+    A learned ``approach`` refined from a run toward Y, after runs toward X, lifts both ends
+    to ``(facing ?to)``; lifted by one grounding, the two ends differed and SAM's rule
+    dropped the add."""
     runs, universe = [], kb.universe() if superseded.params else None
     for start, end in evidence.runs:
         fitting = _fitting_args(kb, superseded, args, start, end, universe)
@@ -203,8 +205,8 @@ def _fitting_args(kb: KnowledgeBase, op: Operator, args: tuple[str, ...], start:
 def _fits(op: Operator, args: tuple[str, ...], start: State, end: State, universe) -> bool:
     """Whether ``op`` applied under ``args`` at the run's start and every fact its effects
     change came out so (the atom half of ``monitor.achieved``: arguments name entities, so
-    atoms tell them apart). A run toward a tree that started facing the crafting table is
-    no run of ``approach (air, tree)``: nothing there faced air to be deleted."""
+    atoms tell them apart). A run toward X that started facing Y is no run of
+    ``approach (F, X)``: nothing there faced F to be deleted."""
     if not op.applicable(tuple(args), start, universe):
         return False
     predicted = op.apply(tuple(args), start, universe)
@@ -247,10 +249,10 @@ def learn_operator(kb: KnowledgeBase, superseded: Operator, args: tuple[str, ...
 def _not_undoing(deletes: frozenset[Atom], adds: frozenset[Atom], params: set[str]) -> frozenset[Atom]:
     """The deletes without the ground ones a lifted add can make true: under the grounding
     where they meet, the delete would undo the operator's own add, and the runs never saw it
-    (had one, the atom would have been true after it). Every run of a learned ``approach``
-    toward a tree ended not facing the crafting table; with ``(not (facing crafting_table))``
-    beside ``(facing ?to)``, ENHSP found no way to face the table, and every plan needing one
-    was searched for until the planner gave up (the fence, seed 0)."""
+    (had one, the atom would have been true after it). Where every run of a learned
+    ``approach`` toward X ended not facing Y, ``(not (facing Y))`` beside ``(facing ?to)``
+    leaves the planner no way to face Y, and every plan needing it is searched for until
+    the planner gives up (the case: docs/decisions/evidence.md)."""
     def undoes(delete: Atom, add: Atom) -> bool:
         return (delete.predicate == add.predicate and len(delete.args) == len(add.args)
                 and not any(x in params for x in delete.args) and any(x in params for x in add.args)
@@ -262,8 +264,8 @@ def _likely_values(runs: list[_Run], deletes: frozenset[Atom], adds: frozenset[A
     """The likeliest end value of each one-valued predicate the effects would leave with none.
 
     A unary predicate true of exactly one thing in every state seen (``facing``, ``holding``)
-    is one-valued. Where the runs deleted its start value but ended on different values (a
-    trade from 2 steps away ends facing air, a wall or a tree), SAM's rule keeps the delete
+    is one-valued. Where the runs deleted its start value but ended on different values (an
+    executor that ends wherever its goal holds, facing whatever is there), SAM's rule keeps the delete
     and no add, and the planner's model is left facing nothing: no ``approach (facing ?from)``
     applies after it, and a plan that needs one is searched for until the planner gives up.
     The value seen most often at the end is added instead (ties: the first by name), as
@@ -285,9 +287,9 @@ def _likely_values(runs: list[_Run], deletes: frozenset[Atom], adds: frozenset[A
 def _constant_deltas(runs: list[_Run]) -> dict[FluentRef, int | float]:
     """Fluents that changed by the same non-zero amount in every run, lifted where the runs
     agree so, else as the ground fluent they agree on. Runs of a learned ``approach`` that
-    each broke a fence gain an air cell: ``(world ?from)`` in the runs that started facing
-    air, ``(world air)`` in one that started facing the crafting table; every one of them
-    gained ``(world air)``, and only that is true of them all. (A lifted and a ground change
+    each removed an obstacle gain a free cell F: ``(world ?from)`` in the runs that started
+    facing F, ``(world F)`` in one that started facing Y; every one of them gained
+    ``(world F)``, and only that is true of them all. (A lifted and a ground change
     can both be kept, and a grounding that binds the one to the other then adds both: the
     runs never saw that grounding.)"""
     lifted, ground = _common([run.deltas for run in runs]), _common([run.ground for run in runs])

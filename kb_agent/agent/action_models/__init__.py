@@ -5,7 +5,7 @@ executing plans and while exploring for an executor, is also evidence of what it
 does, in the KB's terms. From that evidence each env action gets *rules*:
 
 - transitions are grouped by their **effect**: the atoms added and deleted and the numeric
-  changes (e.g. ``collect_water``: ``(inventory water)`` +1);
+  changes (e.g. ``(inventory X)`` +1);
 - for each effect a **sequential-covering** learner (as in CN2 / FOIL) finds conjunctions of
   conditions, atoms true or false and thresholds ``(>= f v)`` / ``(<= f v)``, that hold in
   the states the action had that effect from and in none of those it had another (or no)
@@ -14,8 +14,8 @@ does, in the KB's terms. From that evidence each env action gets *rules*:
   one the evidence allows, and execution monitoring adds the counter-examples that refine
   it. A count an effect decreases is always required to be at least the decrease; a count
   the effect does not change is tested only for presence (``>= 1`` / ``<= 0``): a threshold
-  on it would tell states apart by the map they were seen on (its air cells, the trees
-  left), and the next map would contradict it;
+  on it would tell states apart by the map they were seen on (how many free cells, how
+  many of a resource left), and the next map would contradict it;
 - an action seen to work and to miss from one state is *chance*: its rules are read from
   where it worked, and from where it missed more often than its luck allows
   (:mod:`kb_agent.agent.luck`), blocked by what the KB cannot see;
@@ -23,16 +23,17 @@ does, in the KB's terms. From that evidence each env action gets *rules*:
   the map holds) shows conflicting outcomes from one state and gets no rule;
 - a novelty can change what an action does, so each transition carries its *era* (the
   novelty the agent was in), and the era is one more feature a rule may test. A rule that
-  holds only in a past era (``break`` fells a tree bare-handed, before the axe novelty) is
-  dropped; a test that the current era passes is left out of the operator;
+  holds only in a past era (an action that worked without a tool before a novelty made
+  the tool a precondition) is dropped; a test that the current era passes is left out of the operator;
 - a state is described in the words the KB had when it was seen. A fact about a predicate
-  or entity the KB learned of later *in the same era* (``on_fire``, seen burning before the
-  fire's diagnosis named it) is *unknown* there, not false, and no condition holds on an
+  or entity the KB learned of later *in the same era* (a new entity state, seen before the
+  novelty's diagnosis named it) is *unknown* there, not false, and no condition holds on an
   unknown value; in an earlier era, the novelty had not happened, so such facts are false.
 
 Each rule becomes a ground operator ``observed_<action>_<n>`` carried out by that one action,
-so the planner can chain what exploration found (e.g. pick up the bowl, collect water five
-times, put out the fire, craft) where RL would need a far longer horizon. Positives that an
+so the planner can chain what exploration found (e.g. collect a container, fill it over
+several steps, use it to clear an entity state, then the blocked action) where RL would need
+a far longer horizon. Positives that an
 enabled operator of the KB already predicts are left out: only new knowledge makes rules.
 
 The package has one module per part: :mod:`.log` (the transitions, per action, with their
@@ -42,7 +43,7 @@ with the words learned since, and what covering is asked to keep) and :mod:`.clo
 (rules put into a KB, and the planner asked whether they close a gap).
 
 >>> log = TransitionLog()
->>> log.add("collect_water", before, after)   # doctest: +SKIP
+>>> log.add("an_action", before, after)      # doctest: +SKIP
 >>> rules = learn_rules(log)                    # doctest: +SKIP
 """
 

@@ -98,11 +98,12 @@ def apply_rules(kb: KnowledgeBase, rules: list[Rule], failed: str, keep: set[str
     disabled), add the other rules as new operators (only those named in ``keep``, unless
     it is None) and disable the failed operator (unless it is an observed one: those are
     refined instead). A lifted operator ``spared`` names (the failed one, or one that failed
-    on the way) is narrowed away from the scopes given (``{"?to": "crafting_table"}``: the
-    groundings whose env action failed) instead: ``approach`` toward the door never failed,
-    and is still how the door is reached. One ``gates`` names takes its gate (what blocked a
-    grounding, for every grounding but those of the thing it names: ``(or (= ?to door) (<=
-    (world door) 0))``) as one more precondition instead, for all of them. Names are given
+    on the way) is narrowed away from the scopes given (``{"?to": "X"}``: the groundings
+    whose env action failed) instead, so its groundings that never failed (toward the
+    obstacle that blocked the others, say) stay how their targets are reached. One ``gates``
+    names takes its gate (what blocked a grounding, for every grounding but those of the
+    thing it names: ``(or (= ?to G) (<= (world G) 0))``) as one more precondition instead,
+    for all of them. Names are given
     in the same order every time, so a trial KB and the KB agree on them. A version refined,
     narrowed or gated by a later novelty's evidence than its own is kept beside its new one
     (:meth:`~kb_agent.kb.KnowledgeBase.revise_operator`)."""

@@ -94,8 +94,8 @@ class Features:
         return col >= cond.value if cond.test == ">=" else col <= cond.value
 
     def candidates(self, rows: np.ndarray, presence: set = frozenset()) -> list[tuple[Condition, np.ndarray, float]]:
-        """Every condition over the columns, with the states it holds in, and a rank to break
-        ties with: atoms first (an atom that holds before one that does not: preconditions
+        """Every condition over the columns, with the states it holds in, and a rank that
+        orders ties: atoms first (an atom that holds before one that does not: preconditions
         say what must be there far more often than what must not), then the era, then counts.
         A count in ``presence`` is tested only for being there at all (>= 1) or not (<= 0)."""
         out = []
@@ -122,8 +122,8 @@ def cover(features: Features, positive: np.ndarray, negative: np.ndarray, effect
     """Sequential covering: rules until the positives are covered (or too few are left);
     support counts every time a state was seen. A count the effect does not change is
     tested only for being there or not: thresholds are for what an action uses up or makes
-    (5 units of water), while a threshold on another count tells states apart by the map
-    they were seen on (the air cells of two rooms, the trees left), which the next map
+    (n units of an item), while a threshold on another count tells states apart by the map
+    they were seen on (how many free cells, how many of a resource left), which the next map
     contradicts. A ``suspected`` condition (:func:`suspect_condition`) is every rule's first, and
     the positives without it are left out."""
     rules = []
@@ -160,11 +160,11 @@ def cover(features: Features, positive: np.ndarray, negative: np.ndarray, effect
 
 def suspect_condition(features: Features, positive: np.ndarray, negative: np.ndarray, suspects: set) -> Condition | None:
     """The presence test of a suspect that holds in the most positives and in no negative,
-    or None. A chance action blocked where the KB cannot say why (the table behind the
-    closed door of a second room) worked there on other maps too, so covering alone tells
-    the blocked states from the others by marks of the map (sticks carried). The novelty's
-    new things are the first suspects: where the action never missed with a new entity
-    gone (the door broken), that is its rule, and the states it worked in with the entity
+    or None. A chance action blocked where the KB cannot say why (a target behind an
+    obstacle the KB's facts do not place) worked there on other maps too, so covering alone
+    tells the blocked states from the others by marks of the map (what happens to be
+    carried). The novelty's new things are the first suspects: where the action never missed
+    with a new entity gone (the obstacle removed), that is its rule, and the states it worked in with the entity
     there are luck the KB cannot tell apart from a block. (A count unknown then, NaN,
     passes neither test.)"""
     best = None
@@ -181,7 +181,7 @@ def _implied(features: Features, effect: Effect) -> list[tuple[Condition, np.nda
     """The conditions an effect itself implies held wherever it was seen, with where they
     hold: a deleted atom was true, an added one false, a count that fell by d was >= d.
     Every rule for the effect carries them (a rule without them predicts the effect where it
-    cannot happen, e.g. ``blast`` taking ore from a cell the agent does not face)."""
+    cannot happen, e.g. an action taking an entity from a cell the agent does not face)."""
     return [(cond, features.mask(cond)) for cond in implied_conditions(effect) if cond.feature in features.index]
 
 
@@ -235,8 +235,9 @@ def _prune(required, chosen, negative: np.ndarray, everywhere: np.ndarray):
 
 def _touched(effect: Effect) -> set:
     """The atoms and fluents an effect changes: conditions on them win ties (an action's
-    preconditions are mostly about what it uses: the blast that takes the last dynamite
-    differs from the one before by the dynamite, not by the water carried meanwhile)."""
+    preconditions are mostly about what it uses: the use that takes the last unit of an
+    item differs from the one before by that item, not by whatever else was carried
+    meanwhile)."""
     adds, deletes, deltas = effect
     return {*adds, *deletes, *(ref for ref, _ in deltas)}
 

@@ -52,7 +52,8 @@ class Rule:
 
 
 def operator_base(action: str) -> str:
-    """The name observed operators of an env action are numbered from: ``observed_approach_axe``."""
+    """The name observed operators of an env action are numbered from: ``observed_approach_x``
+    for ``approach X``."""
     return f"observed_{re.sub(r'[^a-z0-9]+', '_', action.lower()).strip('_')}"
 
 
@@ -68,26 +69,24 @@ def learn_rules(log: TransitionLog, explained: Callable[[str, State, State], boo
     ``anchored`` predicate (what the agent faces) that held wherever a rule's outcome was
     seen joins its conditions, needed to tell the outcome apart or not: an action acts on
     what is faced, and a rule that fires facing anything is one the planner can apply
-    without end (``extract_rubber`` anywhere: ENHSP searched for minutes). An atom of a
-    ``cautious`` predicate (an entity state the novelty brought) false wherever a rule's
-    outcome was seen joins its conditions too, negated: whether the new state blocks the
-    action is unknown until the action is seen with it, and the safe guess is that it does
-    (the pogo stick was only ever crafted at a table not on fire). N-SAM keeps every
-    literal that held; here only the absent new ones: a new state required wherever it
-    was seen (water drawn only while the table burned) is chance far more often, and a
-    plan that must wait for it is one ENHSP may search minutes to rule out. An atom of a
-    ``held`` predicate (what is selected) true wherever a rule's outcome was seen joins its
-    conditions too, unless it holds ``nothing``: an action may use what is held, and the
-    safe guess is that it does (a blast seen only with dynamite selected is not a blast
-    with whatever is carried, as covering alone concluded from the bowl carried meanwhile);
-    it costs a plan one select. An action in ``by_chance`` (seen to work and not from one
+    without end. An atom of a ``cautious`` predicate (an entity state the novelty brought)
+    false wherever a rule's outcome was seen joins its conditions too, negated: whether the
+    new state blocks the action is unknown until the action is seen with it, and the safe
+    guess is that it does. N-SAM keeps every literal that held; here only the absent new
+    ones: a new state that merely happened to hold wherever an outcome was seen is chance far
+    more often than a requirement, and a plan that must wait for it is one the planner may
+    search long to rule out. An atom of a ``held`` predicate (what is selected) true wherever
+    a rule's outcome was seen joins its conditions too, unless it holds ``nothing``: an
+    action may use what is held, and the safe guess is that it does, rather than an item
+    covering happens to find carried meanwhile; it costs a plan one select. The cases that
+    set these rules: docs/decisions/evidence.md. An action in ``by_chance`` (seen to work and not from one
     state, and modelled by the KB) is learned from where it worked and where it was blocked
     (missed more often than its luck allows, :mod:`kb_agent.agent.luck`) only: a miss tells
     nothing of when it works, the planner counts on the outcome it wants, and the agent
     replans on a miss, as FF-Replan does. A state it was blocked in differs from those it
-    worked in by what the KB cannot see (two rooms: the target behind the closed door), and
-    covering finds what else sets them apart that the KB can say (the door still there);
-    an action's ``suspected`` condition (:func:`suspicions`) comes first in every rule."""
+    worked in by what the KB cannot see (a target behind an obstacle the KB does not place),
+    and covering finds what else sets them apart that the KB can say (the obstacle still
+    there); an action's ``suspected`` condition (:func:`suspicions`) comes first in every rule."""
     anchored, cautious = set(anchored), set(cautious)
     held = set(held)
     rules = []
@@ -133,19 +132,19 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
     it failed in this novelty: for a chance action, where it was blocked; for another, where
     it did nothing (and its effect could have come: an approach of what is already faced is
     no failure). The states it worked in with the suspect otherwise are left out, as luck:
-    the table approached with the door shut on one map and missed with it shut on another,
-    which differ by what the KB cannot see (the rooms), is approached with the door gone.
+    a target reached with the suspect present on one map and missed with it present on
+    another differs by what the KB cannot see, and is reached with the suspect gone.
     Only actions of a family (``families``: action -> the lifted operator that carries it
     out, ``approach {to}``) are suspected: such an action acts where its target is, which
-    the KB's facts do not hold; an action of its own (``break``) acts on what is faced and
-    held, which they do, and covering finds it (``(holding axe)``, not the axe gone from the
-    floor). The other actions of its family take the same, but those naming the suspect's
-    entity (``approach door``: how the door is reached). What blocked one
-    approach is the safe guess for all of them: the tree behind the door is approached after
-    the door is broken, not missed on the way. A failure the KB ``foreseen`` (action, state)
-    is no evidence either way: ``select plank`` with no plank carried did nothing as the
-    KB's ``select`` says, and such misses, all seen while fences stood, made fences the
-    reason selects fail."""
+    the KB's facts do not hold; an action of its own acts on what is faced and held, which
+    they do, and covering finds it (``(holding X)``, not X gone from the map). The other
+    actions of its family take the same, but those naming the suspect's entity (``approach
+    S``: how the suspect itself is reached). What blocked one member of the family is the
+    safe guess for all of them: a target behind the suspect is reached after the suspect is
+    removed, not missed on the way. A failure the KB ``foreseen`` (action, state) is no
+    evidence either way: it did nothing as the KB's own operator says it would, and counting
+    such misses would make whatever stood on the map then the reason they failed (the case:
+    docs/decisions/evidence.md)."""
     found: dict[str, Condition] = {}
     chance = set(by_chance)
     for action in log.actions():
@@ -163,7 +162,7 @@ def suspicions(log: TransitionLog, by_chance: Iterable[str], suspects: set,
                             [log.unknown_then(table[s].words, table[s].era) for s in states])
         positive = np.arange(len(states)) < len(effective)
         now = np.array([table[s].era == log.era for s in states])  # the novelty's evidence: before
-        # it the new entity was nowhere, and a fence-free world says nothing of breaking them all
+        # it the new entity was nowhere, and a world without it says nothing of removing it
         could = np.zeros(len(states), dtype=bool)  # where what some effect it had made was not there yet
         for effect in {seen.effect for seen in effective.values()}:
             could |= np.all([features.mask(c) for c in implied_conditions(effect)
@@ -184,11 +183,11 @@ def _outdated(group: list[int], effects: list[Effect | None], effect: Effect, st
               anchored: set[str], era: int) -> bool:
     """Whether an outcome seen only before the current novelty is contradicted in it: the
     action, on the same faced thing, has had another effect since. The novelty is then the
-    simplest explanation, and the old outcome is history (the blast that set no fire); else
-    covering would tell the eras apart by a count that merely grew meanwhile. An action that
-    did nothing since contradicts nothing: a new precondition explains it as well, and
-    covering finds it (the pogo stick not crafted at a burning table is still crafted at
-    one not on fire)."""
+    simplest explanation, and the old outcome is history (an effect the novelty added to the
+    action was absent before it); else covering would tell the eras apart by a count that
+    merely grew meanwhile. An action that did nothing since contradicts nothing: a new
+    precondition explains it as well, and covering finds it (the action blocked by a new
+    entity state still works without that state)."""
     if any(seen[i].era == era for i in group):
         return False
     anchor = _anchors(states[group[0]], anchored)
@@ -202,7 +201,7 @@ def _anchors(state: State, anchored: set[str]) -> frozenset:
 
 def _read_again(effects: list[Effect | None], unknown: list[frozenset[str]], eras: list[int]) -> list[Effect | None]:
     """Outcomes seen before the KB had words for some things showed only the part of them
-    it could name (the blast's fire, latex from a tap, went unseen). Where an outcome seen
+    it could name (a new entity state it set, a new item it gave, went unseen). Where an outcome seen
     in the same era with every word known is that part plus changes to those things, the
     row is read as that outcome (the most seen one, if several fit): else the part seen
     would need a rule of its own, and covering would invent a condition to tell it apart."""
@@ -231,8 +230,8 @@ def _visible(effect: Effect | None, names: frozenset[str]) -> tuple:
 
 def _by_anchor(states: list[State], rows: list[int], anchored: set[str]) -> list[list[int]]:
     """``rows`` grouped by the atoms of anchored predicates their states hold (one group
-    when there are none): an outcome seen facing a tree and facing a pine makes two rules,
-    each facing its own."""
+    when there are none): an outcome seen facing X and facing Y makes two rules, each
+    facing its own."""
     groups: dict[frozenset, list[int]] = {}
     for i in rows:
         groups.setdefault(_anchors(states[i], anchored), []).append(i)
