@@ -4,14 +4,13 @@ It knows nothing of the agent: rules come from `domains/<d>/world.yaml`, patched
 `novelties/<name>.yaml` files, and a small engine interprets them.
 
     >>> from kb_agent.world import make_env
-    >>> env = make_env("domains/pogostick", novelties=["axe_to_break"], seed=0)
+    >>> env = make_env("domains/pogostick", novelties=[], seed=0)  # novelty names or files, stacked
     >>> obs, info = env.reset()
-    >>> obs, reward, terminated, truncated, info = env.step(info["action_names"].index("approach tree"))
+    >>> obs, reward, terminated, truncated, info = env.step(info["action_names"].index("forward"))
 
 Actions (``Discrete(len(info["action_names"]))``, names stable strings), in index order:
-``forward``, ``left``, ``right``; the world's own actions in file order (pogostick:
-``break``, ``extract_rubber``, ``craft_plank``, ``craft_stick``, ``craft_tree_tap``,
-``craft_pogo_stick``; novelties append theirs); ``approach <entity>`` for every entity type
+``forward``, ``left``, ``right``; the world's own actions in file order (its ``actions:``;
+novelties append theirs); ``approach <entity>`` for every entity type
 except free space and the border (one step: shortest path to a free cell beside the
 nearest reachable one, ending facing it); ``select <item>`` for every item type.
 
@@ -27,11 +26,12 @@ Observation, a ``gymnasium.spaces.Dict`` (fresh arrays every step, never live st
 
 - ``inventory`` dict[str, int]: every item type, zeros included.
 - ``selected`` str | None: the selected item (cleared when its count drops to 0).
-- ``facing`` str: the entity type in front of the agent ("air", "wall", "tree", ...).
-- ``world`` dict[str, int]: cells of every entity type on the map; free space ("air")
-  counts the free cells not occupied by the agent.
+- ``facing`` str: the entity type in front of the agent (free space, the border, or any
+  other entity type).
+- ``world`` dict[str, int]: cells of every entity type on the map; free space counts the
+  free cells not occupied by the agent.
 - ``states`` dict[str, list[str]]: the states visible per entity type, e.g.
-  ``{"crafting_table": ["on_fire"]}``; types without states are absent.
+  ``{"X": ["S"]}`` (entity type X in state S); types without states are absent.
 - ``entity_names`` list[str]: entity types, the ``lidar`` column order.
 - ``item_names`` list[str]: item types, the ``inventory`` order.
 - ``action_names`` list[str]: the action index order.

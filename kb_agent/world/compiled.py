@@ -29,7 +29,7 @@ class CompiledWorld:
     near: tuple[tuple[int, int], ...]             # (entity id, entity id it is placed beside)
     movers: tuple[int, ...]                       # entity type ids that walk at random
     rooms: int                                    # rooms side by side (1: one open room)
-    door: int                                     # entity type id in each doorway (-1: free space)
+    doorway: int                                  # entity type id in each doorway (-1: free space)
     goal: tuple[tuple[int, int], ...]             # (item id, minimum count)
     free: int
     border: int
@@ -50,7 +50,7 @@ class CompiledWorld:
             near=tuple((entity_ids[n], entity_ids[e.near]) for n, e in spec.entities.items() if e.near),
             movers=tuple(entity_ids[n] for n, e in spec.entities.items() if e.moves == "random_walk"),
             rooms=spec.map.rooms.count if spec.map.rooms else 1,
-            door=entity_ids[spec.map.rooms.door] if spec.map.rooms and spec.map.rooms.door else -1,
+            doorway=entity_ids[spec.map.rooms.door] if spec.map.rooms and spec.map.rooms.door else -1,
             goal=tuple((item_ids[i], n) for i, n in spec.goal.inventory.items()),
             free=entity_ids[spec.map.free], border=entity_ids[spec.map.border],
         )

@@ -6,8 +6,8 @@ through everything; its reading for an entity type is the step count (1 = adjace
 diagonal steps count 1) to the nearest cell of that type on it, 0 when there is none.
 
 Speed: each cell's eight beam cell lists are precomputed; the scan for a (cell, heading) is
-cached until the map changes, since an agent revisits cells far more often than it breaks
-things.
+cached until the map changes, since an agent revisits cells far more often than it changes
+the map.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 A map is redrawn (from the same random stream, so still deterministic) until every
 counted entity can be reached, so the domain's plans work on every seed (a world where no
 draw of ``MAX_ATTEMPTS`` manages it is refused, never kept with an unreachable entity); entities placed
-`near` others (fences around trees) may block on purpose and are placed last, with the
+`near` others (a ring of obstacles around a resource) may block on purpose and are placed last, with the
 agent starting outside their rings.
 """
 
@@ -41,8 +41,8 @@ def generate_map(world: CompiledWorld, geometry: Geometry, rng: np.random.Genera
 def _draw(world, geometry, rng, counts, facing):
     size = geometry.width * geometry.height
     grid = [world.border if geometry.is_border(cell) else world.free for cell in range(size)]
-    doors = _split(world, geometry, grid, rng) if world.rooms > 1 else []
-    kept = {c for door in doors for c in (door - 1, door, door + 1)}  # doorways stay passable
+    doorways = _split(world, geometry, grid, rng) if world.rooms > 1 else []
+    kept = {c for cell in doorways for c in (cell - 1, cell, cell + 1)}  # doorways stay passable
     interior = [cell for cell in geometry.interior() if grid[cell] == world.free and cell not in kept]
     cells = [interior[i] for i in rng.permutation(len(interior))]
     heading = int(rng.integers(4))
@@ -58,26 +58,26 @@ def _draw(world, geometry, rng, counts, facing):
             cell = cells.pop()
             grid[cell] = kind
             placed.append(cell)
-    for cell in doors if world.door >= 0 else ():
-        grid[cell] = world.door  # after the reachability check's view of them as open (below)
+    for cell in doorways if world.doorway >= 0 else ():
+        grid[cell] = world.doorway  # after the reachability check's view of them as open (below)
     return grid, agent, heading, placed
 
 
 def _split(world, geometry, grid, rng) -> list[int]:
     """Walls (of the border's type) splitting the interior into ``world.rooms`` rooms side by
-    side, each with one doorway at a seeded row, the cells beside it kept free so a door can
-    be reached from both rooms; the doorway cells."""
+    side, each with one doorway at a seeded row, the cells beside it kept free so what stands
+    in it can be reached from both rooms; the doorway cells."""
     width, height = geometry.width, geometry.height
     inner = width - 2 - (world.rooms - 1)
     columns = [1 + (k * inner) // world.rooms + (k - 1) for k in range(1, world.rooms)]
-    doors = []
+    doorways = []
     for col in columns:
         row = 1 + int(rng.integers(height - 2))
         for r in range(1, height - 1):
             grid[r * width + col] = world.border
-        doors.append(row * width + col)
-        grid[doors[-1]] = world.free
-    return doors
+        doorways.append(row * width + col)
+        grid[doorways[-1]] = world.free
+    return doorways
 
 
 def _place_agent(geometry, cells, heading, facing, border):
@@ -96,8 +96,9 @@ def _place_agent(geometry, cells, heading, facing, border):
 
 
 def _opened(world, grid: list[int]) -> list[int]:
-    """The grid with its doors open (what the agent can reach once it removes them)."""
-    return grid if world.door < 0 else [world.free if kind == world.door else kind for kind in grid]
+    """The grid with its doorways open (what the agent can reach once it removes what stands
+    in them)."""
+    return grid if world.doorway < 0 else [world.free if kind == world.doorway else kind for kind in grid]
 
 
 def _all_reachable(geometry, grid, agent, placed, free) -> bool:

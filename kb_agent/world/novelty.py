@@ -89,7 +89,7 @@ class Novelty(FrozenModel):
     entities: dict[str, EntitySpec] = Field(default_factory=dict, description="new entity types")
     counts: dict[str, int] = Field(default_factory=dict, description="new counts of existing entity types")
     entity_changes: dict[str, EntityChange] = Field(default_factory=dict, description=(
-        "existing entity types -> the fields that change (e.g. {trader: {moves: random_walk}})"))
+        "existing entity types -> the fields that change (e.g. {X: {moves: random_walk}})"))
     items: list[str] = Field(default_factory=list)
     actions: list[str] = Field(default_factory=list)
     states: list[str] = Field(default_factory=list)

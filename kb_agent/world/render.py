@@ -1,7 +1,7 @@
 """Rendering: a text grid with a legend, a small RGB image, and episodes saved as GIF or PNG.
 
 Glyphs and colours come from the world file's entity types. The agent is drawn as its
-heading (^ > v <); an entity with a state (e.g. on fire) is marked with `*` in text and a
+heading (^ > v <); an entity with a state (any of ``info["states"]``) is marked with `*` in text and a
 red dot in the image.
 """
 

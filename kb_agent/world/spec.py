@@ -51,10 +51,10 @@ class Condition(FrozenModel):
     faced_lacks: list[str] = Field(default_factory=list, description="states the faced entity must not have")
     within: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
         "the `facing` entity type need only be this many steps away (Manhattan), not in front: "
-        "an action that works at a distance (a trade across a counter)"))
+        "an action that works at a distance (across a counter, say)"))
     beyond: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
         "with `within` only: no entity of the `facing` type stands this many steps away or "
-        "closer (Manhattan), so one must be further off, up to `within` (a trade at arm's length)"))
+        "closer (Manhattan), so one must be further off, up to `within` (at arm's length, say)"))
     clear_within: int | None = Field(None, ge=1, le=MAX_SIDE, description=(
         "every cell within this many steps of the faced cell (king moves) is free space, the "
         "agent's own cell excepted: room to place something"))
@@ -86,8 +86,8 @@ class RuleSpec(FrozenModel):
 
 
 class RoomsSpec(FrozenModel):
-    """Rooms side by side: walls of the border's type split the map into ``count`` rooms of
-    (about) equal width, each wall with one doorway at a seeded row."""
+    """Rooms side by side: dividers of the border's type split the map into ``count`` rooms
+    of (about) equal width, each divider with one doorway at a seeded row."""
 
     count: int = Field(2, ge=2, le=MAX_SIDE // 3)
     door: str | None = Field(None, description=(
