@@ -1,6 +1,6 @@
 """`kb-agent inspect`: how a KB grew: operators with provenance, slots, stage by stage diffs.
 
-Give a domain folder (a shipped domain's name, or e.g. ``runs/demo/knowledge/01_axe_to_break``)
+Give a domain folder (a shipped domain's name, or a stage's, e.g. ``runs/demo/knowledge/01_<stage>``)
 or a run directory (every stage's KB in turn; its ``knowledge/`` folder itself works too).
 ``--graph`` also draws each KB as a graph of what its operators need and give, with what the
 stage added or disabled highlighted (``graph.png`` in each folder; the HTML report shows

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import networkx as nx
 
+from kb_agent.agent.spec import DetectorMap
 from kb_agent.kb import Add, Atom, FluentRef, KnowledgeBase, NumericEffect, walk
 
 
@@ -51,10 +52,10 @@ def knowledge_graph(kb: KnowledgeBase, hide: tuple[str, ...] = ()) -> nx.DiGraph
 def _layers(graph: nx.DiGraph, held: set[str] = frozenset()) -> dict[str, int]:
     """Each node's layer for a drawing from raw things to the goal: the longest
     path to it from what the world holds at the start (``held``) and the things nothing
-    gives, so that an operator stands after everything it needs (the pogo stick's craft
-    after the planks and sticks, not beside the table). Edges that close a cycle (trees
-    felled for saplings that grow trees, a craft that needs what it gives) are left out, as
-    a depth-first search from the sources meets them."""
+    gives, so that an operator stands after everything it needs (the goal's craft after its
+    ingredients, not beside the entity it is crafted at). Edges that close a cycle (a
+    resource used up for something that grows it again, a craft that needs what it gives)
+    are left out, as a depth-first search from the sources meets them."""
     sources = [n for n, d in graph.nodes(data=True) if d["kind"] == "thing" and (n in held or not any(
         graph.nodes[p].get("enabled", False) for p in graph.predecessors(n)))] or list(graph)[:1]
     forward = nx.DiGraph()
@@ -113,7 +114,7 @@ def positions(graph: nx.DiGraph) -> tuple[dict[str, tuple[float, float]], dict[i
 
 
 def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None = None, title: str = "",
-                   hide: tuple[str, ...] = ("air",)) -> Path:
+                   hide: tuple[str, ...] = (DetectorMap().nothing,)) -> Path:
     """A PNG of ``kb``'s graph: what ``previous`` did not have is highlighted (new things
     orange, new operators green), operators enabled there and disabled here are red and
     dashed, operators disabled before are left out. ``hide``: see :func:`knowledge_graph`

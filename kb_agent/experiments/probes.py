@@ -9,8 +9,8 @@ another env), so probing changes no run.
 - an episode's film: the KB a stage ended with, on that stage's first evaluation map, drawn
   step by step as a GIF for the report;
 - refused maps: a KB on the maps where an env action does nothing at the start, the rare
-  geometries its executors' first tries fall short on (the crafting table in a pocket of
-  fences: 40 of 981 maps), which 100 evaluation maps hold a handful of
+  geometries its executors' first tries fall short on (a few in a hundred maps,
+  docs/decisions/evidence.md), which 100 evaluation maps hold a handful of
   (``kb-agent bench refused``).
 """
 

@@ -211,8 +211,8 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
     shown itself; then, if RL learned an executor, ``stage.confirm`` more that use it), then
     evaluation. Every env step of the learning episodes (and of what they learn in) counts
     for the stage. A novelty that has not shown itself yet (nothing failed, nothing
-    surprised) may on other maps: two rooms whose first map held every target on the
-    agent's side; the stage's episodes go on."""
+    surprised) may on other maps (an obstacle that stood nowhere between the agent and its
+    targets on the first map); the stage's episodes go on."""
     env = StepCounter(env)
     label = stage.label
     agent.enter_novelty(label)
@@ -238,8 +238,7 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
         # confirming episodes put what was learned to use: a failure in them is learned from (an
         # executor refined where it failed), a surprise that blocks nothing is replanned from, as in
         # evaluation; a world that moves by itself would otherwise have them all to teach
-        # coincidences as rules (wandering trader seed 4: the trader stepped in front as a plank
-        # was selected, a rule said so, the planner planned with it from where no plank was; 0.00).
+        # coincidences as rules (docs/decisions/evidence.md).
         # The pure-HER baseline's one policy has no plan to be used in, nor anything refined in use
         if agent.plans and any(r.closed_by == "rl" for r in agent.records[first_record:]):
             for episode in range(stage.episodes, stage.episodes + stage.confirm):

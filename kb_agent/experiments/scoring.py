@@ -12,13 +12,13 @@ normalized PDDL text.
 
 Two preconditions are implied rather than required: ``(>= (world X) 1)`` beside ``(facing
 X)`` (what is faced stands on the map) and ``(>= (inventory i) 1)`` beside ``(holding i)`` (a
-count of 0 deselects the item); the KB's own domain writes the first for ``break`` and not
-for ``craft_pogo_stick``, and neither is wrong. Recall taken together lets one operator's
+count of 0 deselects the item); a domain may write the first for one operator and not for
+another, and neither is wrong. Recall taken together lets one operator's
 literal cover another's gap, so a matched operator that lacks a literal of its only rule is
 listed as a gap (an unsafe operator, not a lower score).
 
 Not scored: the decision-list order of an action's rules (an operator true where its rule
-fires, but silent about an earlier rule of the same action that would fire instead), the
+fires, but silent about an earlier rule of the same action that would apply instead), the
 rules a novelty leaves unchanged or removes, learned operators that match none of the
 novelty's rules (listed apart), earlier operators still enabled for a rule the novelty
 changed (listed as not revised), and learned operators with no single env action (an RL

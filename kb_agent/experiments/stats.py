@@ -1,7 +1,7 @@
 """Statistics over seeds: per curriculum, stage and method, from the runs' ``metrics.jsonl``.
 
-One seed is not evidence (the same command gives dynamite 2,026 env steps on one seed and
-14,034 on another), so each figure is a median and a mean over seeds, each with a 95%
+One seed is not evidence (the same command can take several times the env steps on one seed
+that it takes on another: docs/decisions/evidence.md), so each figure is a median and a mean over seeds, each with a 95%
 percentile-bootstrap confidence interval (numpy, seeded: the same runs print the same table).
 
 Runs that did not recover never drop out silently. Env steps to recover are counted over

@@ -11,7 +11,7 @@ A run that raises, or whose process dies, is reported (which run, the one-line e
 the others go on. The local backend gives each run a ``ProcessPoolExecutor`` of one spawned
 process (a fork would copy the parent's threads and its planner's pipes), ``workers`` of
 them at a time: a worker that dies breaks its pool, and a pool shared by all runs would
-break for every run it held without saying which one killed it. ``ray`` is Ray's own task
+fail every run it held without saying which one killed it. ``ray`` is Ray's own task
 API (``max_calls=1``: a fresh worker per run too), on a local instance or a cluster.
 """
 

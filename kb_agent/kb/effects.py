@@ -1,4 +1,5 @@
-"""Effects of PDDL operators as small frozen trees, and a walk over any KB tree.
+"""Effects of PDDL operators as small frozen nested values, and a walk over any of the KB's
+formulas, expressions and effects.
 
 Effects bind variables like formulas do (:mod:`kb_agent.kb.formulas`); :func:`walk` visits
 every node of a formula, numeric expression or effect.
@@ -90,11 +91,11 @@ def format_effects(effects: tuple[Effect, ...]) -> str:
     return "(and " + " ".join(map(str, effects)) + ")" if effects else "(and)"
 
 
-# --- walking the trees -------------------------------------------------------------
+# --- walking nested formulas, expressions and effects ---------------------------------
 
 
 def walk(node) -> Iterator[object]:
-    """Every node of a formula, expression or effect tree, the node itself first."""
+    """Every node of a formula, expression or effect (its parts, nested), the node itself first."""
     yield node
     children: tuple = ()
     if isinstance(node, (And, Or)):

@@ -1,8 +1,8 @@
 """The parts a KnowledgeBase is made of: types, entities, predicates, fluents, operators, tasks.
 
 Each part is a frozen dataclass that records its :class:`Provenance`: ``initial`` for what
-the domain file gave, or the origin and novelty of what came later (``learned:axe_to_break``
-for an operator written back after learning in the ``axe_to_break`` novelty). Provenance
+the domain file gave, or the origin and novelty of what came later (``learned:N`` for an
+operator written back after learning in the novelty ``N``). Provenance
 survives a PDDL round trip: the writer stores it in ``;;@`` comments that planners ignore.
 """
 
@@ -26,9 +26,9 @@ class Provenance:
     ``learned`` (written back from an RL executor), ``observed`` (an action model learned
     from transitions); users may give any word (``example``).
 
-    >>> str(Provenance("learned", "axe_to_break", 2011))
-    'learned:axe_to_break@2011'
-    >>> Provenance.parse("observed:fire") == Provenance("observed", "fire")
+    >>> str(Provenance("learned", "some_novelty", 2011))
+    'learned:some_novelty@2011'
+    >>> Provenance.parse("observed:other") == Provenance("observed", "other")
     True
     """
 

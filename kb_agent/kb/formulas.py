@@ -1,4 +1,4 @@
-"""Conditions and numeric expressions of PDDL, as small frozen trees (effects: :mod:`kb_agent.kb.effects`).
+"""Conditions and numeric expressions of PDDL, as small frozen nested values (effects: :mod:`kb_agent.kb.effects`).
 
 Arguments are plain strings: a name starting with ``?`` is a variable, anything else an
 entity. Every node can substitute variables (``bind``) and list the variables it leaves
@@ -41,7 +41,7 @@ class Num:
 
 @dataclass(frozen=True)
 class FluentRef:
-    """A numeric fluent applied to arguments, e.g. ``(inventory plank)``."""
+    """A numeric fluent applied to arguments, e.g. ``(inventory X)``."""
 
     fluent: str
     args: tuple[str, ...] = ()
@@ -81,7 +81,7 @@ def format_number(value: Number) -> str:
 
 @dataclass(frozen=True)
 class Atom:
-    """A predicate applied to arguments, e.g. ``(facing tree)``."""
+    """A predicate applied to arguments, e.g. ``(facing X)``."""
 
     predicate: str
     args: tuple[str, ...] = ()

@@ -157,8 +157,7 @@ class HindsightReplayBuffer:
         """Returns over up to ``n_step`` transitions of the same episode under each sampled
         goal: the discounted rewards until the goal is reached, the episode ends or n steps
         pass, and the slot whose next state the target bootstraps from (with gamma ** steps).
-        A sparse reward's chain (7 steps from the table to the blast and back) is learned n
-        times faster; the bias of n-step returns on exploratory data is what n-step HER
+        A sparse reward's chain of k steps is learned up to n times faster; the bias of n-step returns on exploratory data is what n-step HER
         (Yang et al. 2021) accepts for that speed."""
         total, done = rewards.astype(np.float32), terminated.astype(bool)
         last, discounts = idx.copy(), np.full(len(idx), self.gamma, np.float32)

@@ -4,7 +4,7 @@ Provenance of every element that is not ``initial``, placeholder slot capacities
 the primitive env actions the agent knows, and operator meta (what a learned operator
 supersedes, the env action an observed one is carried out by, support, success rate,
 executor checkpoint, the env actions its policy is tried after). Any PDDL reader, UP and ENHSP included, sees them as comments.
-Names that may hold spaces (env actions such as ``approach axe``) come last on their line.
+Names that may hold spaces (env actions such as ``approach X``) come last on their line.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ def _word(value) -> str:
 
 
 def _last(value: str) -> str:
-    """A value that ends its line: any words, but no line break."""
+    """A value that ends its line: any words, but no newline."""
     if not value or "\n" in value or value != value.strip():
         raise ValueError(f"annotation names must be non-empty and on one line, got {value!r}")
     return value
@@ -75,7 +75,7 @@ def _apply(kb: KnowledgeBase, words: list[str]) -> None:
     key, rest = words[0], words[1:]
     if key == "slots":
         kb.reserve_slots(**{k: int(v) for k, v in (w.split("=", 1) for w in rest)})
-    elif key == "slot":  # names last: action names may hold spaces ("approach axe")
+    elif key == "slot":  # names last: action names may hold spaces ("approach X")
         kind, index, provenance = rest[:3]
         slot = kb.fill_placeholder(kind, " ".join(rest[3:]), provenance)
         if slot.index != int(index):

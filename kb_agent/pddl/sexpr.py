@@ -21,7 +21,7 @@ SECTIONS = frozenset((":action", ":predicates", ":functions", ":types", ":consta
 # (formulas, the writer, UP's reader) recurses once or more per level, and this bound keeps
 # all of them within Python's recursion limit.
 MAX_DEPTH = 40
-# ASCII whitespace only: a no-break or zero-width space is part of a token, and refused there
+# ASCII whitespace only: a non-breaking or zero-width space is part of a token, and refused there
 _TOKEN = re.compile(r"\s+|;[^\n]*|\(|\)|[^\s();]+", re.ASCII)
 
 

@@ -2,16 +2,16 @@
 only gate actions held static.
 
 A learned operator carries every count its executor's runs changed on the way (a learned
-``approach`` that broke a fence each time decreases ``(world fence)`` and increases
-``(world air)``). Such a count is tested only as a lower bound, ``(>= (world ?to) 1)``,
+``approach`` that removed an obstacle X each time decreases ``(world X)`` and increases the
+free cells' count). Such a count is tested only as a lower bound, ``(>= (world ?to) 1)``,
 yet it makes every state after an approach a new one. A greedy search on a plateau then
-meets no state twice, and ENHSP searched 20 s and more (the fence, seed 0) for a plan it
-finds in 1 s on the same model without those counts.
+meets no state twice, and the full model's search can take many times as long as the same
+model's without those counts (measured: docs/decisions/evidence.md).
 
 A function is held static when no goal, metric or effect value reads it, every test of it
 is a lower bound on a constant (``>=`` or ``>``), and every effect on it is an increase or
 a decrease. Holding it static is neither sound nor complete (a decrease that uses the last
-tree up is forgotten; an increase that makes a test true is lost), so the planner keeps a
+of an entity up is forgotten; an increase that makes a test true is lost), so the planner keeps a
 plan of the projection only when the full model confirms it (``KnowledgeBase.simulate``),
 and asks the full model otherwise.
 """

@@ -2,14 +2,15 @@
 action does nothing at the start.
 
 A learned executor that repairs a refused action tries that action first and runs its policy
-only where it falls short, so its policy is judged where the action is refused: for fence,
-`approach crafting_table` on the maps where the table stands in a pocket of fences, about 4
-in 100, which a stage's 100 evaluation maps hold a handful of. The maps are the first
+only where it falls short, so its policy is judged where the action is refused: an
+`approach` on the few maps where obstacles close its target off, which a stage's 100
+evaluation maps hold a handful of (the case it was built for: docs/decisions/evidence.md).
+The maps are the first
 ``--maps`` of the probes' own seed stream where the action, taken at the start, does nothing
 in the run's world; runs in the same world at the chosen stage are judged on the same ones
 (learning off, a fresh agent). It means most for a refusal the map fixes from the start (a
-path walled off); an action refused for what is carried (``break`` with no axe) is refused
-nearly everywhere, and the maps it picks are then any maps.
+path walled off); an action refused for what is carried (a tool it needs not held) is
+refused nearly everywhere, and the maps it picks are then any maps.
 """
 
 from __future__ import annotations
@@ -22,8 +23,7 @@ from kb_agent.commands._args import at_least
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("run_dirs", nargs="+", metavar="RUN_DIR",
                         help="run directories, or sweep directories holding them")
-    parser.add_argument("--action", required=True, help='the env action refused at the start, e.g. "approach '
-                        'crafting_table"')
+    parser.add_argument("--action", required=True, help='the env action refused at the start, e.g. "approach X"')
     parser.add_argument("--maps", type=at_least(1), default=40, help="maps to judge each run on (default: 40)")
     parser.add_argument("--stage", help="the stage whose KB is judged, by label (default: each run's last)")
 
