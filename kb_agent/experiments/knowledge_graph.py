@@ -15,7 +15,6 @@ from pathlib import Path
 
 import networkx as nx
 
-from kb_agent.agent.spec import DetectorMap
 from kb_agent.kb import Add, Atom, FluentRef, KnowledgeBase, NumericEffect, walk
 
 
@@ -114,15 +113,19 @@ def positions(graph: nx.DiGraph) -> tuple[dict[str, tuple[float, float]], dict[i
 
 
 def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None = None, title: str = "",
-                   hide: tuple[str, ...] = (DetectorMap().nothing,)) -> Path:
+                   hide: tuple[str, ...] | None = None) -> Path:
     """A PNG of ``kb``'s graph: what ``previous`` did not have is highlighted (new things
     orange, new operators green), operators enabled there and disabled here are red and
     dashed, operators disabled before are left out. ``hide``: see :func:`knowledge_graph`
-    (the default is agent.yaml's default for nothing)."""
+    (None: agent.yaml's default for nothing)."""
     import matplotlib
+
+    from kb_agent.agent.spec import DetectorMap  # here: the agent package is no light import
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    hide = (DetectorMap().nothing,) if hide is None else hide
 
     graph = knowledge_graph(kb, hide)
     before = knowledge_graph(previous, hide) if previous is not None else nx.DiGraph()
