@@ -16,14 +16,6 @@ from tests.conftest import ROOT
 PACKAGE = ROOT / "kb_agent"
 DATA = PACKAGE / "data"
 
-# being rewritten; remove when done
-PENDING = {
-    "kb_agent/agent/inquiry.py", "kb_agent/agent/sources.py", "kb_agent/agent/amounts.py",
-    "kb_agent/agent/selection.py", "kb_agent/agent/roles.py", "kb_agent/agent/doubts.py",
-    "kb_agent/agent/curiosity.py", "kb_agent/kb/reachability.py", "kb_agent/agent/action_models/log.py",
-    "kb_agent/planning/planner.py", "kb_agent/agent/executors.py",
-}
-
 # Shipped names that are also plain English or code words: a name maps to a pattern of the
 # colliding use of any of its forms (an occurrence inside a match of it is allowed; None:
 # every occurrence) and why.
@@ -127,9 +119,9 @@ def offences(label: str, text: str, forms: dict[str, str]) -> list[str]:
 
 
 def sources() -> list[Path]:
-    """The package's Python files, data and PENDING left out."""
+    """The package's Python files, data left out."""
     return [path for path in sorted(PACKAGE.rglob("*.py"))
-            if DATA not in path.parents and str(path.relative_to(ROOT)) not in PENDING]
+            if DATA not in path.parents]
 
 
 @pytest.fixture(scope="module")

@@ -6,20 +6,20 @@ vouches where an operator (of the KB or learned) applies, and where none applies
 of things the action was already tried with; it cannot where the action has no model at all
 (a new action, or the failed operator's, whose model is gone), nor where none applies but the
 context holds a combination of new things the action was never tried with (the KB's
-preconditions were written before the novelty: ``break`` facing dynamite). Candidates are
+preconditions were written before the novelty: an action A facing a new entity X). Candidates are
 ranked by what they may tell about the impasse: first the failed operator's own action (its
 missing precondition may be the new thing), then new actions, then known actions facing or
 holding something new; within a rank, the fewest steps, then the most new things, then the
 most uncertain outcome (the entropy of the action's effect rate since the novelty).
 
 New things: the entities and states the current novelty brought (all since the domain file
-if none), a new state or entity gone from where it was seen (the fire put out, the door
-broken), the new items carried (with how many), and what is faced when it is one of those. Where the failed operator's
+if none), a new state or entity gone from where it was seen (a new state S cleared, a new
+entity X removed), the new items carried (with how many), and what is faced when it is one of those. Where the failed operator's
 precondition holds, its action is tried again only carrying more of some item (a numeric
 probe), not holding another. Actions the KB has no operator for and had from the start
 (turning, stepping) are not experimented with: no plan uses them; nor are chance actions
-(their outcomes teach little), but for the failed step's own where something new holds (the
-door broken). A new action never tried is tried once anywhere, new things at hand or not.
+(their outcomes teach little), but for the failed step's own where something new holds (a
+new entity X removed). A new action never tried is tried once anywhere, new things at hand or not.
 """
 
 from __future__ import annotations
@@ -78,7 +78,7 @@ class Curiosity:
                     continue  # nothing new here (where the novelty brought no new thing but an
                     # action, that action is tried in every context it was not; so is one
                     # tried here only before the KB had the name of what it did; a new action
-                    # never tried is tried anywhere once: ``approach door``, the door shut)
+                    # never tried is tried anywhere once: ``A X`` toward a new entity X, X still there)
                 if facts and not probe and any(facts <= other for other in before):
                     continue  # it met these new things together already
                 unseen = facts.difference(*before)
@@ -108,7 +108,7 @@ class Curiosity:
 
     def context(self, state: State, new: set[str] = frozenset()) -> tuple:
         """What an action's outcome may depend on: the facts, the counts carried (capped), and
-        which of the ``new`` entities the world holds (the door broken or not)."""
+        which of the ``new`` entities the world holds (a new entity X removed or not)."""
         names = self.detector.names
         return frozenset(state.atoms), carried(state, names.inventory), present(state, new, names.world)
 
@@ -121,8 +121,8 @@ class Curiosity:
             effective = [s for s, seen in self.log.effective.get(action, {}).items() if seen.era == self.log.era]
             idle = [s for s, seen in self.log.ineffective.get(action, {}).items() if seen.era == self.log.era]
             contexts = [self.context(s, new) for s in effective + idle]
-            # a context described before the KB learned a name it holds (the trader's
-            # greeted state) was not told apart from one without it: not tried yet
+            # a context described before the KB learned a name it holds (a new state S an
+            # entity took on) was not told apart from one without it: not tried yet
             table = {**self.log.effective.get(action, {}), **self.log.ineffective.get(action, {})}
             current = []
             for s, key in zip(effective + idle, contexts):
@@ -176,7 +176,7 @@ class Curiosity:
         """The state the model expects ``action`` to lead to from ``state`` (None: no prediction):
         what the action did from this very state in this novelty, if it was seen (the world is
         deterministic until shown not to be, and evidence beats a model: a KB operator the
-        novelty changed still says a tap is crafted at the burning table, and a setup built
+        novelty changed still says an item is crafted at a station in a new state S, and a setup built
         on it would be tried without end), else an enabled operator of ``trial`` carried out
         by that one action and applicable there."""
         seen = self.log.outcome(action, state)
@@ -195,9 +195,9 @@ class Curiosity:
         return new_things(self.kb, self.label)
 
     def _marked(self, new: set[str], state: State) -> set[Atom | FluentRef]:
-        """The atoms of new states seen since the novelty (the table ``on_fire``), and the world
+        """The atoms of new states seen since the novelty (a station in a new state S), and the world
         counts of new entities seen in the world since: where one no longer holds, that is a
-        new context too (the fire put out, the door broken)."""
+        new context too (S cleared, a new entity X removed)."""
         states = [state] + [s for table in (*self.log.effective.values(), *self.log.ineffective.values())
                             for s, seen in table.items() if seen.era == self.log.era]
         world = self.detector.names.world

@@ -1,9 +1,9 @@
 """Doubt experiments: test a condition of a learned rule where only that condition differs.
 
 Covering picks, among the conditions that tell an outcome apart from the others seen, the
-one with most gain; with few transitions many fit, and the one chosen may be chance (the
-tap gave latex only while latex was carried, because the first latex came before the KB
-had the word). A rule with a spurious condition is safe (it contradicts nothing seen) but
+one with most gain; with few transitions many fit, and the one chosen may be chance (an
+action A gave item I only while I was carried, because the first I came before the KB had
+the word). A rule with a spurious condition is safe (it contradicts nothing seen) but
 may make the goal unreachable. The experiment that settles it: reach, with the planner, a
 state where every other condition of the rule holds and this one does not, and take the
 action. If the outcome comes anyway, the new transition is a counter-example the learner

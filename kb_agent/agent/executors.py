@@ -87,9 +87,8 @@ class Reserve:
     fluent that the KB's plan from its step on needs (``Practice.reserve``). An env action
     the KB says takes one of them below that amount, from at or above it, is held back while
     the policy acts (in its MDP too). The operator's effects are the policy's goal, and a
-    policy rewarded for them alone spends on the way what the plan needs next (the narrow
-    saplings, seed 0: planting beside the trader, the policy crafted the pogo stick's planks
-    into sticks on 3 of 100 evaluation maps, and no plan was left)."""
+    policy rewarded for them alone spends on the way what the plan needs next (an item a
+    later step needs crafted into another, and no plan left; see docs/decisions/evidence.md)."""
 
     keep: tuple[tuple[FluentRef, float], ...] = ()
 
@@ -97,7 +96,7 @@ class Reserve:
         return bool(self.keep)
 
     def text(self) -> str | None:
-        """The operator meta's form: ``inventory plank 2, world tree 1``."""
+        """The operator meta's form: ``inventory X 2, world Y 1``."""
         return ", ".join(" ".join([ref.fluent, *ref.args, f"{amount:g}"]) for ref, amount in self.keep) or None
 
     @classmethod
@@ -200,9 +199,9 @@ class LearnedExecutor:
     def _known_first(self, session: Session, args: tuple[str, ...]) -> int:
         """The superseded operator's own actions (``first``), where its failure left the world
         as it was: the learned policy is its repair, for where it is refused, not its
-        replacement where it still works (fence: `approach crafting_table` has a path on most
-        maps; the policy, trained mostly to reach trees behind fences, wandered there, breaking
-        trees and crafting the planks into sticks until no plan was left). Steps taken."""
+        replacement where it still works (for an operator that works on most maps, a policy
+        trained mostly where it is refused wanders where it works, spending what the plan
+        needs until no plan is left; see docs/decisions/evidence.md). Steps taken."""
         steps = 0
         for action in ScriptedExecutor(self.kb, self.operator, self.first).actions(args) if self.first else ():
             if session.done or not session.step(action):
@@ -255,7 +254,7 @@ class DeadEnds:
     """Actions that did nothing at an input: a deterministic greedy policy would repeat them
     for ever, so they are masked until the input changes. The input is the whole observation
     (LiDAR included), not the KB's state: where an action works hangs on more than the facts
-    (a sapling planted only with free cells all round), and keyed on the facts a place that
+    (an item placed only with free cells all round), and keyed on the facts a place that
     refused it masked it everywhere else the agent walked with the same facts."""
 
     def __init__(self) -> None:
@@ -271,13 +270,13 @@ class DeadEnds:
 class Cycles:
     """A greedy policy's way out of a cycle: where its input comes back within one run, each
     action it chose there before led back to the same input, and a deterministic policy
-    would go round again until its steps run out (fire: approach the tap, approach the
-    burning table, with 4 units of water where 5 put the fire out; masked at the tap, its
-    next choices, ``select water`` and ``collect_water``, took the fifth). So the actions it
+    would go round again until its steps run out (approach X, approach Y, carrying one unit
+    of an item fewer than Y needs; masked at X, its next choices fetched the last unit; see
+    docs/decisions/evidence.md). So the actions it
     took at an input seen before are masked there, unless nothing else is left. The input
     is the whole observation (LiDAR included), not the KB's state: turning twice where the
     facts stay the same is no cycle. Nor is an action that leaves the input as it was but
-    did something (a hidden counter: a trader that gives logs every second trade); one that
+    did something (a hidden counter: an entity that gives an item every second interaction); one that
     did nothing at all is :class:`DeadEnds`' to mask."""
 
     def __init__(self) -> None:
@@ -309,7 +308,7 @@ def scripted_executors(kb: KnowledgeBase, mapping: dict[str, list[str]]) -> dict
 
 def template_match(template: str, action: str) -> dict[str, str] | None:
     """The parameter values under which a template such as ``approach {to}`` names an env
-    action (``{"to": "tree"}``), or None when it does not."""
+    action (``{"to": "X"}`` for ``approach X``), or None when it does not."""
     pattern = re.sub(r"\\\{([^}]*)\\\}", r"(?P<\1>\\S+)", re.escape(template))
     match = re.fullmatch(pattern, action)
     return None if match is None else match.groupdict()

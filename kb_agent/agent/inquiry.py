@@ -7,7 +7,7 @@ At an impasse (an operator failed, or no plan exists) the agent, in the episode 
    each outcome seen once is evidence enough: actions are deterministic until shown not to be);
 2. asks the planner for a plan to the task goal with the KB and those rules (the failed
    operator left out, or, a lifted one, only its groundings whose env action failed:
-   ``approach`` toward the door never failed and is how the door is reached; and where a
+   ``approach`` toward a new entity X never failed and is how X is reached; and where a
    new entity's presence tells where the failed grounding works, that *gate* is one more
    precondition of all its groundings, :func:`~kb_agent.agent.action_models.rules.suspicions`);
    if there is one it follows it, monitoring every step: a surprise (the world did
@@ -131,7 +131,7 @@ class Inquiry:
 
     def _meet(self, session: Session, label: str, episode_start: dict) -> None:
         """What an experiment showed that the KB has no name for (a state never seen before,
-        e.g. the trader greeted after one interaction) joins it, as at a diagnosis, so the
+        e.g. a state S an entity took on after one interaction) joins it, as at a diagnosis, so the
         contexts that follow tell it apart and the rules can test it."""
         unknowns = self.detector.unknowns(session.info)
         if unknowns.entities or unknowns.states:
@@ -161,9 +161,9 @@ class Inquiry:
     def _gated(self, operator: str, families: dict[str, str], suspected: dict) -> Gate | None:
         """What a lifted operator needs, learned from a grounding of it that failed: the
         suspect's condition, unless a parameter its action names is the suspect's entity
-        (``(or (= ?to door) (<= (world door) 0))``: any target is approached once the door is
-        broken, and the door itself to break it), with the scopes of its suspected actions
-        (``{"?to": "tree"}``), whose failures the gate now explains. None when none of its
+        (``(or (= ?to X) (<= (world X) 0))``: any target is approached once no X is left, and
+        X itself to remove it), with the scopes of its suspected actions (``{"?to": "Y"}``),
+        whose failures the gate now explains. None when none of its
         actions is suspected."""
         actions = sorted(a for a in suspected if families.get(a) == operator)
         if not actions:
@@ -178,8 +178,8 @@ class Inquiry:
     def _foreseen(self, families: dict[str, str], new: set[str]):
         """Whether the lifted operator an env action's family carries out says, by what it
         needs apart from the new things (a gate on them is what is being learned, not what
-        was known), that the action could not work in a state: ``select plank`` with no
-        plank carried."""
+        was known), that the action could not work in a state: ``select I`` with no
+        I carried."""
         universe = self.kb.universe()
         known = {name: (replace(op, precondition=And(tuple(c for c in conjuncts(op.precondition)
                                                               if not _names(c) & new))),
@@ -196,7 +196,7 @@ class Inquiry:
 
     def _families(self) -> dict[str, str]:
         """Env action -> the operator whose one-action template with a parameter carries it
-        out (``approach tree`` -> ``approach``)."""
+        out (``approach X`` -> ``approach``)."""
         families = {}
         for name, executor in self.store.executors.items():
             if (template := lifted_template(executor)) is not None:
@@ -269,7 +269,8 @@ class Inquiry:
         """A single-action step's luck; a chance action that missed from one state more often
         than its rate allows is blocked there (True), so the rules are learned again without it
         (else the planner counts on the outcome it wants from there, and every plan is the same
-        miss: two rooms, the table behind the door approached until the experiments' steps ran out)."""
+        miss: a target behind an entity X approached until the experiments' steps run out; see
+        docs/decisions/evidence.md)."""
         self.luck.count(action, hit)
         if hit or action not in self.log.chance:
             return False
@@ -287,8 +288,8 @@ class Inquiry:
         """The rules that join the KB (the failed operator disabled): those a plan from the
         episode's start uses (the KB must plan the next episode from its start), and those
         that explain a step on the way to the goal in this episode (``seen``: a plan from the
-        start may skip one the models do not yet know is needed: the fire put out before
-        anything was crafted at the burning table)."""
+        start may skip one the models do not yet know is needed: a new state S cleared from a
+        station before anything was crafted there; see docs/decisions/evidence.md)."""
         again = self.planner.solve(trial, init=self.detector.state(episode_start))
         used = {s.operator for s in again.plan if observed(trial.operators[s.operator])} if again.solved else set()
         used |= {name for name, op in trial.operators.items() if op.enabled and observed(op) and any(
@@ -297,7 +298,7 @@ class Inquiry:
 
     def _scopes(self, operator: str, groundings: list[tuple[str, ...]]) -> tuple[dict[str, str], ...]:
         """The scopes of an operator's failed groundings: the parameters its one env action
-        names (``approach {to}``: ``{"?to": "crafting_table"}``); none (the failed operator
+        names (``approach {to}``: ``{"?to": "X"}``); none (the failed operator
         goes whole, another stays) where its executor is not one action naming some."""
         executor, op = self.store.get(operator), self.kb.operators.get(operator)
         if not isinstance(executor, ScriptedExecutor) or len(executor.template) != 1 or op is None:

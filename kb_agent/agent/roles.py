@@ -1,6 +1,6 @@
 """Role experiments: a known operator tried with a new entity in the place of one that is gone.
 
-When a novelty moves a role (the crafting table gone, a workbench crafting in its place), no
+When a novelty moves a role (a station X gone, a new entity Y doing X's part), no
 plan exists, and no single action facing the new entity teaches anything while the things
 the operator consumes are not carried. The KB already says what the operator needs; the
 hypothesis to test is that the new entity plays the gone one's part. The experiment's

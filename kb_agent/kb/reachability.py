@@ -4,7 +4,7 @@ The relaxation ignores deletes and every precondition it cannot read as a fact (
 disjunctions, comparisons between two expressions), and reads a count as able to go up (or
 down) once some reachable ground operator may increase (or decrease) it. Each of these only
 adds what is reachable, so a fact it calls unreachable is unreachable for any planner: a
-proof, not a guess. A conditional effect is relaxed to fire whenever its operator does.
+proof, not a guess. A conditional effect is relaxed to take effect whenever its operator does.
 
 One thing deletes do tell is kept (:func:`never_applicable`): an atom no reachable operator
 deletes is, once true, true for good. An operator that needs it false can then run only
@@ -13,12 +13,16 @@ that do not surely add it, so what else it needs must be reachable with those al
 recipe that needs a station unharmed, where the only source of an ingredient harms the
 station and nothing reachable repairs it).
 
-A fact is a string node: an atom as PDDL (``(holding axe)``), or a count and a direction
-(``(inventory plank) up``).
+A fact is a string node: an atom as PDDL (``(holding X)``), or a count and a direction
+(``(inventory I) up``).
+
+With ``DOMAIN_DIR`` a domain directory, ``state`` a state of it, and ``I`` an item that
+``state`` holds none of and no reachable operator increases (placeholders, not shipped
+names):
 
 >>> from kb_agent.pddl import read_dir                          # doctest: +SKIP
->>> refutation(read_dir("domains/pogostick"), state)             # doctest: +SKIP
-'relaxed-unreachable: (>= (inventory bowl) 1)'
+>>> refutation(read_dir(DOMAIN_DIR), state)                     # doctest: +SKIP
+'relaxed-unreachable: (>= (inventory I) 1)'
 """
 
 from __future__ import annotations
@@ -65,7 +69,7 @@ _MIRROR = {">=": "<=", ">": "<", "<=": ">=", "<": ">"}
 
 
 def _given(effects, universe) -> Iterator[str]:
-    """Every fact a ground effect list may make true (conditional effects as if they fire)."""
+    """Every fact a ground effect list may make true (conditional effects as if their conditions held)."""
     for effect in effects:
         if isinstance(effect, Add):
             yield str(effect.atom)
@@ -79,7 +83,7 @@ def _given(effects, universe) -> Iterator[str]:
 
 
 def _deleted(effects, universe) -> Iterator[str]:
-    """Every atom a ground effect list may make false (conditional effects as if they fire)."""
+    """Every atom a ground effect list may make false (conditional effects as if their conditions held)."""
     for effect in effects:
         if isinstance(effect, Delete):
             yield str(effect.atom)

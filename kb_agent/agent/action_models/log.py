@@ -134,7 +134,7 @@ class TransitionLog:
     def outcome(self, action: str, before: State) -> State | None:
         """The state ``action`` led to from ``before`` in the current era (None: not seen
         there, its outcomes are chance, or it was seen before the KB had a name its outcome
-        may have changed, e.g. a state the trader took on)."""
+        may have changed, e.g. a state an entity took on)."""
         seen = self.effective.get(action, {}).get(before) or self.ineffective.get(action, {}).get(before)
         if seen is None or seen.era != self.era or action in self.chance or self.unknown_then(seen.words, seen.era):
             return None
