@@ -45,7 +45,7 @@ from kb_agent.agent.executors import (
 )
 from kb_agent.agent.luck import Luck, Misses
 from kb_agent.agent.methods import LearningBudget
-from kb_agent.agent.monitor import Failure, check
+from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
@@ -206,7 +206,7 @@ class Inquiry:
     def _refusal(self, failure: Failure | None) -> list[Refusal]:
         """The failed step as refused where the KB's precondition held (none: no failure, or
         not one env action)."""
-        if failure is None or failure.operator not in self.kb.operators:
+        if failure is None or failure.kind is not FailureKind.PRECONDITION or failure.operator not in self.kb.operators:
             return []
         op = self.kb.operators[failure.operator]
         action = one_action(self.kb, self.store, failure.operator, failure.args)
@@ -220,10 +220,11 @@ class Inquiry:
         names = self.detector.names
         worth = lambda: {a for a, r in self.curiosity.ranks(  # noqa: E731
             trial, [a for a in session.info["action_names"] if a not in self.log.chance], failure).items() if r}
-        impasse = Impasse(self.kb, trial, self.store, failure, session.state, tuple(session.info["action_names"]),
-                          self.curiosity.new(), names, rules, worth, self.log.tried, self._refused)
         ground = ground_operators(trial)
         layers = fact_layers(ground, session.state) if ground is not None else None
+        impasse = Impasse(self.kb, trial, self.store, failure, session.state, tuple(session.info["action_names"]),
+                          self.curiosity.new(), names, rules, worth, self.log.tried, self._refused,
+                          set(layers) if layers is not None else None)
         best = None
         for order, source in enumerate(self._sources):
             for rank, probe in enumerate(source.candidates(impasse)):

@@ -9,7 +9,9 @@ with the planner (the KB's own operators gather what it needs); there the operat
 is tried once, and its outcome, like every step, is evidence for the action models.
 
 An entity is *gone* when the world counts none of it where the KB's operators need it; a new
-entity is a candidate while the world counts some. Nothing here knows any entity's name.
+entity is a candidate while the world counts some. An item plays a role too: one an operator
+consumes that none is carried of and nothing can make any more (its maker now makes a new
+item, say), with a new item carried in its place. Nothing here knows any entity's name.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from dataclasses import dataclass
 
 from kb_agent.agent.sources import Impasse, ProbeOutcome, Refusal
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.kb import INITIAL, Atom, Formula, KnowledgeBase, State, conjuncts
+from kb_agent.kb import INITIAL, Atom, Compare, FluentRef, Formula, KnowledgeBase, State, conjuncts
 
 
 @dataclass(frozen=True)
@@ -39,23 +41,38 @@ class RoleProbe:
         return Refusal(self.operator, (), self.action, self.context)
 
 
-def role_probes(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[str], world: str) -> list[RoleProbe]:
+def role_probes(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[str], world: str,
+                inventory: str = "", reached: set[str] | None = None) -> list[RoleProbe]:
     """The role experiments the state allows, the operators of the domain file first in
     their order: each operator without parameters carried out by one env action, whose
-    precondition names a gone entity in an atom, once per present new entity."""
+    precondition names a gone entity, once per present new entity.
+
+    Gone is a station or source the world counts none of, named in an atom (what is faced),
+    or, with ``reached`` (the facts the relaxation reaches, :func:`~kb_agent.kb.reachability.reached`),
+    an item none is carried of and no operator can make any more, named in a count of the
+    ``inventory`` fluent (what an operator consumes: a new item made in its place). Present is
+    a new entity the world counts some of, or, for an item, one carried."""
     count = {ref.args[0]: v for ref, v in state.values.items() if ref.fluent == world and ref.args}
-    gone = {e for e, ent in kb.entities.items() if ent.provenance == INITIAL and count.get(e, 1) == 0}
-    present = sorted(e for e in new if count.get(e, 0) > 0)
+    held = {ref.args[0]: v for ref, v in state.values.items() if ref.fluent == inventory and ref.args}
+    initial = {e for e, ent in kb.entities.items() if ent.provenance == INITIAL}
+    gone = {e for e in initial if count.get(e, 1) == 0}
+    spent = {e for e in initial if held.get(e, 0) <= 0 and f"({inventory} {e}) up" not in reached} \
+        if reached is not None and inventory else set()
+    stands = sorted(e for e in new if count.get(e, 0) > 0)
+    carried = sorted(e for e in new if held.get(e, 0) > 0)
     probes = []
     for name, op in kb.operators.items():
         executor = store.get(name)
         actions = executor.actions(()) if executor is not None and not op.params and op.enabled else []
         if len(actions) != 1:
             continue
-        named = {arg for part in conjuncts(op.precondition) if isinstance(part, Atom) for arg in part.args}
-        for entity in sorted(named & gone):
+        parts = list(conjuncts(op.precondition))
+        faced = {arg for part in parts if isinstance(part, Atom) for arg in part.args}
+        consumed = {ref.args[0] for part in parts if isinstance(part, Compare)
+                    for ref in (part.left, part.right) if isinstance(ref, FluentRef) and ref.fluent == inventory}
+        for entity, others in [*((e, stands) for e in sorted(faced & gone)), *((e, carried) for e in sorted(consumed & spent))]:
             probes += [RoleProbe(name, actions[0], entity, other, op.precondition.bind({entity: other}))
-                       for other in present]
+                       for other in others if other != entity]
     return probes
 
 
@@ -65,14 +82,15 @@ class RoleSource:
     kind, lifelong = "role", False
 
     def __init__(self) -> None:
-        self.made: set[tuple[str, str]] = set()
+        self.made: set[tuple[str, str, str]] = set()
 
     def candidates(self, impasse: Impasse) -> list[RoleProbe]:
         return [probe for probe in role_probes(impasse.trial, impasse.store, impasse.state, impasse.new,
-                                               impasse.names.world) if (probe.operator, probe.new) not in self.made]
+                                               impasse.names.world, impasse.names.inventory, impasse.reached)
+                if (probe.operator, probe.gone, probe.new) not in self.made]
 
     def observe(self, probe: RoleProbe, outcome: ProbeOutcome) -> None:
-        self.made.add((probe.operator, probe.new))
+        self.made.add((probe.operator, probe.gone, probe.new))
 
 
 __all__ = ["RoleProbe", "RoleSource", "role_probes"]

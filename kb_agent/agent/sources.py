@@ -84,6 +84,7 @@ class Impasse:
     worth: Callable[[], set[str]] = field(default=lambda: set())
     tried: Callable[[str], list[State]] = field(default=lambda action: [])  # where an action was tried since the novelty
     refused: list[Refusal] = field(default_factory=list)  # the failed step's, then refused role experiments'
+    reached: set[str] | None = None  # the facts the relaxation reaches from the state (None: not worked out)
 
 
 class Source(Protocol):
