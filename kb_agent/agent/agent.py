@@ -11,6 +11,7 @@ goes to :class:`~kb_agent.agent.recovery.Recovery`, and the agent replans.
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -207,6 +208,11 @@ class Agent:
         """``step(*args, **kwargs)`` with its planner calls counted as recovery's."""
         with self.planner.purpose("recovery"):
             return step(*args, **kwargs)
+
+    @property
+    def experiments(self) -> Counter:
+        """Every experiment made in the agent's life, by kind (what recovery's log names)."""
+        return self.recovery.inquiry.made
 
     def plan(self, state: State) -> PlanResult:
         """A plan from ``state`` to the task goal (cached: an unchanged KB costs no JVM)."""

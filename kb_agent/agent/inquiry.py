@@ -32,6 +32,7 @@ covering learner excludes every counter-example.
 from __future__ import annotations
 
 import time
+from collections import Counter
 from dataclasses import replace
 
 from kb_agent.agent.action_models import TransitionLog
@@ -74,6 +75,7 @@ class Inquiry:
         self.curiosity = Curiosity(kb, detector, store, log)
         self._lifelong: dict = {}  # the experiment sources kept for the agent's life (see kb_agent.agent.sources)
         self._sources: list = []
+        self.made: Counter[str] = Counter()  # every experiment made in the agent's life, by kind
         self._refused: list[Refusal] = []  # the steps refused at this impasse where the KB's precondition held
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
@@ -104,6 +106,7 @@ class Inquiry:
                 continue
             if experiment is None and (probe := self._probe(rules, trial, session, failure)) is not None:
                 experiments += 1
+                self.made[probe[0].kind] += 1
                 self.reporter.emit("event", f"{probe[0].kind} experiment: {probe[1]}")
                 outcome = run_probe(trial, probe[1], session, self.planner, self._follow)
                 probe[0].observe(probe[1], outcome)
@@ -114,6 +117,7 @@ class Inquiry:
             if experiment is None:
                 break
             experiments += 1
+            self.made["one-step"] += 1
             planned = (planned[0], planned[1], planned[2] + 1)
             self._run(trial, experiment, session)
             self._meet(session, label, episode_start)

@@ -59,6 +59,9 @@ class StageResult:
     planner_asked: dict[str, int] = field(default_factory=dict)
     planner_searched: dict[str, int] = field(default_factory=dict)
     planner_refuted: int = 0
+    # the experiments of the stage by kind (one-step, and each source's: role, selection, amount,
+    # doubt), those of recoveries that fell back to RL too; their sum is ``experiments``
+    experiment_kinds: dict[str, int] = field(default_factory=dict)
     # success right after the novelty, before any learning: the KB the stage began with (a
     # fresh agent loaded from it), on the stage's evaluation maps, learning off
     jump_start: float | None = None

@@ -220,7 +220,7 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
     counts = (planner.calls, planner.engine_runs, planner.timeouts, planner.seconds)
     asked, searched, refuted = Counter(planner.asked), Counter(planner.searched), planner.refuted
     before = agent.kb.snapshot()
-    first_record = len(agent.records)
+    first_record, made = len(agent.records), Counter(agent.experiments)
     reporter.emit("message", f"\n== stage {index}: {label} (novelties: {', '.join(novelties) or 'none'})")
 
     def learn(episode: int, kind: str, surprises: bool = True):
@@ -261,12 +261,13 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
                          rate, config.eval_episodes, time.perf_counter() - start,
                          [r.success_curve for r in records], len(agent.kb.enabled_operators()),
                          str(before.diff(agent.kb)), env_steps, env.counts.steps - env_steps,
-                         sum(r.experiments for r in records),
+                         sum((Counter(agent.experiments) - made).values()),
                          *(now - then for now, then in zip((planner.calls, planner.engine_runs, planner.timeouts,
                                                            planner.seconds), counts)))
     result.planner_asked = dict(sorted((Counter(planner.asked) - asked).items()))
     result.planner_searched = dict(sorted((Counter(planner.searched) - searched).items()))
     result.planner_refuted = planner.refuted - refuted
+    result.experiment_kinds = dict(sorted((Counter(agent.experiments) - made).items()))
     return result
 
 
