@@ -18,12 +18,13 @@ from typing import Any
 
 from kb_agent import resources
 from kb_agent.agent.action_models import ModelGaps, TransitionLog
+from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
 from kb_agent.agent.eras import held_elsewhere, hypotheses
 from kb_agent.agent.executors import Outcome, Session, Transition, template_match
 from kb_agent.agent.inquiry import Inquiry
-from kb_agent.agent.luck import RETRIES, Chance, Luck, Misses
+from kb_agent.agent.luck import Chance, Luck, Misses
 from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord
@@ -37,10 +38,6 @@ from kb_agent.kb import Entity, KnowledgeBase, Provenance, SlotsFull, State
 from kb_agent.pddl import read_dir
 from kb_agent.planning import Planner, PlanResult
 
-REPLANS = 12  # plans per learning episode before the agent gives the episode up
-# learning off, a chance step is tried again as long as the plans last, as FF-Replan does:
-# a target that stays put one step in five is caught within 40 tries but for 1 in 7,500
-EVAL_REPLANS = 40
 
 
 @dataclass
@@ -133,7 +130,7 @@ class Agent:
         misses: dict[tuple, int] = {}  # learning off: how often each failure came
         unlucky = Misses(self.luck)  # misses taken for chance, per step and state
         dropped: set[str] = set()  # superseded versions that surprised in this episode
-        for _ in range(REPLANS if learn else EVAL_REPLANS):
+        for _ in range(DEFAULTS.replans if learn else DEFAULTS.eval_replans):
             if session.info["is_success"] or session.done:
                 break
             with self.planner.purpose("evaluation" if not learn else "replan" if result.plans else "plan"):
@@ -177,7 +174,7 @@ class Agent:
             again = key in seen
             seen.add(key)
             misses[key] = misses.get(key, 0) + 1
-            if not learn and misses[key] <= RETRIES:
+            if not learn and misses[key] <= DEFAULTS.luck_retries:
                 continue  # replanned from here: a world that moves may allow next time what it refused
             if again and learn:  # what was learned from it did not hold: a loop, escalated to RL
                 self.reporter.emit("event", f"{failure.operator} failed again as before: RL takes over")

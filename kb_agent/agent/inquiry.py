@@ -38,6 +38,7 @@ from dataclasses import replace
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.action_models.closing import Gate, ModelGaps, explains, observed
 from kb_agent.agent.action_models.rules import suspicions
+from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import diagnose
@@ -56,7 +57,6 @@ from kb_agent.kb import And, Atom, Equals, FluentRef, KnowledgeBase, Or, Provena
 from kb_agent.kb.reachability import depth, fact_layers, ground_operators
 from kb_agent.planning import Planner
 
-REPLAN_EVERY = 5  # experiments between plans when the models did not change (the state did)
 
 
 class Inquiry:
@@ -93,7 +93,7 @@ class Inquiry:
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self.models(failed, provenance, self._failing)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
-            if planned is None or planned[0] != models or planned[2] >= REPLAN_EVERY:
+            if planned is None or planned[0] != models or planned[2] >= DEFAULTS.replan_every:
                 # the relaxed reachability spares the planner goals it cannot reach
                 plan = None if unreachable(trial, session.state)[0] else self.planner.solve(trial, init=session.state)
                 if plan is not None and plan.solved and self._follow(trial, plan, session):

@@ -6,7 +6,7 @@ may be unlucky, or blocked by what the KB's facts cannot say: a target the map c
 misses every time from a state in which, on another map, it worked. The agent
 counts, per novelty and env action, the single-action steps that did what their operator
 said and those that did not. A run of misses is luck while the action's own rate before the
-run makes it likelier than ``SIGNIFICANCE``: at an even rate 7 misses in a row are a gap, at
+run makes it likelier than the agent's ``luck_significance``: at an even rate 7 misses in a row are a gap, at
 one in five (a target that stays put a step in five) 21, at nine in ten 2. Learning off, a
 chance step is tried again as long as the episode's plans last (FF-Replan).
 
@@ -19,14 +19,13 @@ from __future__ import annotations
 from collections import Counter
 
 from kb_agent.agent.action_models import TransitionLog
+from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.executors import Session, groundings
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.kb import KnowledgeBase
 
-SIGNIFICANCE = 0.01  # a run of misses less likely than this under the action's rate is a gap
-RETRIES = 2  # more tries of a step that did nothing where its action once did otherwise
 
 
 class Luck:
@@ -55,7 +54,7 @@ class Luck:
 
     def ran_out(self, action: str, misses: int) -> bool:
         """Whether ``misses`` misses in a row (the last ones counted) are too many for luck."""
-        return (1.0 - self.rate(action, misses)) ** misses < SIGNIFICANCE
+        return (1.0 - self.rate(action, misses)) ** misses < DEFAULTS.luck_significance
 
     def blocked(self, action: str, misses: int) -> None:
         """The last ``misses`` misses were a block, not luck: they leave the count. Else every
@@ -123,7 +122,7 @@ class Chance:
 
     def retried(self, session: Session, failure: Failure) -> bool:
         """A scripted step that did nothing, or not what it said, where its action once did
-        otherwise from the same state is tried again, up to RETRIES times, before anything
+        otherwise from the same state is tried again, up to ``luck_retries`` times, before anything
         is learned: a surprise is repeated before it is believed. True when the world did it
         after all (the transition log then holds two outcomes from one state in this
         novelty: chance). A target that moved off as it was approached is approached again
@@ -137,7 +136,7 @@ class Chance:
         # the same env action, its other arguments read from where the agent is (what it faces now)
         op, template = self.kb.operators[failure.operator], executor.template[0]
         candidates = [failure.args, *groundings(op, template, actions[0], sorted(self.kb.entities))]
-        for _ in range(RETRIES):
+        for _ in range(DEFAULTS.luck_retries):
             before = session.state
             if session.done or (failure.kind is FailureKind.PRECONDITION and before != failure.before):
                 return False

@@ -25,14 +25,13 @@ import gymnasium as gym
 import numpy as np
 
 from kb_agent.agent.archive import Archive, Entry
+from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout, compute_reward
 from kb_agent.agent.executors import DeadEnds, held_back
 from kb_agent.kb import State
 
 
-RECENT = 20  # real episodes whose outcomes set the practice share
-FIRST_MAPS = 2  # maps drawn for a start whose first try must fall short, before the plain start
 
 
 @dataclass(frozen=True)
@@ -102,8 +101,8 @@ class ExecutorMDP(gym.Env):
         # start from a state reached before (kb_agent.agent.archive), its cells made of the
         # facts about ``new`` things (the novelty's entities and states)
         self.return_share = return_share
-        self.first_maps = FIRST_MAPS  # maps drawn for a start's first try to fall short (_reset_world)
-        self._outcomes: deque[bool] = deque(maxlen=RECENT)  # the last real episodes: solved or not
+        self.first_maps = DEFAULTS.first_maps  # maps drawn for a start's first try to fall short (_reset_world)
+        self._outcomes: deque[bool] = deque(maxlen=DEFAULTS.recent_episodes)  # the last real episodes: solved or not
         self.log = log  # a TransitionLog: every step is evidence for action models too
         self.hold = hold  # env actions held back in a state, as where the executor runs (executors.Reserve)
         self._held: dict[State, set[str]] = {}  # the KB does not change while an MDP trains

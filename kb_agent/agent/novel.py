@@ -6,9 +6,9 @@ to by them; knowledge-guided exploration (:mod:`kb_agent.agent.rl`) favours new 
 
 from __future__ import annotations
 
+from kb_agent.agent.config import DEFAULTS
 from kb_agent.kb import INITIAL, Atom, FluentRef, KnowledgeBase, State
 
-COUNT_CAP = 9  # counts above this look alike in a context (more of an item is still "more")
 
 
 def new_entities(kb: KnowledgeBase) -> set[str]:
@@ -31,8 +31,8 @@ def new_things(kb: KnowledgeBase, novelty: str) -> set[str]:
 
 
 def carried(state: State, inventory: str) -> tuple[tuple[str, int], ...]:
-    """The items a state carries, with how many (capped at ``COUNT_CAP``), sorted."""
-    return tuple(sorted((ref.args[0], min(v, COUNT_CAP)) for ref, v in state.values.items()
+    """The items a state carries, with how many (capped at the agent's ``count_cap``), sorted."""
+    return tuple(sorted((ref.args[0], min(v, DEFAULTS.count_cap)) for ref, v in state.values.items()
                         if ref.fluent == inventory and v > 0))
 
 
@@ -62,4 +62,4 @@ def present(state: State, new: set[str], world: str) -> frozenset[str]:
                      if ref.fluent == world and v > 0 and ref.args and ref.args[0] in new)
 
 
-__all__ = ["COUNT_CAP", "carried", "is_new_action", "new_entities", "new_facts", "new_things", "present"]
+__all__ = ["carried", "is_new_action", "new_entities", "new_facts", "new_things", "present"]

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout
 from kb_agent.agent.executors import Reserve, Session, lifted_template
@@ -29,7 +30,6 @@ from kb_agent.agent.writeback import failure_scope
 from kb_agent.kb import KnowledgeBase, State
 from kb_agent.planning import Planner
 
-PREFIX_STEPS = 1_000  # a start's prefix ends at the world's own step limit well before this
 
 
 class Practice:
@@ -86,7 +86,7 @@ class Practice:
     def reach(self, world, prefix: tuple, seed: int):
         """``world`` reset to a new map and ``prefix``'s steps carried out there by their
         executors, as a task episode would; (obs, info), or None where one fell short."""
-        session = Session(world, self.detector, max_steps=PREFIX_STEPS)
+        session = Session(world, self.detector, max_steps=DEFAULTS.prefix_steps)
         session.reset(seed=seed)
         for operator, args in prefix:
             executor = self.store.get(operator)

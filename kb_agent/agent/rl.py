@@ -12,6 +12,7 @@ import numpy as np
 
 from kb_agent import seeds
 from kb_agent.agent.action_models import TransitionLog
+from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout
 from kb_agent.agent.executors import Cycles
@@ -25,8 +26,6 @@ from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.kb import Atom, KnowledgeBase, walk
 from kb_agent.learning import Learner, LearnResult
 
-ROUND = 1_000  # the fewest steps of a round of training on after a greedy test fell short
-REFINE_EPSILON = 0.3  # where an executor trained on from a new failure starts exploring
 
 
 class ExecutorTrainer:
@@ -44,7 +43,7 @@ class ExecutorTrainer:
         """A learner trained on an MDP of ``tasks`` ((start, goal) pairs) until the threshold,
         the budget, or ``stop(steps)`` says a check closed the gap. With ``transfer`` it starts
         from ``previous``'s weights. ``refine``: ``previous`` is this executor, failed from a new
-        state; it trains on from its weights, exploring from ``REFINE_EPSILON``, not 1: from
+        state; it trains on from its weights, exploring from the agent's ``refine_epsilon``, not 1: from
         1, the random episodes of its first steps undo what it knew (measured:
         docs/decisions/evidence.md). ``hold``: the env actions held back in a state
         (the executor's ``Reserve``), as where it will run; ``reach`` carries a start's prefix out
@@ -56,7 +55,7 @@ class ExecutorTrainer:
         learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
                                seed=seed, previous=previous if transfer or refine else None)
         if refine and "exploration_initial_eps" not in self.budget.overrides:
-            learner.config = replace(learner.config, exploration_initial_eps=REFINE_EPSILON)
+            learner.config = replace(learner.config, exploration_initial_eps=DEFAULTS.refine_epsilon)
         if refine and previous is not None and hasattr(learner, "take_replay"):
             learner.take_replay(previous)
         progress = self.reporter.learning(label, self.budget.total_steps)
@@ -70,7 +69,7 @@ class ExecutorTrainer:
     def evaluate(self, label: str, learner: Learner, mdp: ExecutorMDP, record) -> tuple[Evidence, float]:
         """Greedy evaluation of a learner that reached the threshold while exploring; while it
         falls short greedily and budget is left, it trains on with exploration at its floor,
-        each round at least as long as the greedy test before it (and ``ROUND`` steps). The
+        each round at least as long as the greedy test before it (and ``training_round`` steps). The
         greedy episodes count against the budget too: with a one-step goal that greedy runs
         keep missing, the window refills within a few hundred steps, and uncounted greedy
         rounds would run many times the budget. Each test draws new maps: trained on until
@@ -84,7 +83,7 @@ class ExecutorTrainer:
         while rate < threshold and spent < total:
             floor = learner.config.exploration_final_eps
             learner.config = replace(learner.config, total_steps=total - spent, exploration_initial_eps=floor,
-                                     min_steps=min(max(ROUND, tested), total - spent))
+                                     min_steps=min(max(DEFAULTS.training_round, tested), total - spent))
             more = learner.learn(mdp, callback=self.reporter.learning(label, learner.config.total_steps),
                                  exploration_weights=learner.exploration_weights)
             self.reporter.close_learning()

@@ -274,4 +274,7 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
 def identity(curriculum: Curriculum, config: RunConfig) -> dict:
     """What a run's config.json holds, as read back from it: a run directory belongs to
     one identity, and a run with another is refused rather than mixed into it."""
-    return json.loads(json.dumps({"curriculum": curriculum.model_dump(), "config": asdict(config)}))
+    from kb_agent.agent.config import DEFAULTS
+
+    return json.loads(json.dumps({"curriculum": curriculum.model_dump(), "config": asdict(config),
+                                  "agent_config": DEFAULTS.as_dict()}))

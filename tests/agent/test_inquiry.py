@@ -7,7 +7,7 @@ from dataclasses import replace
 import pytest
 
 from kb_agent.agent import Agent, LearningBudget
-from kb_agent.agent.agent import REPLANS
+from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.monitor import FailureKind
 from kb_agent.kb import And, Compare, Entity, Equals, FluentRef, Num, Or, conjuncts
@@ -229,9 +229,9 @@ def test_a_target_that_walked_off_is_approached_again_before_anything_is_learned
     # a later plan still catches it
     for seed in range(400, 480):
         result = agent.run_episode(env, seed=seed, learn=False)
-        if result.plans > REPLANS:
+        if result.plans > DEFAULTS.replans:
             break
-    assert result.plans > REPLANS, "no map made the trader walk off that often: the test proved nothing"
+    assert result.plans > DEFAULTS.replans, "no map made the trader walk off that often: the test proved nothing"
     assert result.success, seed
 
 

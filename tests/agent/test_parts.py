@@ -15,7 +15,8 @@ from kb_agent.agent.executors import Cycles, Session, run_policy
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord
-from kb_agent.agent.rl import REFINE_EPSILON, ExecutorTrainer
+from kb_agent.agent.config import DEFAULTS
+from kb_agent.agent.rl import ExecutorTrainer
 from kb_agent.agent.writeback import Evidence, learn_operator
 from kb_agent.kb import Add, Atom, Delete, Entity, FluentRef, NumericEffect, Num, OperatorMeta, State
 from kb_agent.errors import KBAgentError
@@ -387,7 +388,7 @@ def test_evaluation_counts_its_greedy_episodes_and_trains_on_in_rounds_as_long(p
     _, rate = trainer.evaluate("initial", learner, mdp, record)
     assert rate == 0.0
     # at 0.99 a greedy test of 30 stops at its first miss (40 steps), so each round trains
-    # ROUND steps, and the tests count: 100 learned + 40 tested, + 4 x (1,000 + 40) = 4,300,
+    # training_round steps, and the tests count: 100 learned + 40 tested, + 4 x (1,000 + 40) = 4,300,
     # + 700 + 40 = 5,040 >= 5,000: no more
     assert learner.asked == [1_000] * 4 + [700]
     assert len(steps) == 6 * 40 + 4_700 and record.steps == 100 + 4_700
@@ -420,7 +421,7 @@ def test_an_executor_refined_trains_on_from_its_weights_exploring_less_whatever_
     refined, _, _ = trainer.train("initial", 1, layout, tasks, env, first, transfer=False, weights=None, refine=True)
     same = lambda a, b: all(torch.equal(x, y) for x, y in zip(a.state_dict().values(), b.state_dict().values()))
     assert same(refined, first) and not same(fresh, first)  # rapid_her has no transfer, refinement does
-    assert refined.config.exploration_initial_eps == REFINE_EPSILON < fresh.config.exploration_initial_eps == 1.0
+    assert refined.config.exploration_initial_eps == DEFAULTS.refine_epsilon < fresh.config.exploration_initial_eps == 1.0
 
 
 def test_an_attempt_that_fell_short_is_trained_on_by_the_next(planner):

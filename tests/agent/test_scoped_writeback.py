@@ -15,7 +15,8 @@ import numpy as np
 from kb_agent.agent import Agent
 from kb_agent.agent.encoding import Layout
 from kb_agent.agent.executors import Reserve
-from kb_agent.agent.mdp import FIRST_MAPS, ExecutorMDP, StartState
+from kb_agent.agent.config import DEFAULTS
+from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import check
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.writeback import Evidence, failure_scope, learn_operator, narrowed, remodel
@@ -158,10 +159,10 @@ def test_a_task_with_a_first_try_begins_where_the_try_falls_short(planner):
                         max_steps=5, seed=0)
     _, out = works.reset(seed=0)
     assert out["world"]["facing"] == "air" and not out["is_success"]  # set up as before, without the try
-    assert world.counts.steps == 1 + FIRST_MAPS  # a try on each map drawn
+    assert world.counts.steps == 1 + DEFAULTS.first_maps  # a try on each map drawn
     short.first_maps = 0  # the greedy test's maps, as they come (rl.collect_evidence)
     _, out = short.reset(seed=0)
-    assert out["world"]["facing"] == "air" and world.counts.steps == 1 + FIRST_MAPS
+    assert out["world"]["facing"] == "air" and world.counts.steps == 1 + DEFAULTS.first_maps
 
 
 class _Maps(gym.Wrapper):
