@@ -87,7 +87,7 @@ def check_sweep(runs: list[SweepRun]) -> None:
             raise KBAgentError(f"{run.run_dir}: is a file, expected a run directory")
         saved = run.run_dir / "config.json"
         if saved.is_file() and read_json(saved) != identity(run.curriculum, run.config):
-            raise KBAgentError(f"{run.run_dir} holds a run with another configuration; pick another --sweep-dir")
+            raise KBAgentError(f"{run.run_dir} holds a run with another configuration (its config.json); give another folder of runs")
 
 
 def is_complete(run: SweepRun) -> bool:
