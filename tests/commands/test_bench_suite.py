@@ -54,13 +54,14 @@ def test_a_domain_folders_own_novelties_are_in_the_suite_and_a_name_twice_is_ref
 
 @pytest.mark.parametrize("options,message", [
     (["--world", "atlantis"], f"no such world; shipped worlds: {', '.join(shipped_domains())}"),
-    (["--novelty", "dragons"], "no such shipped novelty; shipped: pogostick: axe_to_break"),
+    (["--novelty", "dragons"], "no such shipped novelty; shipped: "),
     (["--world", "trading", "--novelty", "fire"], "a novelty of pogostick, not of --world trading"),
 ])
 def test_an_unknown_world_or_novelty_is_one_line_saying_what_exists(options, message, capsys, tmp_path):
     assert main(["bench", "suite", *options, "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1
+    assert "shipped: " not in message or "pogostick: axe_to_break" in err  # what exists, by world
     assert not any(tmp_path.iterdir())
 
 
