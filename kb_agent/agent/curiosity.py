@@ -53,8 +53,13 @@ class Curiosity:
         self.label = ""  # the novelty the agent is in (set at each impasse)
         self.stale: set[tuple] = set()  # (action, context) tried only in words the KB has outgrown
 
-    def choose(self, trial: KnowledgeBase, state: State, info: dict, failure: Failure | None) -> Experiment | None:
-        """The experiment of largest expected information gain per step (None: nothing untried)."""
+    def choose(self, trial: KnowledgeBase, state: State, info: dict, failure: Failure | None,
+               last_resort: bool = False) -> Experiment | None:
+        """The experiment of largest expected information gain per step (None: nothing untried).
+        As a ``last_resort`` (nothing else is left to try at the impasse), a known action is
+        tried in any context it was not seen in since the novelty, whatever the KB predicts
+        there and whether or not something new is at hand: the novelty may have changed what
+        it does where the KB was sure (a source that now also gives a new item)."""
         # chance outcomes teach little, but for the failed step's own action where something new
         # holds: blocked where the KB could not say why, it may work with the new thing gone
         focus = self._focus(failure)
@@ -67,8 +72,15 @@ class Curiosity:
         for setup, reached in self._reachable(trial, state, actions, new):
             key, facts = self.context(reached, new), self._new_facts(reached, new, marked)
             for action in actions:
-                if not ranks[action] or (action, key) in tried or self.predict(trial, action, reached) is not None:
-                    continue  # not worth it, tried here, or an operator vouches for the outcome
+                vouched = (self.log.outcome(action, reached) if last_resort
+                           else self.predict(trial, action, reached)) is not None
+                if not ranks[action] or (action, key) in tried or vouched:
+                    continue  # not worth it, tried here, or an operator (or what was seen) vouches for the outcome
+                if last_resort:
+                    score = (0, False, -len(setup), 0, _entropy(rates.get(action, 0.5)))
+                    if best is None or score > best.score:
+                        best = Experiment(setup, action, score)
+                    continue
                 before = met.get(action, [])
                 # the failed operator's precondition holds: what else it needs can only be new
                 held = ranks[action] == 3 and self.kb.applicable(failure.operator, failure.args, reached)

@@ -115,6 +115,8 @@ class Inquiry:
                 planned = None
                 continue
             if experiment is None:
+                experiment = self.curiosity.choose(trial, session.state, session.info, failure, last_resort=True)
+            if experiment is None:
                 break
             experiments += 1
             self.made["one-step"] += 1
