@@ -40,10 +40,13 @@ def kb_agent(venv: Path, cwd: Path, *args: str, timeout: float = 300) -> subproc
 
 def test_the_installed_package_is_not_the_source_tree(installed, tmp_path):
     out = subprocess.run([installed / "bin" / "python", "-c", "import kb_agent.resources as r; "
-                          "print(r.__file__); print(r.shipped_domains()); print(len(r.shipped_novelties()))"],
+                          "print(r.__file__); print(r.shipped_domains()); print(len(r.shipped_novelties())); "
+                          "print(len(list(r.DOMAINS.glob('*/novelties/*.yaml'))))"],
                          cwd=tmp_path, capture_output=True, text=True, check=True).stdout.splitlines()
     assert out[0].startswith(str(installed)) and not out[0].startswith(str(ROOT / "kb_agent"))
     assert "pogostick" in out[1] and int(out[2]) >= 9
+    # each domain folder's own novelties ship too, every one of them
+    assert int(out[3]) == len(list((ROOT / "kb_agent" / "data" / "domains").glob("*/novelties/*.yaml"))) > 0
 
 
 def test_plan_a_shipped_domain_by_name(installed, tmp_path):
