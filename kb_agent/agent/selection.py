@@ -10,7 +10,10 @@ or crafted several steps away), and there the action is tried once.
 Items are tried in order of how near they are: carried now first, then those the planner
 must produce, each once per impasse; one already held where the step was refused, or held
 when the action was tried since the novelty, is no hypothesis. An operator whose precondition
-already names what is held has no such hypothesis either. Nothing here knows any item's name.
+already names what is held has no such hypothesis either, nor a lifted one (with parameters):
+what tells its refused groundings from the others is their arguments (a gate the inquiry
+learns, :func:`~kb_agent.agent.action_models.rules.suspicions`), and an item held where one
+of them was next tried would join its learned rules as a condition by coincidence. Nothing here knows any item's name.
 """
 
 from __future__ import annotations
@@ -50,7 +53,8 @@ class SelectionSource:
             return []
         action = one_action(kb, impasse.store, failure.operator, failure.args)
         op = kb.operators[failure.operator]
-        if action is None or names.selected not in kb.predicates or not op.applicable(failure.args, failure.before):
+        if action is None or op.params or names.selected not in kb.predicates \
+                or not op.applicable(failure.args, failure.before):
             return []
         precondition = op.precondition.bind(op.binding(failure.args))
         if any(isinstance(n, Atom) and n.predicate == names.selected for n in walk(precondition)):
