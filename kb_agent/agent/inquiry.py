@@ -47,12 +47,12 @@ from kb_agent.agent.executors import (
 )
 from kb_agent.agent.luck import Luck, Misses
 from kb_agent.agent.methods import LearningBudget
-from kb_agent.agent.monitor import Failure, FailureKind, check
+from kb_agent.agent.monitor import Failure, check
 from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.agent.sources import Impasse, Refusal, one_action, run_probe, sources
+from kb_agent.agent.sources import Impasse, Refusal, refusal_of, run_probe, sources
 from kb_agent.kb import And, Atom, Equals, FluentRef, KnowledgeBase, Or, Provenance, State, conjuncts, walk
 from kb_agent.kb.reachability import depth, fact_layers, ground_operators
 from kb_agent.planning import Planner
@@ -83,13 +83,13 @@ class Inquiry:
         operators adopted (KB changed), or None when the budget or the episode ran out."""
         failed = failure.operator if failure is not None else ""
         provenance, self.curiosity.label = Provenance("observed", label), label
-        first, started, experiments = session.steps, time.perf_counter(), 0
+        first, started, made_before = session.steps, time.perf_counter(), sum(self.made.values())
         seen_from, self._unlucky = len(session.transitions), Misses(self.luck)
         # the KB operators that failed here, with their arguments: those groundings go, the rest stands
         self._failing = {failure.operator: [failure.args]} if failure is not None else {}
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
-        self._refused = self._refusal(failure)
+        self._refused = [r for r in (refusal_of(self.kb, self.store, failure),) if r is not None]
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self.models(failed, provenance, self._failing)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
@@ -105,7 +105,6 @@ class Inquiry:
                 planned = None  # nothing left to try here: plan once more from where it is
                 continue
             if experiment is None and (probe := self._probe(rules, trial, session, failure)) is not None:
-                experiments += 1
                 self.made[probe[0].kind] += 1
                 self.reporter.emit("event", f"{probe[0].kind} experiment: {probe[1]}")
                 outcome = run_probe(trial, probe[1], session, self.planner, self._follow)
@@ -118,11 +117,11 @@ class Inquiry:
                 experiment = self.curiosity.choose(trial, session.state, session.info, failure, last_resort=True)
             if experiment is None:
                 break
-            experiments += 1
             self.made["one-step"] += 1
             planned = (planned[0], planned[1], planned[2] + 1)
             self._run(trial, experiment, session)
             self._meet(session, label, episode_start)
+        experiments = sum(self.made.values()) - made_before
         if not session.info["is_success"]:
             self.reporter.emit("event", f"experiments: {experiments} in {session.steps - first} env steps left "
                                "the gap open")
@@ -208,16 +207,6 @@ class Inquiry:
             if (template := lifted_template(executor)) is not None:
                 families.update({a: name for a in self.log.actions() if template_match(template, a)})
         return families
-
-    def _refusal(self, failure: Failure | None) -> list[Refusal]:
-        """The failed step as refused where the KB's precondition held (none: no failure, or
-        not one env action)."""
-        if failure is None or failure.kind is not FailureKind.PRECONDITION or failure.operator not in self.kb.operators:
-            return []
-        op = self.kb.operators[failure.operator]
-        action = one_action(self.kb, self.store, failure.operator, failure.args)
-        return [] if action is None else [Refusal(failure.operator, failure.args, action,
-                                                  op.precondition.bind(op.binding(failure.args)))]
 
     def _probe(self, rules, trial: KnowledgeBase, session: Session, failure: Failure | None):
         """The next experiment of the sources (:mod:`kb_agent.agent.sources`), with its source:

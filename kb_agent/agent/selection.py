@@ -20,8 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from kb_agent.agent.monitor import FailureKind
-from kb_agent.agent.sources import Impasse, ProbeOutcome, one_action
+from kb_agent.agent.sources import Impasse, ProbeOutcome, refusal_of
 from kb_agent.kb import And, Atom, Compare, FluentRef, Formula, KnowledgeBase, Num, conjuncts, walk
 from kb_agent.kb.effects import Add
 
@@ -49,14 +48,11 @@ class SelectionSource:
 
     def candidates(self, impasse: Impasse) -> list[SelectionProbe]:
         failure, kb, names = impasse.failure, impasse.kb, impasse.names
-        if failure is None or failure.kind is not FailureKind.PRECONDITION or failure.operator not in kb.operators:
+        refused = refusal_of(kb, impasse.store, failure)
+        if refused is None or kb.operators[refused.operator].params or names.selected not in kb.predicates \
+                or not kb.operators[refused.operator].applicable(failure.args, failure.before):
             return []
-        action = one_action(kb, impasse.store, failure.operator, failure.args)
-        op = kb.operators[failure.operator]
-        if action is None or op.params or names.selected not in kb.predicates \
-                or not op.applicable(failure.args, failure.before):
-            return []
-        precondition = op.precondition.bind(op.binding(failure.args))
+        action, precondition = refused.action, refused.precondition
         if any(isinstance(n, Atom) and n.predicate == names.selected for n in walk(precondition)):
             return []
         held = {a.args[0] for s in (failure.before, *impasse.tried(action)) for a in s.atoms

@@ -25,7 +25,7 @@ from importlib import import_module
 from typing import Callable, Protocol
 
 from kb_agent.agent.action_models.rules import Rule
-from kb_agent.agent.monitor import Failure
+from kb_agent.agent.monitor import Failure, FailureKind
 from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.spec import DetectorMap
 from kb_agent.agent.store import ExecutorStore
@@ -129,6 +129,17 @@ def in_context(kb: KnowledgeBase, probe: Probe, state: State) -> bool:
     return holds(probe.context, state, kb.universe())
 
 
+def refusal_of(kb: KnowledgeBase, store: ExecutorStore, failure: Failure | None) -> Refusal | None:
+    """The failed step as refused where the KB's precondition held (None: no failure, not a
+    refusal, or not one env action)."""
+    if failure is None or failure.kind is not FailureKind.PRECONDITION or failure.operator not in kb.operators:
+        return None
+    op = kb.operators[failure.operator]
+    action = one_action(kb, store, failure.operator, failure.args)
+    return None if action is None else Refusal(failure.operator, failure.args, action,
+                                               op.precondition.bind(op.binding(failure.args)))
+
+
 def one_action(kb: KnowledgeBase, store: ExecutorStore, operator: str, args: tuple[str, ...]) -> str | None:
     """The one env action an operator's grounding is carried out by (None: not one)."""
     executor = store.get(operator) if operator in kb.operators else None
@@ -161,4 +172,4 @@ def sources(lifelong: dict[str, Source]) -> list[Source]:
 
 
 __all__ = ["SOURCES", "Impasse", "Probe", "ProbeOutcome", "Refusal", "Source", "context_kb", "in_context", "one_action",
-           "run_probe", "sources"]
+           "refusal_of", "run_probe", "sources"]

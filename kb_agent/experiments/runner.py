@@ -255,19 +255,20 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
         tried = ", ".join(f"{r.failed_operator}: {r.closed_by} {r.steps:,} steps" for r in records) or "nothing"
         reporter.emit("warning", f"stage {label} not recovered: evaluation {rate:.2f} is below "
                       f"{agent.budget.success_threshold}; tried {tried}")
+    made = Counter(agent.experiments) - made  # the stage's experiments, by kind
     result = StageResult(index, label, novelties, config.method, config.seed,
                          sum(r.steps for r in records), sum(r.episodes for r in records),
                          recovered, list(dict.fromkeys(name for r in records for name in r.operators)),
                          rate, config.eval_episodes, time.perf_counter() - start,
                          [r.success_curve for r in records], len(agent.kb.enabled_operators()),
                          str(before.diff(agent.kb)), env_steps, env.counts.steps - env_steps,
-                         sum((Counter(agent.experiments) - made).values()),
+                         sum(made.values()),
                          *(now - then for now, then in zip((planner.calls, planner.engine_runs, planner.timeouts,
                                                            planner.seconds), counts)))
     result.planner_asked = dict(sorted((Counter(planner.asked) - asked).items()))
     result.planner_searched = dict(sorted((Counter(planner.searched) - searched).items()))
     result.planner_refuted = planner.refuted - refuted
-    result.experiment_kinds = dict(sorted((Counter(agent.experiments) - made).items()))
+    result.experiment_kinds = dict(sorted(made.items()))
     return result
 
 
