@@ -11,88 +11,22 @@ the engine, the KB's relaxed reachability answers "unsolvable" where it proves i
 from __future__ import annotations
 
 import hashlib
-import json
-import re
 import time
-from collections import Counter, deque
+from collections import Counter
 from contextlib import contextmanager
-from dataclasses import asdict, dataclass, field, replace
-from pathlib import Path
+from dataclasses import replace
 from typing import Callable, Iterator
 
 from kb_agent.kb import KnowledgeBase, State
 from kb_agent.kb.reachability import refutation
 from kb_agent.pddl import format_domain, format_problem, metric_functions
 from kb_agent.planning.backends import PlanningBackend, backend_for
+from kb_agent.planning.cache import DomainTexts, PlanCache, uncommented
 from kb_agent.planning.engines import java_problem, profile
 from kb_agent.planning.projection import held_static
 from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 
 TIMED_SECTIONS = (":durative-action", ":process", ":event")  # where (total-time) means something
-
-
-@dataclass
-class PlanCache:
-    """Plan results by content hash, in memory and optionally on disk (survives processes)."""
-
-    directory: Path | None = None
-    memory: dict[str, PlanResult] = field(default_factory=dict)
-    hits: int = 0
-
-    def get(self, key: str) -> PlanResult | None:
-        result = self.memory.get(key)
-        if result is None and self.directory is not None:
-            path = self.directory / f"{key}.json"
-            if path.is_file():
-                data = json.loads(path.read_text())
-                result = PlanResult(PlanStatus(data["status"]), tuple(PlanStep(s["operator"], tuple(s["args"]))
-                                    for s in data["plan"]), data["engine"], data["seconds"], data["message"],
-                                    warnings=tuple(data.get("warnings", ())))
-                self.memory[key] = result
-        if result is not None:
-            self.hits += 1
-        return result
-
-    def put(self, key: str, result: PlanResult) -> None:
-        self.memory[key] = result
-        if self.directory is not None:
-            self.directory.mkdir(parents=True, exist_ok=True)
-            data = asdict(result) | {"status": result.status.value}
-            tmp = self.directory / f"{key}.json.tmp"
-            tmp.write_text(json.dumps(data))
-            tmp.replace(self.directory / f"{key}.json")
-
-
-def uncommented(text: str) -> str:
-    """PDDL text as the engine reads it: without comments (an operator's meta comment, e.g.
-    its support, changes with every run that confirms it, and must not cost a new plan)."""
-    lines = (line.rstrip() for line in _COMMENT.sub("", text).splitlines())
-    return "\n".join(line for line in lines if line)
-
-
-_COMMENT = re.compile(r";[^\n]*")
-
-
-class DomainTexts:
-    """A KB's domain as the engine reads it (:func:`uncommented`), kept for the last few KBs
-    written: the KB's parts are immutable, so a KB made of the very same part objects (its
-    name, declared requirements, types, entities, predicates, fluents, raw sections,
-    operators and goal: all the text depends on) has the same text. An unchanged KB is then
-    not written again for every episode's plan, nor its requirements worked out again."""
-
-    def __init__(self, size: int = 8):
-        self._kept: deque[tuple[tuple, str]] = deque(maxlen=size)
-
-    def text(self, kb: KnowledgeBase) -> str:
-        parts = (kb.domain, kb.declared_requirements, kb.task.goal, *kb.types.values(), None,
-                 *kb.entities.values(), None, *kb.predicates.values(), None, *kb.fluents.values(), None,
-                 *kb.raw_sections, None, *kb.operators.values())
-        for kept, text in self._kept:
-            if len(kept) == len(parts) and all(a is b for a, b in zip(kept, parts)):
-                return text
-        text = uncommented(format_domain(kb))
-        self._kept.append((parts, text))
-        return text
 
 
 class Planner:
