@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.detector import Detector
@@ -69,13 +70,14 @@ class Curiosity:
         tried, rates, met, most = self._tried(actions, new, marked)
         ranks = self.ranks(trial, actions, failure)
         best: Experiment | None = None
-        for setup, reached in self._reachable(trial, state, actions, new):
+        expect = self._predictor(trial)
+        for setup, reached in self._reachable(expect, state, actions, new):
             key, facts = self.context(reached, new), self._new_facts(reached, new, marked)
             for action in actions:
-                vouched = (self.log.outcome(action, reached) if last_resort
-                           else self.predict(trial, action, reached)) is not None
-                if not ranks[action] or (action, key) in tried or vouched:
-                    continue  # not worth it, tried here, or an operator (or what was seen) vouches for the outcome
+                if not ranks[action] or (action, key) in tried:
+                    continue  # not worth it, or tried here
+                if (self.log.outcome(action, reached) if last_resort else expect(action, reached)) is not None:
+                    continue  # an operator (or what was seen) vouches for the outcome
                 if last_resort:
                     score = (0, False, -len(setup), 0, _entropy(rates.get(action, 0.5)))
                     if best is None or score > best.score:
@@ -168,7 +170,19 @@ class Curiosity:
                 lifted |= fits if "{" in template else set()
         return modelled, lifted
 
-    def _reachable(self, trial: KnowledgeBase, state: State, actions: list[str], new: set[str]):
+    def _predictor(self, trial: KnowledgeBase) -> Callable[[str, State], State | None]:
+        """:meth:`predict` in ``trial``, each (action, state) asked once: one choice asks it of
+        every state it reaches twice, once to reach further and once to score it."""
+        memo: dict[tuple[str, State], State | None] = {}
+
+        def expect(action: str, state: State) -> State | None:
+            if (action, state) not in memo:
+                memo[action, state] = self.predict(trial, action, state)
+            return memo[action, state]
+        return expect
+
+    def _reachable(self, expect: Callable[[str, State], State | None], state: State, actions: list[str],
+                   new: set[str]):
         """(setup actions, predicted state) for the states at most two predicted steps away."""
         frontier, seen = [((), state)], {self.context(state, new)}
         yield (), state
@@ -176,7 +190,7 @@ class Curiosity:
             following = []
             for setup, at in frontier:
                 for action in actions:
-                    after = self.predict(trial, action, at)
+                    after = expect(action, at)
                     if after is None or after == at or self.context(after, new) in seen:
                         continue
                     seen.add(self.context(after, new))

@@ -9,6 +9,7 @@ transition seen (the raw material for action-model learning).
 
 from __future__ import annotations
 
+import functools
 import itertools
 import re
 from dataclasses import dataclass, field
@@ -309,9 +310,19 @@ def scripted_executors(kb: KnowledgeBase, mapping: dict[str, list[str]]) -> dict
 def template_match(template: str, action: str) -> dict[str, str] | None:
     """The parameter values under which a template such as ``approach {to}`` names an env
     action (``{"to": "X"}`` for ``approach X``), or None when it does not."""
-    pattern = re.sub(r"\\\{([^}]*)\\\}", r"(?P<\1>\\S+)", re.escape(template))
-    match = re.fullmatch(pattern, action)
-    return None if match is None else match.groupdict()
+    shown = _match(template, action)
+    return None if shown is None else dict(shown)
+
+
+@functools.lru_cache(maxsize=4096)
+def _pattern(template: str) -> re.Pattern:
+    return re.compile(re.sub(r"\\\{([^}]*)\\\}", r"(?P<\1>\\S+)", re.escape(template)))
+
+
+@functools.lru_cache(maxsize=65536)
+def _match(template: str, action: str) -> tuple[tuple[str, str], ...] | None:
+    match = _pattern(template).fullmatch(action)
+    return None if match is None else tuple(match.groupdict().items())
 
 
 def template_params(template: str) -> list[str]:

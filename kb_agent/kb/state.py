@@ -32,7 +32,16 @@ class State:
         object.__setattr__(self, "values", dict(self.values))
 
     def __hash__(self) -> int:
-        return hash((self.atoms, frozenset(self.values.items())))
+        # states key the transition log and every search's seen set: hashed once, the hash
+        # kept beside the fields (not one of them, and not pickled: str hashes differ per process)
+        cached = self.__dict__.get("_hash")
+        if cached is None:
+            cached = hash((self.atoms, frozenset(self.values.items())))
+            object.__setattr__(self, "_hash", cached)
+        return cached
+
+    def __reduce__(self):
+        return State, (self.atoms, self.values)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, State) and self.atoms == other.atoms and self.values == other.values
