@@ -21,7 +21,7 @@ from kb_agent.agent.action_models import ModelGaps, TransitionLog
 from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
-from kb_agent.agent.eras import held_elsewhere, hypotheses
+from kb_agent.agent.eras import Trials, held_elsewhere, hypotheses
 from kb_agent.agent.executors import Outcome, Session, Transition, template_match
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.luck import Chance, Luck, Misses
@@ -71,6 +71,7 @@ class Agent:
         self.store = ExecutorStore(kb, spec.executors, self.budget.episode_steps)
         self.models = models or TransitionLog()  # every transition seen, for action models
         self.label = "initial"  # the novelty the agent is in: the provenance of what it learns
+        self.trials = Trials()  # superseded versions enabled, as hypotheses
         self.luck = Luck()  # how often each action did what its step said, this novelty
         if not any(kb.slots.capacity.values()):
             p = spec.placeholders
@@ -228,10 +229,7 @@ class Agent:
         surprises is dropped for the episode; planning stays as it was where a plan exists."""
         usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
         for era, names in hypotheses(self.kb, usable):
-            trial = self.kb.snapshot()
-            for name in names:
-                trial.operators[name] = replace(trial.operators[name], enabled=True)
-            plan = self.planner.solve(trial, init=state)
+            plan = self.planner.solve(self.trials.with_enabled(self.kb, names), init=state)
             if plan.solved:
                 self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "
                                    + ", ".join(sorted({s.operator for s in plan.plan} & set(names))))

@@ -13,6 +13,7 @@ reachability in milliseconds where it has no plan.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 from kb_agent.kb import KnowledgeBase, Operator, operator_era
 
@@ -57,3 +58,26 @@ def hypotheses(kb: KnowledgeBase, usable: Callable[[str], bool]) -> list[tuple[s
 
 def _model(op: Operator) -> tuple:
     return op.params, op.precondition, op.effects
+
+
+class Trials:
+    """Trial KBs with superseded versions enabled, one per hypothesis tried. The same version
+    enabled again is the same operator object, so an unchanged KB with the same hypothesis
+    is the same domain text to the planner (its kept text and cache apply), where a copy
+    made afresh for every episode would be written out again."""
+
+    def __init__(self) -> None:
+        self._enabled: dict[int, tuple[Operator, Operator]] = {}  # id(version) -> (it, it enabled)
+
+    def with_enabled(self, kb: KnowledgeBase, names: list[str]) -> KnowledgeBase:
+        """A snapshot of ``kb`` with the versions ``names`` enabled."""
+        if len(self._enabled) > 4096:
+            self._enabled.clear()
+        trial = kb.snapshot()
+        for name in names:
+            op = trial.operators[name]
+            kept = self._enabled.get(id(op))
+            if kept is None or kept[0] is not op:
+                kept = self._enabled[id(op)] = (op, replace(op, enabled=True))
+            trial.operators[name] = kept[1]
+        return trial

@@ -113,6 +113,7 @@ def _run(curriculum: Curriculum, config: RunConfig, run_dir: Path, reporter: Qui
 
     domain = curriculum.domain_dir()
     planner = config.planner(PlanCache(plan_cache or run_dir / "plan_cache"))
+    planner.backend.prepare()  # the engine starts while the KB is read and the first world built
     start_dir = stage_dir(run_dir, len(done) - 1, done[-1].stage) if done else domain
     agent = agent_class(config.method).from_domain(start_dir, method=config.method, budget=config.learning_budget(),
                               planner=planner, seed=config.seed, reporter=reporter, max_steps=config.max_steps)

@@ -31,6 +31,10 @@ class PlanningBackend(Protocol):
 
     def solve(self, domain: str, problem: str, engine: str, timeout: float, search: str = "") -> Answer: ...
 
+    def prepare(self) -> None:
+        """Get ready to solve (start a process, a JVM) without waiting: a caller that will plan
+        soon says so, and the start overlaps its own work. It may do nothing."""
+
 
 @dataclass(frozen=True)
 class WorkerBackend:
@@ -41,6 +45,9 @@ class WorkerBackend:
 
     def solve(self, domain: str, problem: str, engine: str, timeout: float, search: str = "") -> Answer:
         return up_bridge.solve(domain, problem, engine, timeout, search, warm=self.warm)
+
+    def prepare(self) -> None:
+        up_bridge.prepare(warm=self.warm)
 
 
 BACKENDS: dict[str, PlanningBackend] = {"up": WorkerBackend("up"), "warm": WorkerBackend("warm", warm=True)}

@@ -39,6 +39,12 @@ def solve(domain: str, problem: str, engine: str, timeout: float, search: str = 
     return answer
 
 
+def prepare(warm: bool = False) -> None:
+    """Start the worker that :func:`solve` would use now, so that its start overlaps the
+    caller's work (the first solve then waits only for what is left of it)."""
+    _WORKER.prepare("warm" if warm else "up")
+
+
 def _serve(fd: int, scratch: str, kind: str = "") -> None:
     """The worker's loop: UP imported once (and for ``kind`` "warm" the JVM started: part of
     the worker's start, not of a request's timeout), then one answer per request on the

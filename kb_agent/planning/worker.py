@@ -56,6 +56,14 @@ class Worker:
             message = _timeout_message(timeout, time.perf_counter() - start, message)
         return status, steps, message
 
+    def prepare(self, kind: str) -> None:
+        """Start a worker for requests of ``kind`` now, if none runs, without waiting for it to
+        be ready: its start (imports, a JVM) overlaps the caller's own work."""
+        with self._lock:
+            if self._process is None or self._process.poll() is not None:
+                self.stop()
+                self._start(kind)
+
     def _locked_answer(self, request: tuple, timeout: float) -> tuple[PlanStatus, list, str, float]:
         """:meth:`_answer` for one caller at a time (the pipe carries one request at a time)."""
         start = time.perf_counter()
@@ -88,6 +96,7 @@ class Worker:
             self._conn.send(request)
             if not self._conn.poll(timeout):
                 self.stop()
+                self._start(request[0])  # the next request's worker starts while the caller goes on
                 return PlanStatus.TIMEOUT, [], "", start
             return (*self._conn.recv(), start)
         except (EOFError, OSError):  # the worker died (a crash of UP itself, or killed from outside)

@@ -18,6 +18,9 @@ class TimesOut:
 
     name = "times-out"
 
+    def prepare(self):
+        pass
+
     def solve(self, domain, problem, engine, timeout, search=""):
         return PlanStatus.TIMEOUT, [], f"no plan within the {timeout:g} s timeout"
 

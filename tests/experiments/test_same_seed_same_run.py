@@ -42,6 +42,9 @@ class FirstLimitTimesOut:
     def __init__(self, inner):
         self.inner, self.name, self.given = inner, inner.name, 0
 
+    def prepare(self):
+        pass
+
     def solve(self, domain, problem, engine, timeout, search=""):
         if timeout <= CONFIG.planner_timeout:
             self.given += 1
