@@ -252,7 +252,17 @@ class KnowledgeBase:
         return tuple(sorted(set(self.declared_requirements) | needed_requirements(self)))
 
     def universe(self) -> Universe:
-        """Every type (and ``object``) mapped to its entities, subtypes included."""
+        """Every type (and ``object``) mapped to its entities, subtypes included (worked out
+        again only when a type or an entity is not the very object it was)."""
+        parts = (*self.types.values(), None, *self.entities.values())
+        kept = self.__dict__.get("_universe")
+        if kept is not None and len(kept[0]) == len(parts) and all(a is b for a, b in zip(kept[0], parts)):
+            return kept[1]
+        universe = self._universe_of()
+        self._universe = (parts, universe)
+        return universe
+
+    def _universe_of(self) -> Universe:
         result: dict[str, list[str]] = {"object": [], **{t: [] for t in self.types}}
         for entity in self.entities.values():
             type_ = entity.type

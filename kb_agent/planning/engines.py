@@ -31,11 +31,12 @@ class EngineProfile:
 
 
 # ENHSP's searches, a portfolio as planning competitions run: greedy best-first with the MRP
-# heuristic (complete: no helpful-action pruning), then with helpful-action pruning
-# (incomplete), then with hadd. Which one a plateau traps depends on the order the actions are
-# ground in (measurements: docs/planner.md).
+# heuristic and helpful-action pruning (incomplete: its "no plan" is not believed), then
+# without the pruning (complete), then with hadd. Which one a plateau traps depends on the
+# order the actions are ground in; the pruned search was as fast or faster on every problem
+# of a corpus of 119 asked by runs in four worlds (measurements: docs/planner.md).
 PROFILES: dict[str, EngineProfile] = {
-    "enhsp": EngineProfile("enhsp", ("-planner sat-hmrp", "-planner sat-hmrph", "-planner sat-hadd"),
+    "enhsp": EngineProfile("enhsp", ("-planner sat-hmrph", "-planner sat-hmrp", "-planner sat-hadd"),
                            frozenset({"-planner sat-hmrph"}), needs_java=True, warm=True),
     "enhsp-opt": EngineProfile("enhsp-opt", needs_java=True, warm=True, optimal=True),
     "enhsp-any": EngineProfile("enhsp-any", needs_java=True),
