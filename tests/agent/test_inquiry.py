@@ -12,6 +12,7 @@ from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.monitor import FailureKind
 from kb_agent.kb import And, Compare, Entity, Equals, FluentRef, Num, Or, conjuncts
 from kb_agent.pddl import format_operator, read_dir
+from kb_agent.planning import PlanCache, Planner
 from kb_agent.world import make_env
 
 
@@ -290,14 +291,20 @@ def test_a_target_behind_a_door_is_reached_by_experiments_that_open_it(planner):
     assert approach.enabled and "(or (= ?to door) (<= (world door) 0))" in str(approach.precondition)
 
 
-def test_a_gate_answers_the_narrowing_of_a_target_it_explains(planner):
+def test_a_gate_answers_the_narrowing_of_a_target_it_explains(tmp_path):
     """From a real env run: two rooms, seed 2. On the first map the tree is behind the door;
     the experiments open it but get a log from a sapling planted on the agent's side, so
     `approach` is narrowed away from trees only. On the next map the table is behind the
     door and is approached once it is open: the door's gate now explains the trees too, and
-    their narrowing goes (else no tree could be approached again: no plan on the third map)."""
+    their narrowing goes (else no tree could be approached again: no plan on the third map).
+    The plans are those of ENHSP's complete MRP search tried first: with its pruned one
+    first, the door's gate is learned at once on seeds 0-11, and no narrowing comes."""
     from kb_agent import seeds
 
+    planner = Planner(timeout=30, cache=PlanCache(tmp_path / "plans"))
+    first, *rest = planner.profile.searches
+    planner.profile = replace(planner.profile, searches=(*rest[:1], first, *rest[1:]))
+    assert planner.profile.searches[0] == "-planner sat-hmrp"
     agent = Agent.from_domain("trading", method="infogain", planner=planner, budget=LearningBudget(total_steps=300))
     agent.enter_novelty("two_rooms")
     env = make_env("trading", ["two_rooms"])

@@ -117,7 +117,8 @@ def _sibling_tasks(agent, failed_args):
 def test_an_executor_that_stands_for_every_approach_is_trained_on_every_target(planner):
     """Fence, seed 0: trained to face a tree from where it failed, the executor written back
     for every ``approach`` then failed toward the table on 42 of 100 maps, and toward a tree
-    from the table on 3."""
+    from the table on 3 (with the plans of the time): so it is trained toward every target
+    from the start, and on each approach of the plan from where the plan stands then."""
     agent = Agent.from_domain(POGOSTICK, planner=planner)
     kb, start, first, tasks = _sibling_tasks(agent, ("air", "tree"))
     layout = Layout(kb)
@@ -129,11 +130,13 @@ def test_an_executor_that_stands_for_every_approach_is_trained_on_every_target(p
     assert sorted(g.vector().tobytes() for s, g in here) == sorted(from_start)
     # each where its own grounding, tried first as the written-back executor does, falls short
     assert sorted(s.first for s, _ in here) == sorted((f"approach {t}",) for t in targets)
-    # the plan's own approaches, each from where the plan stands then: toward a tree from the table
+    # the plan's own approaches, each from where the plan stands then (one from the table at least)
     faced = lambda goal: tuple(np.flatnonzero((goal.at_least > 0) & (goal.targets > 0)))  # noqa: E731
     later = {(s.facing, faced(g)) for s, g in tasks if replace(s, first=()) != first}
-    toward = {name: faced(layout.goal(start, facing(start, name))) for name in ("tree", "crafting_table")}
-    assert ("crafting_table", toward["tree"]) in later and ("tree", toward["crafting_table"]) in later
+    plan = agent.planner.solve(kb, init=start).plan
+    steps = {tuple(s.args) for s in plan if s.operator == "approach"}
+    assert any(frm != "air" for frm, _ in steps)
+    assert later == {(frm, faced(layout.goal(start, facing(start, to)))) for frm, to in steps}
     assert all(s.inventory.keys() == first.inventory.keys() for s, _ in tasks)  # what the world can set up
 
 

@@ -317,7 +317,9 @@ def test_plans_timeout_bounds_the_whole_command_not_each_search(tmp_path, capsys
     assert main(["plan", *write_pddl(tmp_path, ticks(10)), "--timeout", "2"]) == 3
     elapsed = time.perf_counter() - start
     err = capsys.readouterr().err
-    assert re.fullmatch(r"timeout: no plan within the 2 s timeout \(stopped after 2\.\d\d s\)\n", err), err
+    # (an incomplete search that gave up early is counted, once)
+    assert re.fullmatch(r"timeout: no plan within the 2 s timeout \(stopped after 2\.\d\d s\)"
+                        r"( \(\d searches, \d+\.\d\d s in all\))?\n", err), err
     assert elapsed < 2 * len(profile("enhsp").searches), elapsed  # the worker is started: what is left is 2 s
 
 
