@@ -5,7 +5,9 @@ timeout (UP's reading and grounding, the JVM and the search all count: see ``bac
 returns a typed :class:`PlanResult` instead of raising for planner outcomes, and goes
 through a plan cache keyed by the PDDL text, so asking twice asks the engine once. Before
 the engine, the KB's relaxed reachability answers "unsolvable" where it proves it
-(:mod:`kb_agent.kb.reachability`): a goal no operator can reach costs no search.
+(:mod:`kb_agent.kb.reachability`): a goal no operator can reach costs no search. With
+$KB_AGENT_RECORD_PROBLEMS set, the texts the engine is asked about are kept as files
+(:mod:`kb_agent.planning.recording`).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from kb_agent.planning.backends import PlanningBackend, backend_for
 from kb_agent.planning.cache import DomainTexts, PlanCache, uncommented
 from kb_agent.planning.engines import java_problem, profile
 from kb_agent.planning.projection import held_static
+from kb_agent.planning.recording import ProblemRecorder
 from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 
 TIMED_SECTIONS = (":durative-action", ":process", ":event")  # where (total-time) means something
@@ -45,7 +48,10 @@ class Planner:
 
     ``engine`` is any one-shot planner UP has; ``backend`` how it is run (None: the warm JVM
     where the engine's profile allows it, see :mod:`kb_agent.planning.backends`). Calls are
-    counted by ``purpose`` (what the caller planned for: :meth:`purpose`).
+    counted by ``purpose`` (what the caller planned for: :meth:`purpose`). With
+$KB_AGENT_RECORD_PROBLEMS naming a directory, each distinct domain and problem text the
+engine is asked about (neither a cached answer nor a refutation) is written there once
+(:mod:`kb_agent.planning.recording`).
 
     >>> planner = Planner(engine="enhsp", timeout=10)  # doctest: +SKIP
     >>> result = planner.solve(kb)                      # doctest: +SKIP
@@ -77,6 +83,7 @@ class Planner:
         self.retry_timeouts = retry_timeouts
         self._timed_out: set[str] = set()
         self._projecting: set[str] = set()  # domains whose projection answered where they timed out
+        self.recorder = ProblemRecorder.from_environment()
 
     @property
     def current_purpose(self) -> str:
@@ -181,6 +188,8 @@ class Planner:
                 self.timeouts += 1
                 return PlanStatus.TIMEOUT, [], self._past_deadline()
         self.engine_runs += 1
+        if self.recorder is not None:
+            self.recorder.record(domain, problem)
         answer = self.backend.solve(domain, problem, self.engine, limit, search)
         self.timeouts += answer[0] is PlanStatus.TIMEOUT
         if answer[0] is PlanStatus.TIMEOUT and cut and time.perf_counter() >= self.deadline:
