@@ -22,6 +22,7 @@ from kb_agent.planning.worker import DIED, READY, Worker
 
 Answer = tuple[PlanStatus, list, str]  # (status, [(action name, (arg, ...)), ...], message)
 _UNSOLVABLE = ("UNSOLVABLE_PROVEN", "UNSOLVABLE_INCOMPLETELY")
+PRUNED = "found no plan (it prunes, so that proves nothing)"  # how an incomplete search's "no plan" ends
 # lines by which a crashed JVM or engine announces itself (ENHSP logs some exceptions and exits 0)
 _CRASH = re.compile(r"Exception in thread|java\.lang\.|\bError:|^[\w.$]+(Exception|Error)\b")
 
@@ -203,7 +204,7 @@ def _read(env, domain_path: Path, problem_path: Path):
 def _believed(answer: Answer, engine: str, search: str) -> Answer:
     """The answer, where an incomplete search's "no plan" (it prunes) is only a timeout."""
     if answer[0] is PlanStatus.UNSOLVABLE and search in profile(engine).incomplete:
-        return PlanStatus.TIMEOUT, [], f"{search} found no plan (it prunes, so that proves nothing)"
+        return PlanStatus.TIMEOUT, [], f"{search} {PRUNED}"
     return answer
 
 

@@ -11,6 +11,8 @@ from kb_agent.commands._args import Parser
 TARGETS: dict[str, tuple[str, str]] = {
     "env": ("kb_agent.commands.bench.env", "world steps per second, single and vectorized, and reset time"),
     "planner": ("kb_agent.commands.bench.planner", "one problem planned cold (java -jar), by each planner backend, and cached"),
+    "searches": ("kb_agent.commands.bench.searches",
+                 "each search of the engine's portfolio on every problem under DIR, and each order's cost"),
     "her": ("kb_agent.commands.bench.her", "DQN vs HER on bit-flipping with n bits"),
     "agent": ("kb_agent.commands.bench.agent", "steps to threshold per novelty, per method"),
     "score": ("kb_agent.commands.bench.score",
