@@ -33,8 +33,9 @@ class EngineProfile:
 # ENHSP's searches, a portfolio as planning competitions run: greedy best-first with the MRP
 # heuristic and helpful-action pruning (incomplete: its "no plan" is not believed), then
 # without the pruning (complete), then with hadd. Which one a plateau traps depends on the
-# order the actions are ground in; the pruned search was as fast or faster on every problem
-# of a corpus of 119 asked by runs in four worlds (measurements: docs/planner.md).
+# order the actions are ground in; with the pruned search first the portfolio cost least of
+# the six orders on 119 problems runs in four worlds asked, and none timed out (measured
+# with `kb-agent bench searches`: docs/planner.md).
 PROFILES: dict[str, EngineProfile] = {
     "enhsp": EngineProfile("enhsp", ("-planner sat-hmrph", "-planner sat-hmrp", "-planner sat-hadd"),
                            frozenset({"-planner sat-hmrph"}), needs_java=True, warm=True),
