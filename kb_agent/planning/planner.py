@@ -49,9 +49,9 @@ class Planner:
     ``engine`` is any one-shot planner UP has; ``backend`` how it is run (None: the warm JVM
     where the engine's profile allows it, see :mod:`kb_agent.planning.backends`). Calls are
     counted by ``purpose`` (what the caller planned for: :meth:`purpose`). With
-$KB_AGENT_RECORD_PROBLEMS naming a directory, each distinct domain and problem text the
-engine is asked about (neither a cached answer nor a refutation) is written there once
-(:mod:`kb_agent.planning.recording`).
+    $KB_AGENT_RECORD_PROBLEMS naming a directory, each distinct domain and problem text the
+    engine is asked about (neither a cached answer nor a refutation) is written there once
+    (:mod:`kb_agent.planning.recording`).
 
     >>> planner = Planner(engine="enhsp", timeout=10)  # doctest: +SKIP
     >>> result = planner.solve(kb)                      # doctest: +SKIP
