@@ -31,36 +31,49 @@ class QuietReporter:
 
 class Reporter(QuietReporter):
     """Prints each event as it happens, with a progress bar while a learner runs; not
-    ``verbose``, only warnings (on stderr)."""
+    ``verbose``, only warnings (on stderr). A plan is one line, cut to the terminal's width
+    (its first steps and its last), unless ``full_plans``; the run directory keeps them all."""
 
-    def __init__(self, verbose: bool = True) -> None:
+    def __init__(self, verbose: bool = True, full_plans: bool = False) -> None:
         super().__init__()
         from rich.console import Console
 
-        self.console = Console(highlight=False)
+        from kb_agent.terminal import console
+
+        self.console = console(highlight=False)  # the terminal's width; on a pipe, lines unsplit
         self.errors = Console(highlight=False, stderr=True)
-        self.verbose = verbose
+        self.verbose, self.full_plans = verbose, full_plans
         self._progress = None
+        self._last_plan: tuple | None = None  # the plan printed last, with nothing printed since
+        self._repeats = 0  # how many times it came again since (one line says so, later)
 
     def emit(self, kind: str, payload: Any) -> None:
         super().emit(kind, payload)
-        if kind == "warning":
-            (self.console if self.verbose else self.errors).print(f"[yellow]{kind}[/] {payload}")
-        elif not self.verbose:
+        if kind == "warning" and not self.verbose:
+            self.errors.print(f"[yellow]{kind}[/] {payload}")
+        if not self.verbose or (kind == "progress" and not self.console.is_terminal):
             return
-        elif kind == "plan":
-            steps = " ".join(str(s) for s in payload.plan)
-            cached = " (cached)" if payload.cached else ""
-            self.console.print(f"[bold]plan[/] {len(payload.plan)} steps{cached}: {steps}")
+        plan = tuple(payload.plan) if kind == "plan" else None
+        if plan is not None and plan == self._last_plan:
+            self._repeats += 1  # the same plan again (an evaluation's episodes): counted, not printed
+            return
+        if self._repeats:
+            self.console.print(f"[dim]  the same plan {self._repeats} more time{'s' * (self._repeats > 1)}[/]")
+        self._last_plan, self._repeats = plan, 0
+        if kind == "plan":
+            head = f"plan {len(plan)} steps{' (cached)' if payload.cached else ''}: "
+            steps = [str(s) for s in plan]
+            line = " ".join(steps) if self.full_plans else fit(steps, self.console.width - len(head))
+            self.console.print(f"[bold]{head[:4]}[/]{head[4:]}{line}", soft_wrap=self.full_plans)
         elif kind == "diagnosis":
             self.console.print(f"[bold red]diagnosis[/]\n{payload}")
         elif kind == "learned":
             self.console.print(f"[bold green]written back[/]\n{payload}")
-        elif kind == "event":
+        elif kind in ("event", "warning"):
             self.console.print(f"[yellow]{kind}[/] {payload}")
         elif kind == "message":
             self.console.print(payload)
-        elif kind == "progress" and self.console.is_terminal:
+        elif kind == "progress":
             self.console.print(f"[dim]{payload}[/]")
 
     def learning(self, label: str, total_steps: int):
@@ -84,3 +97,19 @@ class Reporter(QuietReporter):
         if self._progress is not None:
             self._progress.stop()
             self._progress = None
+
+
+def fit(steps: list[str], width: int) -> str:
+    """The steps joined by spaces within ``width`` characters: all of them if they fit, else
+    the first ones, how many are left out, and the last one."""
+    line = " ".join(steps)
+    if len(line) <= width or len(steps) < 3:
+        return line
+    last, shown = steps[-1], []
+    gap = lambda: f"… {len(steps) - 1 - len(shown)} more …"  # noqa: E731
+    for step in steps[:-1]:
+        shown.append(step)
+        if len(" ".join([*shown, gap(), last])) > width:
+            shown.pop()
+            break
+    return " ".join([*shown, gap(), last])

@@ -125,6 +125,19 @@ def budget_of(args: argparse.Namespace) -> dict:
     return {"total_steps": args.budget, "episode_steps": args.episode_steps, "action_models": args.action_models}
 
 
+def add_output_arguments(parser: argparse.ArgumentParser) -> None:
+    """How much a run prints as it goes (:func:`reporter_of` makes the reporter)."""
+    parser.add_argument("--quiet", action="store_true", help="print stage summaries only (and warnings)")
+    parser.add_argument("--full-plans", action="store_true",
+                        help="print every plan in full (default: one line each, cut to the terminal)")
+
+
+def reporter_of(args: argparse.Namespace):
+    from kb_agent.agent import Reporter
+
+    return Reporter(verbose=not args.quiet, full_plans=args.full_plans)
+
+
 def add_engine_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--engine", default="enhsp",
                         help="UP planning engine: any one-shot planner UP has installed (default: enhsp)")

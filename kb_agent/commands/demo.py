@@ -13,8 +13,8 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS
-from kb_agent.commands._args import (add_budget_arguments, add_engine_argument, add_novelty_argument, at_least,
-                                     budget_of)
+from kb_agent.commands._args import (add_budget_arguments, add_engine_argument, add_novelty_argument,
+                                     add_output_arguments, at_least, budget_of, reporter_of)
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from kb_agent.experiments.curriculum import default_curriculum
@@ -30,12 +30,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="evaluation episodes after each stage, learning off")
     parser.add_argument("--run-dir", default="runs/demo", help="where the run is kept")
     parser.add_argument("--fresh", action="store_true", help="start over instead of resuming runs/demo")
+    add_output_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     import shutil
 
-    from kb_agent.agent import Reporter
     from kb_agent.experiments.curriculum import default_curriculum, from_novelties
     from kb_agent.experiments.probes import read_forgetting
     from kb_agent.experiments.report import print_summary, write_report
@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     curriculum = from_novelties(shipped.domain, args.novelty or shipped.novelties(), episodes=3)
     config = RunConfig(method=args.method, eval_episodes=args.eval_episodes, budget=budget_of(args),
                        engine=args.engine)
-    results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=True), resume=True)
+    results = run_curriculum(curriculum, config, run_dir, reporter=reporter_of(args), resume=True)
     print()
     print_summary(results, read_forgetting(run_dir))
     for r in results[1:]:

@@ -6,7 +6,8 @@ import argparse
 from pathlib import Path
 
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS
-from kb_agent.commands._args import add_budget_arguments, add_engine_argument, add_novelty_argument, at_least, budget_of
+from kb_agent.commands._args import (add_budget_arguments, add_engine_argument, add_novelty_argument,
+                                     add_output_arguments, at_least, budget_of, reporter_of)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -30,11 +31,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="evaluation episodes after each stage, learning off")
     parser.add_argument("--run-dir", help="where the run is kept (default runs/<domain>-<method>-s<seed>)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --run-dir")
-    parser.add_argument("--quiet", action="store_true", help="print stage summaries only")
+    add_output_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
-    from kb_agent.agent import Reporter
     from kb_agent.errors import KBAgentError
     from kb_agent.experiments.curriculum import from_novelties, load_curriculum
     from kb_agent.experiments.probes import read_forgetting
@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
                        budget=budget_of(args), engine=args.engine)
     name = f"{Path(curriculum.domain).name}-{args.method}-s{args.seed}"
     run_dir = Path(args.run_dir or Path("runs") / name)
-    results = run_curriculum(curriculum, config, run_dir, reporter=Reporter(verbose=not args.quiet),
+    results = run_curriculum(curriculum, config, run_dir, reporter=reporter_of(args),
                              resume=args.resume)
     print_summary(results, read_forgetting(run_dir))
     report = write_report([run_dir], run_dir / "report.html")

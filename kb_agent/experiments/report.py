@@ -36,16 +36,33 @@ def print_summary(results: list[StageResult], forgetting: dict[str, float] | Non
 
     from kb_agent.terminal import console
 
-    table = Table(title="knowledge growth, stage by stage")
-    for column in ("stage", "method", "jump-start", "env steps", "of them RL", "recovered", "eval success",
-                   "final KB here", "operators", "learned", "time"):
-        table.add_column(column)
+    methods = sorted({r.method for r in results})
+    one = len(methods) == 1
+    table = Table(title="knowledge growth, stage by stage" + (f" ({methods[0]})" if one else ""),
+                  caption="jump: success at the novelty before learning; RL: env steps of them RL; eval: "
+                          f"success after, learning off ({_episodes(results)} episodes); kept: the final KB's "
+                          "success in that stage's world")
+    columns = ["stage", *([] if one else ["method"]), "jump", "env steps", "RL", "recovered", "eval", "kept",
+               "operators", "learned", "time"]
+    for column in columns:
+        table.add_column(column, no_wrap=True, justify="left" if column in ("stage", "method") else "right")
     for r in results:
         jump = "-" if r.jump_start is None else f"{r.jump_start:.2f}"
-        table.add_row(r.stage, r.method, jump, f"{r.env_steps:,}", f"{r.learning_steps:,}", "yes" if r.recovered else "NO",
-                      f"{r.eval_success:.2f} / {r.eval_episodes}", _after(r, forgetting), str(r.operators),
-                      _learned(r), f"{r.wall_time:.0f} s")
-    console().print(table)
+        table.add_row(r.stage, *([] if one else [r.method]), jump, f"{r.env_steps:,}", f"{r.learning_steps:,}",
+                      "yes" if r.recovered else "NO", f"{r.eval_success:.2f}",
+                      _after(r, forgetting), str(r.operators), str(len(dict.fromkeys(r.learned))),
+                      f"{r.wall_time:.0f} s")
+    out = console()
+    out.print(table)
+    for r in results:  # the names, below: a list in a column would fold them letter by letter
+        if r.learned:
+            out.print(f"[bold]{r.stage}[/] learned: {_learned(r)}")
+
+
+def _episodes(results: list[StageResult]) -> str:
+    """The evaluation episodes of the stages: one number, or each stage's in turn."""
+    counts = list(dict.fromkeys(r.eval_episodes for r in results))
+    return "/".join(map(str, counts))
 
 
 def _after(r: StageResult, forgetting: dict[str, float] | None) -> str:
