@@ -131,17 +131,18 @@ class Agent:
         misses: dict[tuple, int] = {}  # learning off: how often each failure came
         unlucky = Misses(self.luck)  # misses taken for chance, per step and state
         dropped: set[str] = set()  # superseded versions that surprised in this episode
+        doubted: set[str] = set()  # learning off: current versions the world refused here, set aside
         for _ in range(DEFAULTS.replans if learn else DEFAULTS.eval_replans):
             if session.info["is_success"] or session.done:
                 break
             with self.planner.purpose("evaluation" if not learn else "replan" if result.plans else "plan"):
-                plan = self.plan(session.state)
+                plan = self.planner.solve(self.trials.with_enabled(self.kb, [], doubted), init=session.state)
             result.plans += 1
             if not plan.solved:
                 if self.adopt_unknowns(session.info):
                     continue
                 with self.planner.purpose("evaluation" if not learn else "replan"):
-                    plan = self.plan_superseded(session.state, dropped) or plan
+                    plan = self.plan_superseded(session.state, dropped, doubted) or plan
             if not plan.solved:
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
                 self.reporter.emit("event", result.events[-1])
@@ -177,6 +178,11 @@ class Agent:
             misses[key] = misses.get(key, 0) + 1
             if not learn and misses[key] <= DEFAULTS.luck_retries:
                 continue  # replanned from here: a world that moves may allow next time what it refused
+            if not learn and failure.operator not in doubted and self.superseded(dropped):
+                # an earlier world may be back: the versions that held there are planned with
+                doubted.add(failure.operator)
+                self.reporter.emit("event", f"{failure.operator} is refused here: planning without it")
+                continue
             if again and learn:  # what was learned from it did not hold: a loop, escalated to RL
                 self.reporter.emit("event", f"{failure.operator} failed again as before: RL takes over")
             records = len(self.records)
@@ -222,14 +228,16 @@ class Agent:
         return [name for name, op in self.kb.operators.items()
                 if held_elsewhere(op) and name not in dropped and self.store.get(name) is not None]
 
-    def plan_superseded(self, state: State, dropped: set[str]) -> PlanResult | None:
-        """Where the current operators give no plan (a world the agent passed through may have
-        come back): a plan with superseded versions enabled too, as hypotheses, one era's at a
-        time (:func:`~kb_agent.agent.eras.hypotheses`); None when none gives one. One that
-        surprises is dropped for the episode; planning stays as it was where a plan exists."""
+    def plan_superseded(self, state: State, dropped: set[str], doubted: set[str] = frozenset()) -> PlanResult | None:
+        """Where the current operators (but those ``doubted``) give no plan (a world the agent
+        passed through may have come back): a plan with superseded versions enabled too, as
+        hypotheses, one era's at a time (:func:`~kb_agent.agent.eras.hypotheses`); None when
+        none gives one. One that surprises is dropped for the episode; planning stays as it
+        was where a plan exists."""
         usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
-        for era, names in hypotheses(self.kb, usable):
-            plan = self.planner.solve(self.trials.with_enabled(self.kb, names), init=state)
+        base = self.trials.with_enabled(self.kb, [], doubted)
+        for era, names in hypotheses(base, usable):
+            plan = self.planner.solve(self.trials.with_enabled(self.kb, names, doubted), init=state)
             if plan.solved:
                 self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "
                                    + ", ".join(sorted({s.operator for s in plan.plan} & set(names))))

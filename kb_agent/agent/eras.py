@@ -61,23 +61,25 @@ def _model(op: Operator) -> tuple:
 
 
 class Trials:
-    """Trial KBs with superseded versions enabled, one per hypothesis tried. The same version
-    enabled again is the same operator object, so an unchanged KB with the same hypothesis
-    is the same domain text to the planner (its kept text and cache apply), where a copy
-    made afresh for every episode would be written out again."""
+    """Trial KBs with superseded versions enabled (or current ones set aside), one per
+    hypothesis tried. The same version enabled again is the same operator object, so an
+    unchanged KB with the same hypothesis is the same domain text to the planner (its kept
+    text and cache apply), where a copy made afresh for every episode would be written out again."""
 
     def __init__(self) -> None:
-        self._enabled: dict[int, tuple[Operator, Operator]] = {}  # id(version) -> (it, it enabled)
+        self._made: dict[tuple[int, bool], tuple[Operator, Operator]] = {}  # (id(op), enabled) -> (op, its copy)
 
-    def with_enabled(self, kb: KnowledgeBase, names: list[str]) -> KnowledgeBase:
-        """A snapshot of ``kb`` with the versions ``names`` enabled."""
-        if len(self._enabled) > 4096:
-            self._enabled.clear()
+    def with_enabled(self, kb: KnowledgeBase, names: list[str], disabled: set[str] = frozenset()) -> KnowledgeBase:
+        """A snapshot of ``kb`` with the versions ``names`` enabled and those ``disabled`` not."""
+        if len(self._made) > 4096:
+            self._made.clear()
         trial = kb.snapshot()
-        for name in names:
+        for name, enabled in [*((n, False) for n in sorted(disabled)), *((n, True) for n in names)]:
             op = trial.operators[name]
-            kept = self._enabled.get(id(op))
+            if op.enabled == enabled:
+                continue
+            kept = self._made.get((id(op), enabled))
             if kept is None or kept[0] is not op:
-                kept = self._enabled[id(op)] = (op, replace(op, enabled=True))
+                kept = self._made[id(op), enabled] = (op, replace(op, enabled=enabled))
             trial.operators[name] = kept[1]
         return trial

@@ -126,3 +126,20 @@ def test_the_final_kb_of_a_two_stage_run_acts_in_the_first_world(label, tmp_path
     assert all(r.success for r in results), [r.events for r in results]
     assert fresh.records == []
     assert any("with those of initial" in str(payload) for _, payload in fresh.reporter.events)
+
+
+def test_a_current_version_the_world_refuses_is_set_aside_for_the_ones_held_there(tmp_path):
+    """From a real run: axe, the axe gone, dynamite, dynamite gone. The break model the run
+    ends with was revised in the worlds without the axe; back in the axe world (learning
+    off) it is refused where the trees need the axe, and the agent, which scored 0.00 there,
+    plans without it, with the versions held in that world."""
+    from kb_agent.experiments.curriculum import Curriculum, Stage
+    from kb_agent.experiments.probes import read_forgetting
+    from kb_agent.experiments.runner import RunConfig, run_curriculum
+
+    stages = [Stage(episodes=1), Stage(novelty="axe_to_break"), Stage(remove="axe_to_break"),
+              Stage(novelty="dynamite"), Stage(remove="dynamite")]
+    results = run_curriculum(Curriculum(domain=str(POGOSTICK), stages=stages), RunConfig(eval_episodes=5), tmp_path,
+                             reporter=QuietReporter())
+    assert all(r.recovered and r.learning_steps == 0 for r in results)
+    assert read_forgetting(tmp_path)["01_axe_to_break"] == 1.0
