@@ -309,7 +309,10 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
     """One self-contained HTML page for one or several run directories, written to ``out``
     (and nowhere else); a file it cannot write is a KBAgentError naming it."""
     runs = {run_dir.name: load_results(run_dir) for run_dir in map(Path, run_dirs)}
-    plots = [_plot_curves(runs), _plot_curriculum(runs), _plot_steps(runs)]
+    # learning curves only where RL learned: a stage closed by experiments has no curve to draw,
+    # only its env steps (the steps plot) and its evaluation (the table)
+    learned_by_rl = any(joined(r.curves) for results in runs.values() for r in results)
+    plots = [*((_plot_curves(runs), _plot_curriculum(runs)) if learned_by_rl else ()), _plot_steps(runs)]
     parts = ["<html><head><meta charset='utf-8'><title>kb-agent report</title>",
              "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
              "td,th{padding:2px 8px;border-bottom:1px solid #ddd}pre{background:#f6f6f6;padding:8px;"
@@ -318,7 +321,7 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
     for name, results in runs.items():
         run_dir = next(Path(d) for d in run_dirs if Path(d).name == name)
         forgetting = read_forgetting(run_dir)
-        parts.append(f"<h2>{html.escape(name)}</h2><table><tr><th>stage</th><th>novelties</th><th>jump-start</th>"
+        parts.append(f"<h2>{html.escape(name)}</h2>{_settings(run_dir)}<table><tr><th>stage</th><th>novelties</th><th>jump-start</th>"
                      "<th>env steps</th><th>of them RL</th><th>recovered</th><th>eval success</th>"
                      "<th title='the KB the curriculum ended with, learning off, back in this stage&#39;s world'>"
                      "final KB here</th><th>operators</th><th>learned</th></tr>")
@@ -360,6 +363,28 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
     parts.append("</body></html>")
     _write(out, "\n".join(parts))
     return out
+
+
+def _settings(run_dir: Path) -> str:
+    """The run's settings (its config.json) as one paragraph: the curriculum, the method, the
+    seed, the budget, the evaluation and the planner, with the kb-agent that reports it."""
+    from kb_agent import __version__
+
+    path = run_dir / "config.json"
+    if not path.is_file():
+        return ""
+    saved = json.loads(path.read_text())
+    config, curriculum = saved.get("config", {}), saved.get("curriculum", {})
+    stages = [f"-{s['remove']}" if s.get("remove") else (s.get("novelty") or "initial")
+              for s in curriculum.get("stages", [])]
+    budget = ", ".join(f"{k} {v}" for k, v in config.get("budget", {}).items())
+    fields = [("domain", curriculum.get("domain")), ("stages", " → ".join(stages)), ("method", config.get("method")),
+              ("seed", config.get("seed")), ("budget", budget or "default"),
+              ("evaluation", f"{config.get('eval_episodes')} episodes, learning off"),
+              ("planner", f"{config.get('engine')}, {config.get('planner_timeout')} s timeout"),
+              ("report by", f"kb-agent {__version__}")]
+    return ("<p class='settings'>" + "; ".join(f"<b>{k}</b> {html.escape(str(v))}" for k, v in fields if v is not None)
+            + "</p>")
 
 
 def _write(out: Path, text: str) -> None:

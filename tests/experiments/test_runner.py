@@ -38,7 +38,8 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     assert "knowledge growth" in page and "src='data:image/gif;base64," in page and "alt='01_double_logs/episode.gif'" in page
     assert "alt='01_double_logs/graph.png'" in page  # drawn by the report, where inspect did not
     assert not (knowledge / "graph.png").exists()  # ... for the page, not into the run
-    assert page.count("alt='plot'") == 3  # the evaluation is marked, with no RL curve to draw
+    assert page.count("alt='plot'") == 1  # no RL curve to draw: the steps plot only
+    assert "<b>method</b> infogain" in page and "<b>stages</b> initial → double_logs" in page  # the settings
     # forgetting: the final KB (two logs a tree) back in the world before the novelty
     assert json.loads((tmp_path / "forgetting.json").read_text()) == {"00_initial": 1.0}
     # a surprise met twice and closed the same way both times is one line, counted
