@@ -141,7 +141,13 @@ def _run(curriculum: Curriculum, config: RunConfig, run_dir: Path, reporter: Qui
         append_record(run_dir / "metrics.jsonl", asdict(result))
     if config.extras and len(results) > 1:
         last = results[-1]
-        measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, probes)
+        began = time.perf_counter()
+        reporter.emit("message", f"the final KB, learning off, back in each of the {len(results) - 1} earlier worlds")
+        with Heartbeat(reporter, "the final KB's check", probes, _Shared()):
+            rates = measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, probes)
+        reporter.emit("message", "the final KB back in each earlier world: "
+                      + ", ".join(f"{world} {rate:.2f}" for world, rate in rates.items())
+                      + f" ({time.perf_counter() - began:.0f} s)")
     return results
 
 
@@ -188,7 +194,7 @@ class Heartbeat:
 
     def _beat(self) -> None:
         while not self._stop.wait(self.every):
-            self.reporter.emit("progress", f"  stage {self.label}: {self.planner.current_purpose}, "
+            self.reporter.emit("progress", f"  {self.label}: {self.planner.current_purpose}, "
                                f"{self.planner.calls - self._calls} planner calls, "
                                f"{self.counter.steps:,} env steps, {time.perf_counter() - self._start:.0f} s")
 
@@ -231,7 +237,7 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
                       f"in {outcome.steps} steps, learned {outcome.learned or 'nothing'}")
         return outcome
 
-    with Heartbeat(reporter, label, planner, env.counts):
+    with Heartbeat(reporter, f"stage {label}", planner, env.counts):
         for episode in range(stage.episodes):
             outcome = learn(episode, "learning")
             if outcome.success and not outcome.learned and len(agent.records) > first_record:
