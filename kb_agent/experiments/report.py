@@ -54,7 +54,7 @@ def print_summary(results: list[StageResult], forgetting: dict[str, float] | Non
                       f"{r.wall_time:.0f} s")
     out = console()
     out.print(table)
-    for r in results:  # the names, below: a list in a column would fold them letter by letter
+    for r in results:  # the names below the table: in a column they would wrap letter by letter
         if r.learned:
             out.print(f"[bold]{r.stage}[/] learned: {_learned(r)}")
 
