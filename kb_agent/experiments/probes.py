@@ -74,21 +74,41 @@ EPISODE_GIF = "episode.gif"
 
 
 class _Filmed(gym.Wrapper):
-    """Keeps a frame of the map after the reset and after every step."""
+    """Keeps a frame of the map after the reset and after every step, each with its caption
+    (the step, the action, what is selected and carried) from the documented info fields."""
 
     def __init__(self, env: gym.Env):
         super().__init__(env)
         self.frames: list = []
+        self.captions: list[str] = []
 
     def reset(self, **kwargs):
         out = self.env.reset(**kwargs)
-        self.frames = [self.env.render()]
+        self.frames, self.captions, self._names = [self.env.render()], [_caption("start", out[1])], out[1]["action_names"]
+        self.present = set(map(int, self.env.unwrapped.state.grid))  # the kinds of things the maps show
         return out
 
     def step(self, action):
         out = self.env.step(action)
         self.frames.append(self.env.render())
+        self.captions.append(_caption(f"{len(self.frames) - 1}: {self._names[int(action)]}", out[4]))
+        self.present |= set(map(int, self.env.unwrapped.state.grid))
         return out
+
+
+def _caption(head: str, info: dict) -> str:
+    carried = ", ".join(f"{item} {n}" for item, n in info.get("inventory", {}).items() if n)
+    held = info.get("selected") or "-"
+    return f"{head}\nholding {held}; carrying {carried or 'nothing'}"
+
+
+def _legend(env) -> list[tuple[str, tuple[int, int, int]]]:
+    """The agent and each kind of thing the filmed maps showed, with its colour (the world file's)."""
+    from kb_agent.world.render import AGENT_COLOR
+
+    world = env.unwrapped.world
+    names = [name for k, name in enumerate(world.entity_names) if k in env.present]
+    return [("agent", AGENT_COLOR), *((name, tuple(world.spec.entities[name].color)) for name in names)]
 
 
 def film_episode(kb_dir: Path, domain: Path, novelties: list[str], index: int, config: RunConfig,
@@ -100,7 +120,7 @@ def film_episode(kb_dir: Path, domain: Path, novelties: list[str], index: int, c
 
     env = _Filmed(make_env(domain, novelties, render_mode="rgb_array", max_steps=config.max_steps))
     success = _probe(kb_dir, config, planner).run_episode(env, seed=seeds.evaluation_episode(config.seed, index, 0), learn=False).success
-    save_episode(env.frames, path, fps=6, scale=3)
+    save_episode(env.frames, path, fps=6, scale=3, captions=env.captions, legend=_legend(env))
     return success
 
 

@@ -8,6 +8,7 @@ red dot in the image.
 from __future__ import annotations
 
 from pathlib import Path
+import textwrap
 from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
@@ -75,8 +76,12 @@ def _fill(image: np.ndarray, row: int, col: int, top: int, bottom: int, left: in
     image[y + top:y + bottom, x + left:x + right] = color
 
 
-def save_episode(frames: Sequence[np.ndarray], path: str | Path, fps: int = 4, scale: int = 4) -> Path:
-    """Write rgb_array frames as an animated GIF (`.gif`) or a horizontal PNG strip (`.png`)."""
+def save_episode(frames: Sequence[np.ndarray], path: str | Path, fps: int = 4, scale: int = 4,
+                 captions: Sequence[str] | None = None,
+                 legend: Sequence[tuple[str, tuple[int, int, int]]] = ()) -> Path:
+    """Write rgb_array frames as an animated GIF (`.gif`) or a horizontal PNG strip (`.png`);
+    each frame with its caption (lines of text) below it, and under all a ``legend`` of
+    (name, colour) swatches, when given."""
     from PIL import Image
 
     path = Path(path)
@@ -84,6 +89,11 @@ def save_episode(frames: Sequence[np.ndarray], path: str | Path, fps: int = 4, s
         raise ValueError("no frames to save")
     images = [Image.fromarray(np.asarray(frame, dtype=np.uint8)) for frame in frames]
     images = [im.resize((im.width * scale, im.height * scale), Image.NEAREST) for im in images]
+    if captions is not None or legend:
+        width = images[0].width
+        texts = [_wrapped(text, width) for text in captions or [""] * len(images)]
+        tallest = max(map(len, texts))  # one band height for all: a GIF's frames share one size
+        images = [_annotated(im, lines + [""] * (tallest - len(lines)), legend) for im, lines in zip(images, texts)]
     if path.suffix.lower() == ".gif":
         images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
     elif path.suffix.lower() == ".png":
@@ -97,3 +107,40 @@ def save_episode(frames: Sequence[np.ndarray], path: str | Path, fps: int = 4, s
     else:
         raise ValueError(f"expected a .gif or .png path, got {path}")
     return path
+
+
+LINE_PIXELS, CHAR_PIXELS = 12, 6  # a text line's height and a character's width in PIL's default font
+
+
+def _wrapped(caption: str, width: int) -> list[str]:
+    """The caption's lines, each wrapped to ``width`` pixels."""
+    return [part for text in caption.splitlines() for part in textwrap.wrap(text, max(8, (width - 8) // CHAR_PIXELS))]
+
+
+def _annotated(image, lines: list[str], legend: Sequence[tuple[str, tuple[int, int, int]]]):
+    """``image`` with the caption's ``lines`` and the legend's swatches on a white band below it."""
+    from PIL import Image, ImageDraw
+
+    line, swatch = LINE_PIXELS, 9  # a legend square's side
+    rows, x, width = [[]], 4, image.width
+    for name, colour in legend:  # swatches wrapped into rows of the image's width
+        size = swatch + 4 + CHAR_PIXELS * len(name) + 10
+        if x + size > width and rows[-1]:
+            rows.append([])
+            x = 4
+        rows[-1].append((x, name, colour))
+        x += size
+    band = line * len(lines) + (line * len(rows) if legend else 0) + 6
+    out = Image.new("RGB", (width, image.height + band), (255, 255, 255))
+    out.paste(image, (0, 0))
+    draw = ImageDraw.Draw(out)
+    y = image.height + 3
+    for text in lines:
+        draw.text((4, y), text, fill=(0, 0, 0))
+        y += line
+    for row in rows if legend else ():
+        for x, name, colour in row:
+            draw.rectangle((x, y + 1, x + swatch, y + 1 + swatch), fill=tuple(colour), outline=(0, 0, 0))
+            draw.text((x + swatch + 4, y), name, fill=(0, 0, 0))
+        y += line
+    return out

@@ -32,7 +32,8 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     from PIL import Image
 
     with Image.open(knowledge / "episode.gif") as film:  # the map after each step (PIL merges equal frames)
-        assert film.n_frames >= 5 and film.size == (12 * 8 * 3, 12 * 8 * 3)
+        # the map, and below it each step's caption and the legend
+        assert film.n_frames >= 5 and film.width == 12 * 8 * 3 and film.height > 12 * 8 * 3
     report = write_report([tmp_path], tmp_path / "report.html")
     page = report.read_text()  # self-contained: the plots, graphs and GIFs are in it
     assert "knowledge growth" in page and "src='data:image/gif;base64," in page and "alt='01_double_logs/episode.gif'" in page

@@ -168,3 +168,14 @@ def test_render_modes_and_episode_files(tmp_path):
     assert frames[0].shape == (96, 96, 3) and frames[0].dtype == np.uint8
     assert save_episode(frames, tmp_path / "ep.gif").stat().st_size > 0
     assert save_episode(frames, tmp_path / "ep.png").stat().st_size > 0
+    from PIL import Image
+
+    captions = [f"step {k}\nholding nothing; carrying {'wood ' * 40}" for k in range(len(frames))]
+    captions[0] = "start"  # fewer lines: every frame still gets the same band
+    saved = save_episode(frames, tmp_path / "told.gif", captions=captions, legend=[("tree", (0, 128, 0))])
+    with Image.open(saved) as film:
+        sizes = set()
+        for k in range(film.n_frames):
+            film.seek(k)
+            sizes.add(film.size)
+    assert len(sizes) == 1 and next(iter(sizes))[1] > frames[0].shape[0] * 4
