@@ -136,7 +136,8 @@ class Agent:
             if session.info["is_success"] or session.done:
                 break
             with self.planner.purpose("evaluation" if not learn else "replan" if result.plans else "plan"):
-                plan = self.planner.solve(self.trials.with_enabled(self.kb, [], doubted), init=session.state)
+                plan = self.plan(session.state) if not doubted else self.planner.solve(
+                    self.trials.with_enabled(self.kb, [], doubted), init=session.state)
             result.plans += 1
             if not plan.solved:
                 if self.adopt_unknowns(session.info):
@@ -235,7 +236,7 @@ class Agent:
         none gives one. One that surprises is dropped for the episode; planning stays as it
         was where a plan exists."""
         usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
-        base = self.trials.with_enabled(self.kb, [], doubted)
+        base = self.trials.with_enabled(self.kb, [], doubted) if doubted else self.kb
         for era, names in hypotheses(base, usable):
             plan = self.planner.solve(self.trials.with_enabled(self.kb, names, doubted), init=state)
             if plan.solved:

@@ -94,8 +94,28 @@ def start() -> None:
 
         try:
             _ENGINE = _Engine(enhsp_jar())
+            _warm_up(_ENGINE)
         except Exception:  # noqa: BLE001 - reported by the first call, which starts it again
             pass
+
+
+# a problem any engine solves at once, in one action
+TINY_DOMAIN = ("(define (domain ready) (:requirements :strips) (:predicates (ready))"
+               " (:action go :parameters () :precondition (and) :effect (ready)))")
+TINY_PROBLEM = "(define (problem ready) (:domain ready) (:init) (:goal (ready)))"
+
+
+def _warm_up(engine: _Engine) -> None:
+    """One solve of :data:`TINY_PROBLEM`, so that the first real problem does not also pay for
+    loading ENHSP's classes and compiling its reader and search: on a loaded machine the axe
+    stage's first problem took 3.7 s after a start alone and 1.3 s after this (docs/planner.md)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        domain, problem = Path(tmp) / "domain.pddl", Path(tmp) / "problem.pddl"
+        domain.write_text(TINY_DOMAIN)
+        problem.write_text(TINY_PROBLEM)
+        engine.run(["-o", str(domain), "-f", str(problem), "-planner", "sat-hmrph"])
 
 
 def broken() -> bool:

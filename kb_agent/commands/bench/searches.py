@@ -30,10 +30,6 @@ from pathlib import Path
 from kb_agent.commands._args import add_engine_argument, at_least, positive_float
 
 OUTCOMES = ("solved", "unsolvable", "timeout", "error")
-# a problem any engine solves at once: solved after a kill, so the next timed search waits for no start
-_READY_DOMAIN = ("(define (domain ready) (:requirements :strips) (:predicates (ready))"
-                 " (:action go :parameters () :precondition (and) :effect (ready)))")
-_READY_PROBLEM = "(define (problem ready) (:domain ready) (:init) (:goal (ready)))"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -107,7 +103,9 @@ def _timed(backend, domain: str, problem: str, args: argparse.Namespace, search:
 
 def _ready(backend, args: argparse.Namespace, search: str) -> None:
     """Wait, untimed, until the backend's worker (started again after a kill) answers."""
-    backend.solve(_READY_DOMAIN, _READY_PROBLEM, args.engine, args.timeout, search)
+    from kb_agent.planning.jvm import TINY_DOMAIN, TINY_PROBLEM
+
+    backend.solve(TINY_DOMAIN, TINY_PROBLEM, args.engine, args.timeout, search)
 
 
 def summary(runs: list[dict]) -> dict:
