@@ -49,6 +49,9 @@ class AmountProbe:
         return (f"{self.action} carrying {self.step} more of each thing {self.refusal.operator} consumes "
                 "(does it need more?)")
 
+    def refused_step(self) -> None:
+        return None  # its own search takes the answer (observe)
+
 
 def bases(kb: KnowledgeBase, refusal: Refusal) -> dict[FluentRef, int]:
     """The counts the refused grounding's effects lower and its precondition bounds below,

@@ -34,6 +34,9 @@ class DoubtProbe:
     def __str__(self) -> str:
         return f"{self.action} where {self.doubted} does not hold (is it needed?)"
 
+    def refused_step(self) -> None:
+        return None  # a refusal here says the doubted condition is needed, not an amount
+
 
 def negation(cond: Condition) -> Condition:
     """The condition that holds exactly where ``cond`` does not (counts are whole)."""

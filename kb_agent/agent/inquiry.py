@@ -109,8 +109,8 @@ class Inquiry:
                 self.reporter.emit("event", f"{probe[0].kind} experiment: {probe[1]}")
                 outcome = run_probe(trial, probe[1], session, self.planner, self._follow)
                 probe[0].observe(probe[1], outcome)
-                if outcome.reached and not outcome.effect and hasattr(probe[1], "as_refusal"):
-                    self._refused.append(probe[1].as_refusal())  # refused there too: may need more
+                if outcome.reached and not outcome.effect and (refused := probe[1].refused_step()) is not None:
+                    self._refused.append(refused)  # refused there too: may need more
                 planned = None
                 continue
             if experiment is None:

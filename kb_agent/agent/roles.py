@@ -36,8 +36,9 @@ class RoleProbe:
     def __str__(self) -> str:
         return f"{self.action} with {self.new} in the place of {self.gone} (as {self.operator} needs)"
 
-    def as_refusal(self) -> Refusal:
-        """The step this experiment takes, as refused where its context held."""
+    def refused_step(self) -> Refusal:
+        """The step this experiment takes, as refused where its context held: the new thing in
+        the old one's place may be wanted in another amount."""
         return Refusal(self.operator, (), self.action, self.context)
 
 

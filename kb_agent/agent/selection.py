@@ -37,6 +37,9 @@ class SelectionProbe:
     def __str__(self) -> str:
         return f"{self.action} with {self.item} selected (does {self.operator} need it held?)"
 
+    def refused_step(self) -> None:
+        return None  # a refusal with the item held is the selection source's own answer (observe)
+
 
 class SelectionSource:
     """Selection experiments on the refused step (see the module docstring), per impasse."""

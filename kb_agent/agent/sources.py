@@ -38,6 +38,11 @@ class Probe(Protocol):
     action: str
     context: Formula
 
+    def refused_step(self) -> Refusal | None:
+        """Where the world refused the action in the context: the step as a refusal the amount
+        searches take up (it may need more of what it consumes), or None where that teaches
+        them nothing."""
+
 
 @dataclass(frozen=True)
 class ProbeOutcome:
