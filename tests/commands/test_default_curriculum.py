@@ -46,3 +46,10 @@ def test_the_help_names_the_default_novelties(command, capsys):
         main([*command, "-h"])
     help_text = " ".join(capsys.readouterr().out.split())
     assert f"(default: {' '.join(default_curriculum().novelties())})" in help_text
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "examples" / "curricula").glob("*.yaml")), ids=lambda p: p.stem)
+def test_every_example_curriculum_is_one_a_run_takes(path):
+    from kb_agent.experiments.runner import RunConfig, check_run
+
+    check_run(load_curriculum(path), RunConfig())  # every stage's world builds, the agent meets it
