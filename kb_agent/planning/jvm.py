@@ -107,8 +107,7 @@ TINY_PROBLEM = "(define (problem ready) (:domain ready) (:init) (:goal (ready)))
 
 def _warm_up(engine: _Engine) -> None:
     """One solve of :data:`TINY_PROBLEM`, so that the first real problem does not also pay for
-    loading ENHSP's classes and compiling its reader and search: on a loaded machine the axe
-    stage's first problem took 3.7 s after a start alone and 1.3 s after this (docs/planner.md)."""
+    loading ENHSP's classes and compiling its reader and search (measurements: docs/planner.md)."""
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
