@@ -123,7 +123,11 @@ class Agent:
     def run_episode(self, env, seed: int | None = None, learn: bool = True, surprises: bool = True) -> EpisodeResult:
         """One task episode: plan, act, and (when ``learn``) recover from failures and (when
         ``surprises`` too) revise the models a surprise contradicts; without learning, a step
-        that changed the world otherwise than the KB said is replanned from."""
+        that changed the world otherwise than the KB said is replanned from, and a current
+        operator the world refuses past the retries allowed to chance is set aside for the
+        rest of the episode, the versions held in earlier worlds planned with instead. Where
+        the current operators give no plan, superseded versions are tried as hypotheses
+        (:meth:`plan_superseded`); one that surprises is dropped for the episode."""
         session = self.start(env, seed)
         episode_start = session.info  # a gap closed by models must be closed from here too
         result = EpisodeResult(False, 0)
