@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import math
 import statistics
 import sys
 import time
@@ -111,11 +110,13 @@ def _ready(backend, args: argparse.Namespace, search: str) -> None:
 def summary(runs: list[dict]) -> dict:
     """One search over the corpus: outcomes counted, seconds (total, median, p90, max), mean
     plan length of the problems it solved."""
+    from kb_agent.experiments.suite import nearest_rank
+
     seconds = sorted(r["seconds"] for r in runs)
     lengths = [r["plan_length"] for r in runs if r["outcome"] == "solved"]
     return {**{o: sum(r["outcome"] == o for r in runs) for o in OUTCOMES},
             "total": sum(seconds), "median": statistics.median(seconds),
-            "p90": seconds[math.ceil(0.9 * len(seconds)) - 1], "max": seconds[-1],
+            "p90": nearest_rank(seconds, 0.9), "max": seconds[-1],
             "mean_plan_length": statistics.mean(lengths) if lengths else None}
 
 
