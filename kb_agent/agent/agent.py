@@ -139,15 +139,16 @@ class Agent:
         for _ in range(DEFAULTS.replans if learn else DEFAULTS.eval_replans):
             if session.info["is_success"] or session.done:
                 break
+            # the KB planned with: the agent's own, less the versions set aside in this episode
+            current = self.trials.with_enabled(self.kb, [], doubted) if doubted else self.kb
             with self.planner.purpose("evaluation" if not learn else "replan" if result.plans else "plan"):
-                plan = self.plan(session.state) if not doubted else self.planner.solve(
-                    self.trials.with_enabled(self.kb, [], doubted), init=session.state)
+                plan = self.planner.solve(current, init=session.state)
             result.plans += 1
             if not plan.solved:
                 if self.adopt_unknowns(session.info):
                     continue
                 with self.planner.purpose("evaluation" if not learn else "replan"):
-                    plan = self.plan_superseded(session.state, dropped, doubted) or plan
+                    plan = self.plan_superseded(session.state, dropped, current) or plan
             if not plan.solved:
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
                 self.reporter.emit("event", result.events[-1])
@@ -233,16 +234,16 @@ class Agent:
         return [name for name, op in self.kb.operators.items()
                 if held_elsewhere(op) and name not in dropped and self.store.get(name) is not None]
 
-    def plan_superseded(self, state: State, dropped: set[str], doubted: set[str] = frozenset()) -> PlanResult | None:
-        """Where the current operators (but those ``doubted``) give no plan (a world the agent
-        passed through may have come back): a plan with superseded versions enabled too, as
-        hypotheses, one era's at a time (:func:`~kb_agent.agent.eras.hypotheses`); None when
-        none gives one. One that surprises is dropped for the episode; planning stays as it
-        was where a plan exists."""
+    def plan_superseded(self, state: State, dropped: set[str], kb: KnowledgeBase | None = None) -> PlanResult | None:
+        """Where the current operators of ``kb`` (None: the agent's; else the agent's with some
+        set aside) give no plan (a world the agent passed through may have come back): a plan
+        with superseded versions enabled too, as hypotheses, one era's at a time
+        (:func:`~kb_agent.agent.eras.hypotheses`); None when none gives one. One that surprises
+        is dropped for the episode; planning stays as it was where a plan exists."""
         usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
-        base = self.trials.with_enabled(self.kb, [], doubted) if doubted else self.kb
-        for era, names in hypotheses(base, usable):
-            plan = self.planner.solve(self.trials.with_enabled(self.kb, names, doubted), init=state)
+        kb = self.kb if kb is None else kb
+        for era, names in hypotheses(kb, usable):
+            plan = self.planner.solve(self.trials.with_enabled(kb, names), init=state)
             if plan.solved:
                 self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "
                                    + ", ".join(sorted({s.operator for s in plan.plan} & set(names))))
