@@ -85,15 +85,19 @@ class _Filmed(gym.Wrapper):
     def reset(self, **kwargs):
         out = self.env.reset(**kwargs)
         self.frames, self.captions, self._names = [self.env.render()], [_caption("start", out[1])], out[1]["action_names"]
-        self.present = set(map(int, self.env.unwrapped.state.grid))  # the kinds of things the maps show
+        self.present = _shown(out[1])  # the kinds of things the map showed, by the documented counts
         return out
 
     def step(self, action):
         out = self.env.step(action)
         self.frames.append(self.env.render())
         self.captions.append(_caption(f"{len(self.frames) - 1}: {self._names[int(action)]}", out[4]))
-        self.present |= set(map(int, self.env.unwrapped.state.grid))
+        self.present |= _shown(out[4])
         return out
+
+
+def _shown(info: dict) -> set[str]:
+    return {name for name, n in info.get("world", {}).items() if n}
 
 
 def _caption(head: str, info: dict) -> str:
@@ -107,7 +111,7 @@ def _legend(env) -> list[tuple[str, tuple[int, int, int]]]:
     from kb_agent.world.render import AGENT_COLOR
 
     world = env.unwrapped.world
-    names = [name for k, name in enumerate(world.entity_names) if k in env.present]
+    names = [name for name in world.entity_names if name in env.present]
     return [("agent", AGENT_COLOR), *((name, tuple(world.spec.entities[name].color)) for name in names)]
 
 

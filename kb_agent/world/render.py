@@ -93,7 +93,8 @@ def save_episode(frames: Sequence[np.ndarray], path: str | Path, fps: int = 4, s
         width = images[0].width
         texts = [_wrapped(text, width) for text in captions or [""] * len(images)]
         tallest = max(map(len, texts))  # one band height for all: a GIF's frames share one size
-        images = [_annotated(im, lines + [""] * (tallest - len(lines)), legend) for im, lines in zip(images, texts)]
+        rows = _swatch_rows(legend, width)
+        images = [_annotated(im, lines + [""] * (tallest - len(lines)), rows) for im, lines in zip(images, texts)]
     if path.suffix.lower() == ".gif":
         images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
     elif path.suffix.lower() == ".png":
@@ -110,6 +111,7 @@ def save_episode(frames: Sequence[np.ndarray], path: str | Path, fps: int = 4, s
 
 
 LINE_PIXELS, CHAR_PIXELS = 12, 6  # a text line's height and a character's width in PIL's default font
+SWATCH_PIXELS = 9  # a legend square's side
 
 
 def _wrapped(caption: str, width: int) -> list[str]:
@@ -117,28 +119,33 @@ def _wrapped(caption: str, width: int) -> list[str]:
     return [part for text in caption.splitlines() for part in textwrap.wrap(text, max(8, (width - 8) // CHAR_PIXELS))]
 
 
-def _annotated(image, lines: list[str], legend: Sequence[tuple[str, tuple[int, int, int]]]):
-    """``image`` with the caption's ``lines`` and the legend's swatches on a white band below it."""
-    from PIL import Image, ImageDraw
-
-    line, swatch = LINE_PIXELS, 9  # a legend square's side
-    rows, x, width = [[]], 4, image.width
-    for name, colour in legend:  # swatches wrapped into rows of the image's width
-        size = swatch + 4 + CHAR_PIXELS * len(name) + 10
-        if x + size > width and rows[-1]:
+def _swatch_rows(legend: Sequence[tuple[str, tuple[int, int, int]]], width: int) -> list[list[tuple]]:
+    """The legend's (x, name, colour) swatches, wrapped into rows of ``width`` pixels."""
+    rows, x = [], 4
+    for name, colour in legend:
+        size = SWATCH_PIXELS + 4 + CHAR_PIXELS * len(name) + 10
+        if not rows or (x + size > width and rows[-1]):
             rows.append([])
             x = 4
         rows[-1].append((x, name, colour))
         x += size
-    band = line * len(lines) + (line * len(rows) if legend else 0) + 6
-    out = Image.new("RGB", (width, image.height + band), (255, 255, 255))
+    return rows
+
+
+def _annotated(image, lines: list[str], rows: list[list[tuple]]):
+    """``image`` with the caption's ``lines`` and the legend's swatch ``rows`` on a white band below it."""
+    from PIL import Image, ImageDraw
+
+    line, swatch = LINE_PIXELS, SWATCH_PIXELS
+    band = line * (len(lines) + len(rows)) + 6
+    out = Image.new("RGB", (image.width, image.height + band), (255, 255, 255))
     out.paste(image, (0, 0))
     draw = ImageDraw.Draw(out)
     y = image.height + 3
     for text in lines:
         draw.text((4, y), text, fill=(0, 0, 0))
         y += line
-    for row in rows if legend else ():
+    for row in rows:
         for x, name, colour in row:
             draw.rectangle((x, y + 1, x + swatch, y + 1 + swatch), fill=tuple(colour), outline=(0, 0, 0))
             draw.text((x + swatch + 4, y), name, fill=(0, 0, 0))
