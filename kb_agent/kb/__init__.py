@@ -3,7 +3,7 @@
 Importing this package loads neither unified_planning, torch nor gymnasium.
 """
 
-from kb_agent.kb.base import Change, KBError, KnowledgeBase, operator_era
+from kb_agent.kb.base import Change, KBError, KnowledgeBase, operator_era, same_parts
 from kb_agent.kb.diff import KBDiff
 from kb_agent.kb.elements import (
     INITIAL, Entity, EntityType, Fluent, Metric, Operator, OperatorMeta, Predicate, Provenance, RawSection, Task,
@@ -20,5 +20,5 @@ __all__ = [
     "Fluent", "FluentRef", "ForallEffect", "Formula", "INITIAL", "Imply", "KBDiff", "KBError", "KnowledgeBase",
     "Metric", "Not", "Num", "NumericEffect", "Operator", "OperatorMeta", "Or", "PlaceholderSlots", "Predicate",
     "Provenance", "Quantified", "RawSection", "Slot", "SlotsFull", "State", "TRUE", "Task", "When", "apply",
-    "conjuncts", "evaluate", "holds", "operator_era", "walk",
+    "conjuncts", "evaluate", "holds", "operator_era", "same_parts", "walk",
 ]

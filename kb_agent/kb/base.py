@@ -37,6 +37,13 @@ def _era(provenance: Provenance | str) -> str:
     return provenance.novelty or provenance.origin
 
 
+def same_parts(kept: tuple, parts: tuple) -> bool:
+    """Whether two tuples hold the very same objects, in order: a KB's parts are immutable, so
+    what is worked out of them (its universe, its domain text) holds while they are the same
+    objects, which is cheaper to tell than equal ones."""
+    return len(kept) == len(parts) and all(a is b for a, b in zip(kept, parts))
+
+
 def operator_era(op: Operator) -> str:
     """The novelty an operator's current version was made in: the last it was revised in, or
     its provenance's."""
@@ -256,7 +263,7 @@ class KnowledgeBase:
         again only when a type or an entity is not the very object it was)."""
         parts = (*self.types.values(), None, *self.entities.values())
         kept = self.__dict__.get("_universe")
-        if kept is not None and len(kept[0]) == len(parts) and all(a is b for a, b in zip(kept[0], parts)):
+        if kept is not None and same_parts(kept[0], parts):
             return kept[1]
         universe = self._universe_of()
         self._universe = (parts, universe)

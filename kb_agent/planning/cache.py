@@ -10,7 +10,7 @@ from collections import deque
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from kb_agent.kb import KnowledgeBase
+from kb_agent.kb import KnowledgeBase, same_parts
 from kb_agent.pddl import format_domain
 from kb_agent.planning.result import PlanResult, PlanStatus, PlanStep
 
@@ -72,7 +72,7 @@ class DomainTexts:
                  *kb.entities.values(), None, *kb.predicates.values(), None, *kb.fluents.values(), None,
                  *kb.raw_sections, None, *kb.operators.values())
         for kept, text in self._kept:
-            if len(kept) == len(parts) and all(a is b for a, b in zip(kept, parts)):
+            if same_parts(kept, parts):
                 return text
         text = uncommented(format_domain(kb))
         self._kept.append((parts, text))
