@@ -38,7 +38,8 @@ def run(args: argparse.Namespace) -> int:
 
     from kb_agent.experiments.curriculum import default_curriculum, from_novelties
     from kb_agent.experiments.probes import read_forgetting
-    from kb_agent.experiments.report import print_summary, write_report
+    from kb_agent.experiments.report import write_report
+    from kb_agent.experiments.summary import print_summary
     from kb_agent.experiments.runner import RunConfig, run_curriculum
 
     from kb_agent.experiments.rundir import RunLock

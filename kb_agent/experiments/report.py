@@ -1,4 +1,4 @@
-"""Reports of runs: a table in the terminal, plots as PNG, one HTML page.
+"""Reports of runs: plots as PNG and one HTML page (the terminal's table: :mod:`summary`).
 
 The page is self-contained: its plots, each stage's KB graph and episode GIF are in it as
 ``data:`` URIs, so it writes one file, the one named, and nothing beside it or in the runs.
@@ -22,59 +22,12 @@ from kb_agent.errors import KBAgentError
 from kb_agent.experiments.probes import EPISODE_GIF, read_forgetting
 from kb_agent.experiments.runner import StageResult, load_results, stage_dir
 from kb_agent.experiments.stats import joined
+from kb_agent.experiments.summary import kept_here, learned_once
 
 # the band around a method's median curve: the middle half of its seeds (a min-max band of
 # five seeds spans 0 to 1 wherever one seed is still at 0, and hides the rest)
 QUARTILES = (25, 75)
 BAND = "median; band: middle half of seeds"
-
-
-def print_summary(results: list[StageResult], forgetting: dict[str, float] | None = None) -> None:
-    """The run's table, a row per stage; ``forgetting`` (``forgetting.json``): the success of
-    the KB the curriculum ended with back in each earlier stage's world, its own column."""
-    from rich.table import Table
-
-    from kb_agent.terminal import console
-
-    methods = sorted({r.method for r in results})
-    one = len(methods) == 1
-    table = Table(title="knowledge growth, stage by stage" + (f" ({methods[0]})" if one else ""),
-                  caption="jump: success at the novelty before learning; RL: env steps of them RL; eval: "
-                          f"success after, learning off ({_episodes(results)} episodes); kept: the final KB's "
-                          "success in that stage's world")
-    columns = ["stage", *([] if one else ["method"]), "jump", "env steps", "RL", "recovered", "eval", "kept",
-               "operators", "learned", "time"]
-    for column in columns:
-        table.add_column(column, no_wrap=True, justify="left" if column in ("stage", "method") else "right")
-    for r in results:
-        jump = "-" if r.jump_start is None else f"{r.jump_start:.2f}"
-        table.add_row(r.stage, *([] if one else [r.method]), jump, f"{r.env_steps:,}", f"{r.learning_steps:,}",
-                      "yes" if r.recovered else "NO", f"{r.eval_success:.2f}",
-                      _after(r, forgetting), str(r.operators), str(len(dict.fromkeys(r.learned))),
-                      f"{r.wall_time:.0f} s")
-    out = console()
-    out.print(table)
-    for r in results:  # the names below the table: in a column they would wrap letter by letter
-        if r.learned:
-            out.print(f"[bold]{r.stage}[/] learned: {_learned(r)}")
-
-
-def _episodes(results: list[StageResult]) -> str:
-    """The evaluation episodes of the stages: one number, or each stage's in turn."""
-    counts = list(dict.fromkeys(r.eval_episodes for r in results))
-    return "/".join(map(str, counts))
-
-
-def _after(r: StageResult, forgetting: dict[str, float] | None) -> str:
-    """The final KB's success in stage ``r``'s world ("-" where it was not measured: the last
-    stage is its own world, or the check has not run)."""
-    value = (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
-    return "-" if value is None else f"{value:.2f}"
-
-
-def _learned(r: StageResult) -> str:
-    """The operators a stage learned, each once (one refined later is learned again)."""
-    return ", ".join(dict.fromkeys(r.learned)) or "-"
 
 
 def _plot_curves(runs: dict[str, list[StageResult]]) -> bytes | None:
@@ -329,8 +282,8 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
             jump = "-" if r.jump_start is None else f"{r.jump_start:.2f}"
             parts.append(f"<tr><td>{r.stage}</td><td>{', '.join(r.novelties) or '-'}</td><td>{jump}</td>"
                          f"<td>{r.env_steps:,}</td><td>{r.learning_steps:,}</td><td>{'yes' if r.recovered else 'no'}</td>"
-                         f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{_after(r, forgetting)}</td>"
-                         f"<td>{r.operators}</td><td>{html.escape(_learned(r))}</td></tr>")
+                         f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{kept_here(r, forgetting)}</td>"
+                         f"<td>{r.operators}</td><td>{html.escape(learned_once(r))}</td></tr>")
         parts.append("</table><p>final KB here: the KB the curriculum ended with, learning off, on this stage's "
                      "evaluation maps (backward transfer; the last stage is its own world)</p><h3>knowledge growth</h3>")
         graphs = _graphs([stage_dir(run_dir, r.index, r.stage) for r in results])

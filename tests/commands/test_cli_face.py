@@ -117,7 +117,7 @@ def test_inspect_shows_every_stage_and_says_why_one_is_not_shown(tmp_path, capsy
 
 
 def summary(capsys, monkeypatch, columns: str | None) -> list[str]:
-    from kb_agent.experiments.report import print_summary
+    from kb_agent.experiments.summary import print_summary
     from kb_agent.experiments.runner import StageResult
 
     if columns is None:
