@@ -246,8 +246,9 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
         # executor refined where it failed), a surprise that blocks nothing is replanned from, as in
         # evaluation; a world that moves by itself would otherwise have them all to teach
         # coincidences as rules (docs/decisions/evidence.md).
-        # The pure-HER baseline's one policy has no plan to be used in, nor anything refined in use
-        if agent.plans and any(r.closed_by == "rl" for r in agent.records[first_record:]):
+        # The pure-HER baseline's one policy has no plan to be used in, nor anything refined in use;
+        # an RL attempt that fell short wrote nothing back, so there is nothing to confirm
+        if agent.plans and any(r.closed_by == "rl" and r.operators for r in agent.records[first_record:]):
             for episode in range(stage.episodes, stage.episodes + stage.confirm):
                 learn(episode, "confirming", surprises=False)
         records = agent.records[first_record:]

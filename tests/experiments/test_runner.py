@@ -182,7 +182,8 @@ def test_an_executor_learned_by_rl_is_put_to_use_before_the_evaluation(tmp_path,
     maps reach it otherwise (trade at arm's length, seed 0: 9 of 100 evaluation maps failed
     where its MDP's greedy test passed 99 of 100). A stage where RL learned one runs
     ``confirm`` more learning episodes, on maps of their own, that learn from failures but
-    replan from surprises; one closed without RL does not.
+    replan from surprises; one closed without RL does not, nor one where RL fell short and
+    wrote nothing back (it had run 20 more attempts, each its whole budget, confirming nothing).
     (double_logs surprises in its first episode, so its second ends the learning episodes.)"""
     from kb_agent import seeds
     from kb_agent.agent import Agent
@@ -193,13 +194,14 @@ def test_an_executor_learned_by_rl_is_put_to_use_before_the_evaluation(tmp_path,
     def watched(self, env, seed=None, learn=True, surprises=True):
         if learn and self.label == "double_logs":
             played.append((seed, surprises))
-            if rl and len(played) == 1:  # as if RL had closed a gap here
-                self.recovery.records.append(LearningRecord("double_logs", "break", None, 0, 0, True, 0.0, []))
+            if rl is not None and len(played) == 1:  # as if RL had closed a gap here, or fallen short
+                self.recovery.records.append(LearningRecord("double_logs", "break", None, 0, 0, rl, 0.0, [],
+                                                            operators=["break"] if rl else []))
         return real(self, env, seed=seed, learn=learn, surprises=surprises)
 
     monkeypatch.setattr(Agent, "run_episode", watched)
     curriculum = from_novelties(POGOSTICK, ["double_logs"], episodes=2, confirm=3)
-    for rl, episodes in ((True, 2 + 3), (False, 2)):
+    for rl, episodes in ((True, 2 + 3), (False, 2), (None, 2)):
         played.clear()
         run_curriculum(curriculum, CONFIG, tmp_path / str(rl))
         # the confirming ones replan from a surprise, as the evaluation does, and learn from failures
