@@ -36,7 +36,7 @@ from kb_agent.agent.store import ExecutorStore
 from kb_agent.errors import KBAgentError
 from kb_agent.kb import Entity, KnowledgeBase, Provenance, SlotsFull, State
 from kb_agent.pddl import read_dir
-from kb_agent.planning import Planner, PlanResult
+from kb_agent.planning import Planner, PlanResult, PlanStatus
 
 
 
@@ -152,7 +152,10 @@ class Agent:
             if not plan.solved:
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
                 self.reporter.emit("event", result.events[-1])
-                if learn and self._recovering(self.recovery.no_plan, self.label, session, episode_start):
+                # no plan, or none in time, may be a gap in the KB; an engine that cannot run or
+                # read the problem (unavailable, unsupported, an error) is not, and nothing learned helps
+                if learn and plan.status in (PlanStatus.UNSOLVABLE, PlanStatus.TIMEOUT) and \
+                        self._recovering(self.recovery.no_plan, self.label, session, episode_start):
                     result.learned += self.records[-1].operators
                     continue
                 break

@@ -27,16 +27,19 @@ class TimesOut:
 
 def test_planner_timeout_is_a_logged_event(tmp_path):
     agent = Agent.from_domain(POGOSTICK, planner=Planner(timeout=0.01, backend=TimesOut()))
-    result = agent.run_episode(make_env(POGOSTICK), seed=0)
+    result = agent.run_episode(make_env(POGOSTICK), seed=0, learn=False)
     assert not result.success
     assert any(e.startswith("planning timeout") for e in result.events)
 
 
-def test_planner_unavailable_is_a_logged_event(monkeypatch):
+def test_planner_unavailable_is_a_logged_event_and_no_gap_to_learn(monkeypatch):
+    """Java missing is said once per plan asked, and the episode ends: no experiment or RL
+    is spent on it, as on a KB with no plan (it had run 200 experiments, none could plan)."""
     monkeypatch.setenv("PATH", "/nonexistent")
     agent = Agent.from_domain(POGOSTICK, planner=Planner())
     result = agent.run_episode(make_env(POGOSTICK), seed=0)
     assert any("java not found" in e for e in result.events)
+    assert not result.success and result.steps == 0 and not agent.records and not agent.experiments
 
 
 def test_a_corrupt_checkpoint_is_refused_clearly(tmp_path):
