@@ -14,6 +14,7 @@ import signal
 import sys
 import threading
 
+import kb_agent
 from kb_agent.commands._args import Parser
 from kb_agent.errors import describe
 
@@ -32,22 +33,9 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
-def version() -> str:
-    """The installed distribution's version, else (a checkout not installed) the package's."""
-    from importlib.metadata import PackageNotFoundError
-    from importlib.metadata import version as installed
-
-    try:
-        return installed("kb-agent")
-    except PackageNotFoundError:
-        import kb_agent
-
-        return kb_agent.__version__
-
-
 def build_parser(argv: list[str]) -> argparse.ArgumentParser:
     parser = Parser(prog="kb-agent", description=__doc__.splitlines()[0])
-    parser.add_argument("--version", action="version", version=f"kb-agent {version()}")
+    parser.add_argument("--version", action="version", version=f"kb-agent {kb_agent.version()}")
     parser.add_argument("--debug", action="store_true", help="show the traceback of any error")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module, help_text) in COMMANDS.items():

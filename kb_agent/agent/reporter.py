@@ -99,6 +99,62 @@ class Reporter(QuietReporter):
             self._progress = None
 
 
+class Logged(QuietReporter):
+    """Another reporter's events, each also written whole to a log file as it comes (plans in
+    full, a multi-line payload indented under its line, the seconds since the log was opened in
+    front): what a run printed, or did not print under ``--quiet``, kept beside its results.
+    The file is appended to (a resumed run goes on in it) and flushed line by line, so a crash
+    loses none of it. The same plan again is counted, as on the terminal (an evaluation plans
+    the same a hundred times); the progress heartbeats are left out: the times say as much."""
+
+    def __init__(self, inner: QuietReporter, path, heading: str) -> None:
+        import threading
+        import time
+
+        super().__init__()
+        self.inner, self.events = inner, inner.events  # one list of events, the inner reporter's
+        self._clock, self._start, self._lock = time.perf_counter, time.perf_counter(), threading.Lock()
+        self._file = open(path, "a", encoding="utf-8")  # noqa: SIM115 (open for the run's life: close())
+        self._last_plan, self._repeats = None, 0
+        self._write(heading)
+
+    def emit(self, kind: str, payload: Any) -> None:
+        self.inner.emit(kind, payload)
+        if kind == "progress":
+            return
+        with self._lock:
+            plan = tuple(payload.plan) if kind == "plan" else None
+            if plan is not None and plan == self._last_plan:
+                self._repeats += 1
+                return
+            if self._repeats:
+                self._write(f"the same plan {self._repeats} more time{'s' * (self._repeats > 1)}")
+            self._last_plan, self._repeats = plan, 0
+            if kind == "plan":
+                self._write(f"plan {len(plan)} steps{' (cached)' if payload.cached else ''}: "
+                            + " ".join(str(s) for s in plan))
+            else:
+                self._write(str(payload).strip("\n") if kind == "message" else f"{kind} {payload}")
+
+    def _write(self, text: str) -> None:
+        head, *rest = text.split("\n")
+        stamp = f"{self._clock() - self._start:8.1f} s  "
+        self._file.write(stamp + head + "".join(f"\n{' ' * len(stamp)}{line}" for line in rest) + "\n")
+        self._file.flush()
+
+    def learning(self, label: str, total_steps: int):
+        return self.inner.learning(label, total_steps)
+
+    def close_learning(self) -> None:
+        self.inner.close_learning()
+
+    def close(self) -> None:
+        with self._lock:
+            if self._repeats:
+                self._write(f"the same plan {self._repeats} more time{'s' * (self._repeats > 1)}")
+            self._file.close()
+
+
 def fit(steps: list[str], width: int) -> str:
     """The steps joined by spaces within ``width`` characters: all of them if they fit, else
     the first ones, how many are left out, and the last one."""

@@ -321,7 +321,7 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
 def _settings(run_dir: Path) -> str:
     """The run's settings (its config.json) as one paragraph: the curriculum, the method, the
     seed, the budget, the evaluation and the planner, with the kb-agent that reports it."""
-    from kb_agent import __version__
+    from kb_agent import version
 
     path = run_dir / "config.json"
     if not path.is_file():
@@ -335,7 +335,7 @@ def _settings(run_dir: Path) -> str:
               ("seed", config.get("seed")), ("budget", budget or "default"),
               ("evaluation", f"{config.get('eval_episodes')} episodes, learning off"),
               ("planner", f"{config.get('engine')}, {config.get('planner_timeout')} s timeout"),
-              ("report by", f"kb-agent {__version__}")]
+              ("report by", f"kb-agent {version()}")]
     return ("<p class='settings'>" + "; ".join(f"<b>{k}</b> {html.escape(str(v))}" for k, v in fields if v is not None)
             + "</p>")
 

@@ -21,13 +21,15 @@ import threading
 import time
 from collections import Counter
 from dataclasses import asdict, dataclass, field
+from datetime import datetime
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 
-from kb_agent import seeds
+from kb_agent import seeds, version
 from kb_agent.agent import Agent, LearningBudget, QuietReporter, agent_class, get_method
+from kb_agent.agent.reporter import Logged
 from kb_agent.agent.methods import DEFAULT_METHOD
 from kb_agent.errors import KBAgentError
 from kb_agent.files import append_record
@@ -90,10 +92,14 @@ class RunConfig:
             raise KBAgentError(f"run setting budget: {err}") from None
 
 
+RUN_LOG = "run.log"  # what the run said, in full, with times (appended to on resume)
+
+
 def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Path,
                    reporter: QuietReporter | None = None, resume: bool = True,
                    plan_cache: Path | None = None) -> list[StageResult]:
-    """Run every stage not already on disk; returns the results of all stages.
+    """Run every stage not already on disk; returns the results of all stages. All the run
+    says, in full, also goes to ``run.log`` in ``run_dir``.
 
     Plans are cached on disk (in the run directory, or in ``plan_cache`` shared by runs),
     so a resumed run starts no JVM for a problem it has planned before. One process at a time
@@ -102,7 +108,13 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     reporter = reporter or QuietReporter()
     check_run(curriculum, config)
     with claim(run_dir, identity(curriculum, config), resume, lambda: finished(run_dir, curriculum, config)) as done:
-        return _run(curriculum, config, run_dir, reporter, plan_cache, done)
+        log = Logged(reporter, run_dir / RUN_LOG, f"kb-agent {version()} {'resumed' if done else 'started'} "
+                     f"{datetime.now().astimezone():%Y-%m-%d %H:%M:%S %Z}: {len(curriculum.stages)} stages, "
+                     f"method {config.method}, seed {config.seed}")
+        try:
+            return _run(curriculum, config, run_dir, log, plan_cache, done)
+        finally:
+            log.close()
 
 
 def _run(curriculum: Curriculum, config: RunConfig, run_dir: Path, reporter: QuietReporter,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 
@@ -93,6 +94,12 @@ def test_an_interrupted_run_resumes_where_it_stopped(tmp_path, monkeypatch):
     results = run_curriculum(CURRICULUM, CONFIG, tmp_path, resume=True)
     assert [r.stage for r in results] == ["initial", "double_logs"]
     assert calls == [0, 1, 1]  # the finished stage was not run again
+    # the run's log: both attempts, one after the other, each stage's lines in full, with times
+    log = (tmp_path / "run.log").read_text()
+    assert log.count(" started ") == 1 and log.count(" resumed ") == 1
+    assert log.index(" started ") < log.index("stage initial: evaluation success") < log.index(" resumed ")
+    assert re.search(r"^ +\d+\.\d s  stage double_logs: evaluation success 1\.00", log, re.M), log
+    assert re.search(r"^ +\d+\.\d s  plan \d+ steps( \(cached\))?: \(approach air tree\) .*\(craft_pogo_stick\)$", log, re.M)
 
 
 def test_a_run_directory_is_not_silently_reused(tmp_path):

@@ -11,11 +11,11 @@ from __future__ import annotations
 import argparse
 import json
 import shlex
-import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from kb_agent import version
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS, LearningBudget
 from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
 
@@ -207,21 +207,3 @@ def command_line(args: argparse.Namespace) -> str:
     parts += [] if args.action_models else ["--no-action-models"]
     return shlex.join([*parts, "--out", args.out])
 
-
-def version() -> str:
-    """kb-agent's version and, in a git checkout of it, the commit (and whether kb_agent/ differs from it)."""
-    import kb_agent
-
-    package = Path(kb_agent.__file__).resolve().parent
-
-    def git(*command: str) -> subprocess.CompletedProcess:
-        return subprocess.run(["git", "-C", str(package.parent), *command], capture_output=True, text=True, timeout=10)
-
-    try:
-        top, commit = git("rev-parse", "--show-toplevel"), git("rev-parse", "--short", "HEAD")
-        changed = git("diff", "--quiet", "HEAD", "--", "kb_agent").returncode == 1
-    except (OSError, subprocess.SubprocessError):
-        return kb_agent.__version__
-    if top.returncode or commit.returncode or Path(top.stdout.strip()).resolve() != package.parent:
-        return kb_agent.__version__  # installed, not a checkout (or inside some other repository)
-    return f"{kb_agent.__version__} (git {commit.stdout.strip()}{', kb_agent/ changed' if changed else ''})"
