@@ -71,7 +71,7 @@ def test_learning_episodes_go_on_until_the_novelty_has_shown_itself(tmp_path, mo
 
     monkeypatch.setattr(Agent, "run_episode", counted)
     curriculum = from_novelties(POGOSTICK, ["chest", "axe_to_break"], episodes=3)
-    results = run_curriculum(curriculum, RunConfig(method="rapid_her_tl", eval_episodes=1), tmp_path)
+    results = run_curriculum(curriculum, RunConfig(eval_episodes=1, extras=False), tmp_path)
     assert [r.learned for r in results[:2]] == [[], []] and results[2].learned
     assert learning[:4] == ["initial", "chest", "chest", "chest"]
     assert learning.count("axe_to_break") < 3  # learned, then a success with nothing new

@@ -69,6 +69,7 @@ def _dies_on_seed_1(run) -> RunOutcome:
     return RunOutcome(run.name, "done")
 
 
+@pytest.mark.slow  # Ray's own start is most of its 30 s; an optional backend (`make test-slow` runs it)
 def test_ray_gives_the_metrics_of_local_processes(tiny_sweep, tmp_path):
     ray = pytest.importorskip("ray")
     curriculum, local = tiny_sweep

@@ -11,6 +11,7 @@ import subprocess
 import sys
 import threading
 import time
+from dataclasses import replace
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -170,11 +171,13 @@ TIMEOUT_MESSAGE = re.compile(r"no plan within the 2 s timeout \(stopped after 2\
 def test_the_timeout_bounds_ups_own_reading_and_grounding(tmp_path, warm_worker):
     # 3000 counters: UP needs seconds just to read and rewrite them, time its own timeout ignored
     kb = read(*write_pddl(tmp_path, ticks(3000)))
+    planner = Planner(timeout=2)
+    planner.profile = replace(planner.profile, searches=planner.profile.searches[:2])  # two show it
     start = time.perf_counter()
-    result = Planner(timeout=2).solve(kb)
+    result = planner.solve(kb)
     elapsed = time.perf_counter() - start
     assert result.status is PlanStatus.TIMEOUT
-    tries = len(profile("enhsp").searches)  # each search of the portfolio gets the timeout
+    tries = len(planner.profile.searches)  # each search of the portfolio gets the timeout
     assert 2 * tries <= elapsed, elapsed  # (and each killed worker's successor its start-up, apart)
     assert TIMEOUT_MESSAGE.fullmatch(result.message), result.message
 
@@ -182,10 +185,15 @@ def test_the_timeout_bounds_ups_own_reading_and_grounding(tmp_path, warm_worker)
 @needs_proc
 @pytest.mark.parametrize("backend", ["up", "warm"])
 def test_a_timeout_kills_the_engine_and_the_next_call_plans(backend, tmp_path, warm_worker):
-    """A deadline kills the engine: ENHSP's own java (up), or the worker hosting the JVM (warm)."""
+    """A deadline kills the engine: ENHSP's own java (up), or the worker hosting the JVM (warm).
+    One complete search is enough to see it (each search's timeout: the test above; a pruned
+    one may give up first)."""
     kb = read(*write_pddl(tmp_path, ticks(10)))
+    planner = Planner(timeout=2, backend=backend)
+    complete = [s for s in planner.profile.searches if s not in planner.profile.incomplete]
+    planner.profile = replace(planner.profile, searches=tuple(complete[:1]))
     with EngineWatch(root=os.getpid(), mark=ENGINE_MARK[backend]) as watch:
-        result = Planner(timeout=2, backend=backend).solve(kb)
+        result = planner.solve(kb)
     assert result.status is PlanStatus.TIMEOUT and TIMEOUT_MESSAGE.fullmatch(result.message), result.message
     assert watch.seen, "the engine never ran: the test proved nothing"
     # a worker still starting when the deadline passed is kept (it has run nothing), idle
