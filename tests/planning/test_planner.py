@@ -29,17 +29,6 @@ def test_unsolvable_is_a_status_not_a_crash(pogostick_kb):
     assert result.status is PlanStatus.UNSOLVABLE, result.message
 
 
-def test_timeout_is_reported():
-    # a problem whose search outlasts any test (a warm JVM plans the shipped domain in 0.05 s)
-    from kb_agent.pddl import Source, read
-    from tests.planning.test_planner_faults import ticks
-
-    domain, problem = ticks(10)
-    result = Planner(timeout=0.5).solve(read(Source(domain), Source(problem)))
-    assert result.status is PlanStatus.TIMEOUT
-    assert "timeout" in result.message
-
-
 def test_java_missing_is_unavailable_with_the_fix(pogostick_kb, monkeypatch):
     monkeypatch.setenv("PATH", "/nonexistent")
     result = Planner().solve(pogostick_kb)
