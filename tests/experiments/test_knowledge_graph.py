@@ -6,6 +6,9 @@ from kb_agent.cli import main
 from kb_agent.experiments.knowledge_graph import _layers, draw_knowledge, knowledge_graph, positions
 from kb_agent.pddl import read_dir
 from kb_agent.pddl.writer import write
+from tests.conftest import FIXTURES_DIR
+
+FIRE = FIXTURES_DIR / "learned" / "fire"  # a KB the paper's curriculum wrote, the table on fire
 
 
 def test_the_graph_says_what_each_operator_needs_consumes_and_gives():
@@ -45,3 +48,37 @@ def test_the_recipe_is_drawn_in_order_top_to_bottom():
     pos, rows = positions(graph)
     assert all(pos[n][1] > pos[m][1] for n in graph for m in graph if layer[n] < layer[m])  # top to bottom
     assert [n for row in rows.values() for n in row if n in ("tree", "crafting_table")] == ["tree", "crafting_table"]
+
+
+def test_an_entity_state_is_a_node_of_its_own_with_what_needs_it_false():
+    """A state (the table on fire) is no thing: it is a node (the table stays one too), given
+    by the blast, ended by the extinguish, wanted false by the craft."""
+    graph = knowledge_graph(read_dir(FIRE), hide=("air",))
+    fire = "(on_fire crafting_table)"
+    assert graph.nodes[fire]["kind"] == "state" and graph.nodes["crafting_table"]["kind"] == "thing"
+    assert graph.edges["observed_blast_3", fire]["role"] == "gives"
+    assert graph.edges[fire, "observed_extinguish_1"]["role"] == "consumes"
+    assert graph.edges[fire, "observed_craft_pogo_stick_1"]["role"] == "needs not"
+
+
+def test_a_later_stage_draws_what_changed_with_what_it_touches(tmp_path, monkeypatch):
+    """Against the stage before, the drawing is of what changed and its neighbours, not the
+    whole KB again (the fire stage's whole graph was 1,485 px wide, its labels unreadable
+    at a page's width)."""
+    import networkx as nx
+
+    from kb_agent.experiments import knowledge_graph as module
+
+    before, after = read_dir(FIXTURES_DIR / "learned" / "axe_to_break"), read_dir(FIRE)
+    drawn = {}
+    real = nx.multipartite_layout
+    monkeypatch.setattr(nx, "multipartite_layout", lambda g, **kw: drawn.setdefault("nodes", set(g)) and real(g, **kw))
+    module.draw_knowledge(after, tmp_path / "fire.png", before, "fire")
+    whole = set(knowledge_graph(after, hide=("air",)))
+    assert "(on_fire crafting_table)" in drawn["nodes"] and "observed_extinguish_1" in drawn["nodes"]
+    assert drawn["nodes"] < whole and "craft_stick" not in drawn["nodes"]  # untouched by the novelty
+    drawn.clear()
+    module.draw_knowledge(after, tmp_path / "whole.png")  # no stage before: the whole KB
+    enabled = knowledge_graph(after, hide=("air",))
+    enabled.remove_nodes_from([n for n, d in list(enabled.nodes(data=True)) if d.get("enabled") is False])
+    assert drawn["nodes"] == {n for n in enabled if enabled.degree(n)}  # less what was disabled before
