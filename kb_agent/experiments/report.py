@@ -22,7 +22,7 @@ from kb_agent.errors import KBAgentError
 from kb_agent.experiments.probes import EPISODE_GIF, read_forgetting
 from kb_agent.experiments.runner import StageResult, load_results, stage_dir
 from kb_agent.experiments.stats import joined
-from kb_agent.experiments.summary import kept_here, learned_once
+from kb_agent.experiments.summary import backward_transfer, kept_here, learned_once, transfer_matrix
 
 # the band around a method's median curve: the middle half of its seeds (a min-max band of
 # five seeds spans 0 to 1 wherever one seed is still at 0, and hides the rest)
@@ -285,7 +285,8 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
                          f"<td>{r.eval_success:.2f} ({r.eval_episodes})</td><td>{kept_here(r, forgetting)}</td>"
                          f"<td>{r.operators}</td><td>{html.escape(learned_once(r))}</td></tr>")
         parts.append("</table><p>final KB here: the KB the curriculum ended with, learning off, on this stage's "
-                     "evaluation maps (backward transfer; the last stage is its own world)</p><h3>knowledge growth</h3>")
+                     "evaluation maps (backward transfer; the last stage is its own world)</p>")
+        parts.append(_transfer_table(results, forgetting) + "<h3>knowledge growth</h3>")
         graphs = _graphs([stage_dir(run_dir, r.index, r.stage) for r in results])
         for r in results:
             parts.append(f"<h4>{r.index:02d} {html.escape(r.stage)}</h4><pre>{html.escape(r.diff)}</pre>")
@@ -316,6 +317,30 @@ def write_report(run_dirs: list[Path], out: Path) -> Path:
     parts.append("</body></html>")
     _write(out, "\n".join(parts))
     return out
+
+
+def _transfer_table(results: list[StageResult], forgetting: dict[str, float] | None) -> str:
+    """Each stage's KB (a row) in each stage's world (a column), as measured, each cell shaded
+    from red (0) to green (1); with the backward transfer under it."""
+    if len(results) < 2:
+        return ""
+    matrix = transfer_matrix(results, forgetting)
+
+    def cell(value: float | None) -> str:
+        if value is None:
+            return "<td style='color:#999;text-align:center'>·</td>"
+        hue = 120 * max(0.0, min(1.0, value))  # 0: red, 120: green
+        return f"<td style='background:hsl({hue:.0f},60%,80%);text-align:center'>{value:.2f}</td>"
+
+    head = "".join(f"<th>{r.index:02d} {html.escape(r.stage)}</th>" for r in results)
+    rows = "".join(f"<tr><th style='text-align:left'>after {r.index:02d} {html.escape(r.stage)}</th>"
+                   + "".join(cell(v) for v in row) + "</tr>" for r, row in zip(results, matrix))
+    bwt = backward_transfer(results, forgetting)
+    said = "" if bwt is None else f" Backward transfer {bwt:+.2f} (the last row less the diagonal, averaged: 0 is nothing forgotten)."
+    return ("<h3>each stage's KB in each world</h3><table class='transfer'><tr><th>KB \\ world</th>" + head + "</tr>"
+            + rows + "</table><p>Success, learning off. Diagonal: each stage's own evaluation; right of it: the next "
+            "stage's jump-start (it began with this KB); last row: the final KB back in each earlier world; "
+            "· not measured." + said + "</p>")
 
 
 def _settings(run_dir: Path) -> str:

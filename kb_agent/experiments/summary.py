@@ -31,6 +31,9 @@ def print_summary(results: list[StageResult], forgetting: dict[str, float] | Non
                       f"{r.wall_time:.0f} s")
     out = console()
     out.print(table)
+    bwt = backward_transfer(results, forgetting)
+    if bwt is not None and one:
+        out.print(f"backward transfer {bwt:+.2f}: the final KB in each earlier world less that world's own evaluation")
     for r in results:  # the names below the table: in a column they would wrap letter by letter
         if r.learned:
             out.print(f"[bold]{r.stage}[/] learned: {learned_once(r)}")
@@ -47,6 +50,31 @@ def kept_here(r: StageResult, forgetting: dict[str, float] | None) -> str:
     stage is its own world, or the check has not run)."""
     value = (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
     return "-" if value is None else f"{value:.2f}"
+
+
+def transfer_matrix(results: list[StageResult], forgetting: dict[str, float] | None) -> list[list[float | None]]:
+    """What a run measured of each stage's KB (a row) in each stage's world (a column), learning
+    off: on the diagonal the stage's own evaluation; just right of it the next stage's
+    jump-start (the KB it began with, this stage's); in the last row the final KB back in each
+    earlier world (``forgetting.json``). None where nothing was measured."""
+    matrix: list[list[float | None]] = [[None] * len(results) for _ in results]
+    for i, r in enumerate(results):
+        matrix[i][i] = r.eval_success
+        if i + 1 < len(results):
+            matrix[i][i + 1] = results[i + 1].jump_start
+    for j, r in enumerate(results[:-1]):
+        matrix[-1][j] = (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
+    return matrix
+
+
+def backward_transfer(results: list[StageResult], forgetting: dict[str, float] | None) -> float | None:
+    """The mean, over the earlier worlds, of the final KB's success there less that stage's own
+    evaluation (Lopez-Paz and Ranzato's BWT: 0 is nothing forgotten, below 0 forgetting);
+    None until the final KB's check has run."""
+    gaps = [(forgetting or {}).get(f"{r.index:02d}_{r.stage}") for r in results[:-1]]
+    if not gaps or None in gaps:
+        return None
+    return sum(g - r.eval_success for g, r in zip(gaps, results)) / len(gaps)
 
 
 def learned_once(r: StageResult) -> str:

@@ -143,6 +143,25 @@ def test_a_table_on_a_pipe_is_not_wrapped(capsys, monkeypatch):
     assert any("operator_0_with_a_long_name" in line and "operator_7_with_a_long_name" in line for line in lines)
 
 
+def test_each_stages_kb_in_each_world_is_what_the_run_measured_and_no_more():
+    """The diagonal is each stage's evaluation, right of it the next stage's jump-start, the
+    last row the final KB's check; the rest was not measured. Backward transfer: the last row
+    less the diagonal, averaged (the second world forgotten: (0 + (0.5 - 1)) / 2)."""
+    from kb_agent.experiments.runner import StageResult
+    from kb_agent.experiments.summary import backward_transfer, transfer_matrix
+
+    def stage(index, name, rate, jump):
+        return StageResult(index=index, stage=name, novelties=[], method="infogain", seed=0, learning_steps=0,
+                           learning_episodes=0, recovered=True, learned=[], eval_success=rate, eval_episodes=10,
+                           wall_time=1.0, curves=[], operators=1, diff="", jump_start=jump)
+
+    results = [stage(0, "initial", 1.0, 1.0), stage(1, "a", 1.0, 0.0), stage(2, "b", 0.9, 0.2)]
+    forgetting = {"00_initial": 1.0, "01_a": 0.5}
+    assert transfer_matrix(results, forgetting) == [[1.0, 0.0, None], [None, 1.0, 0.2], [1.0, 0.5, 0.9]]
+    assert backward_transfer(results, forgetting) == -0.25
+    assert backward_transfer(results, None) is None and transfer_matrix(results, None)[2] == [None, None, 0.9]
+
+
 def options_of(parser: argparse.ArgumentParser):
     for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):

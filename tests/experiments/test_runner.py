@@ -44,6 +44,8 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     assert "<b>method</b> infogain" in page and "<b>stages</b> initial → double_logs" in page  # the settings
     # forgetting: the final KB (two logs a tree) back in the world before the novelty
     assert json.loads((tmp_path / "forgetting.json").read_text()) == {"00_initial": 1.0}
+    assert "each stage's KB in each world" in page
+    assert "Backward transfer +0.00" in page  # the final KB back in the first world as well as there
     # a surprise met twice and closed the same way both times is one line, counted
     surprise = {"operator": "break", "args": [], "kind": "unexpected_effect",
                 "closed": {"by": "surprise", "steps": 0, "experiments": 0, "learned": {"observed_break_1": "(rule)"}}}
