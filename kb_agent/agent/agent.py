@@ -18,6 +18,7 @@ from typing import Any
 
 from kb_agent import resources
 from kb_agent.agent.action_models import ModelGaps, TransitionLog
+from kb_agent.agent.action_models.closing import explains
 from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
@@ -34,7 +35,7 @@ from kb_agent.agent.rl import ExecutorTrainer
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import Entity, KnowledgeBase, Provenance, SlotsFull, State
+from kb_agent.kb import Entity, KnowledgeBase, Provenance, SlotsFull, State, operator_era
 from kb_agent.pddl import read_dir
 from kb_agent.planning import Planner, PlanResult, PlanStatus
 
@@ -48,6 +49,9 @@ class EpisodeResult:
     failures: list[Failure] = field(default_factory=list)
     learned: list[str] = field(default_factory=list)  # names of the operators written back
     events: list[str] = field(default_factory=list)
+    # superseded versions a plan used where the current operators gave none, and that held
+    # to the goal: the world (or this part of it) is one the KB passed through
+    recalled: list[str] = field(default_factory=list)
 
 
 class Agent:
@@ -136,6 +140,7 @@ class Agent:
         unlucky = Misses(self.luck)  # misses taken for chance, per step and state
         dropped: set[str] = set()  # superseded versions that surprised in this episode
         doubted: set[str] = set()  # learning off: current versions the world refused here, set aside
+        recalled: set[str] = set()  # superseded versions planned with
         for _ in range(DEFAULTS.replans if learn else DEFAULTS.eval_replans):
             if session.info["is_success"] or session.done:
                 break
@@ -149,6 +154,7 @@ class Agent:
                     continue
                 with self.planner.purpose("evaluation" if not learn else "replan"):
                     plan = self.plan_superseded(session.state, dropped, current) or plan
+                recalled |= {s.operator for s in plan.plan if held_elsewhere(self.kb.operators[s.operator])}
             if not plan.solved:
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
                 self.reporter.emit("event", result.events[-1])
@@ -168,6 +174,9 @@ class Agent:
                 self.reporter.emit("event", f"{failure.operator}, superseded, does not hold here: dropped")
                 continue
             result.failures.append(failure)
+            if learn and (back := self.recall(failure, session.transitions)):
+                recalled.add(back)
+                continue
             if not failure.blocking:
                 self.reporter.emit("event", f"unexpected effect of {failure.operator}: {', '.join(failure.unexpected)}")
                 if learn and surprises and self._recovering(self.recovery.revise, self.label, failure,
@@ -201,6 +210,7 @@ class Agent:
                 break
             result.learned += [name for r in self.records[records:] for name in r.operators]
         result.success, result.steps = bool(session.info["is_success"]), session.steps
+        result.recalled = sorted(recalled - dropped) if result.success else []
         return result
 
     def meet(self, info: dict[str, Any]) -> None:
@@ -230,6 +240,28 @@ class Agent:
     def plan(self, state: State) -> PlanResult:
         """A plan from ``state`` to the task goal (cached: an unchanged KB costs no JVM)."""
         return self.planner.solve(self.kb, init=state)
+
+    def recall(self, failure: Failure, transitions: list[Transition]) -> str | None:
+        """Where the step that failed (the operator's one env step, the last of ``transitions``)
+        is what a version held in an earlier world predicts, that version is brought back in
+        the failed operator's place (which is kept, disabled, as the version of its own world):
+        one transition, nothing learned anew. The version brought back, or None."""
+        step = transitions[-1] if transitions else None
+        if step is None or (step.before, step.after) != (failure.before, failure.observed):
+            return None
+        for name in self.superseded():
+            trial = self.trials.with_enabled(self.kb, [name])
+            if any(found == name and explains(trial, name, args, step.before, step.after)
+                   for found, args in self.store.carried_out_by(trial, step.action, step.before)):
+                provenance = Provenance("observed", self.label)
+                self.kb.reinstate_operator(name, provenance)
+                if self.kb.operators[failure.operator].enabled:
+                    self.kb.disable_operator(failure.operator, provenance)
+                self.models.follow(self.kb)
+                self.reporter.emit("event", f"{failure.operator} did here what {name}, held in "
+                                   f"{operator_era(self.kb.operators[name])}, says: {name} is back in its place")
+                return name
+        return None
 
     def superseded(self, dropped: set[str] = frozenset()) -> list[str]:
         """The superseded versions that may hold again (:func:`~kb_agent.agent.eras.held_elsewhere`),

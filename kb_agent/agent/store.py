@@ -96,7 +96,7 @@ class ExecutorStore:
                 if op.meta.action == action:
                     yield name, ()
                 continue
-            executor = self.executors.get(name)
+            executor = self.get(name)  # a kept version is carried out as its successor is
             if executor is not None and len(executor.template) == 1:
                 yield from ((name, args) for args in groundings(op, executor.template[0], action, context))
 

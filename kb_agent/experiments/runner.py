@@ -227,7 +227,8 @@ class StepCounter(gym.Wrapper):
 def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str], config: RunConfig,
               reporter: QuietReporter) -> StageResult:
     """Learning episodes (until one succeeds with nothing new to learn, once the novelty has
-    shown itself; then, if RL learned an executor, ``stage.confirm`` more that use it), then
+    shown itself: a gap closed, or the current operators gave no plan and versions held in an
+    earlier world led to the goal; then, if RL learned an executor, ``stage.confirm`` more that use it), then
     evaluation. Every env step of the learning episodes (and of what they learn in) counts
     for the stage. A novelty that has not shown itself yet (nothing failed, nothing
     surprised) may on other maps (an obstacle that stood nowhere between the agent and its
@@ -246,13 +247,16 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
         outcome = agent.run_episode(env, seed=seeds.learning_episode(config.seed, index, episode), learn=True,
                                     surprises=surprises)
         reporter.emit("event", f"{kind} episode {episode}: {'success' if outcome.success else 'failure'} "
-                      f"in {outcome.steps} steps, learned {outcome.learned or 'nothing'}")
+                      f"in {outcome.steps} steps, learned {outcome.learned or 'nothing'}"
+                      + (f", with versions held before: {', '.join(outcome.recalled)}" if outcome.recalled else ""))
         return outcome
 
     with Heartbeat(reporter, f"stage {label}", planner, env.counts):
+        shown = False  # whether the novelty has shown itself: a gap closed, or a world the KB passed through
         for episode in range(stage.episodes):
             outcome = learn(episode, "learning")
-            if outcome.success and not outcome.learned and len(agent.records) > first_record:
+            shown = shown or bool(outcome.recalled) or len(agent.records) > first_record
+            if outcome.success and not outcome.learned and shown:
                 break
         # confirming episodes put what was learned to use: a failure in them is learned from (an
         # executor refined where it failed), a surprise that blocks nothing is replanned from, as in

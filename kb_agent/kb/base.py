@@ -134,6 +134,13 @@ class KnowledgeBase:
         self.operators[name] = replace(op, enabled=False).with_meta(retired=op.meta.retired or _era(provenance))
         self._record("disabled", "operator", name, provenance)
 
+    def reinstate_operator(self, name: str, provenance: Provenance | str) -> None:
+        """Enable again operator ``name``, a version kept disabled, by the evidence of
+        ``provenance``'s novelty (a world it held in is back); its era stays its own."""
+        op = self._operator(name)
+        self.operators[name] = replace(op, enabled=True).with_meta(retired=None)
+        self._record("reinstated", "operator", name, provenance)
+
     def revise_operator(self, name: str, op: Operator, provenance: Provenance | str) -> str | None:
         """Put ``op``, the new version of operator ``name`` by the evidence of ``provenance``'s
         novelty, in its place. Where that is a later novelty than the one the current version

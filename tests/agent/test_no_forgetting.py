@@ -143,3 +143,24 @@ def test_a_current_version_the_world_refuses_is_set_aside_for_the_ones_held_ther
                              reporter=QuietReporter())
     assert all(r.recovered and r.learning_steps == 0 for r in results)
     assert read_forgetting(tmp_path)["01_axe_to_break"] == 1.0
+
+
+def test_a_surprise_an_earlier_version_explains_brings_it_back_at_once(tmp_path):
+    """From a real env run: the KB's craft_plank was revised in a novelty (3 planks a log),
+    its base version kept. Back in the base world, learning on, the first craft gives 1 plank:
+    that one transition is what the kept version says, so it is back in its place, the
+    revision kept disabled as the version of its own world; nothing is learned anew, no
+    experiment is made, and the episode reaches the goal."""
+    agent = Agent.from_domain(POGOSTICK, seed=0)
+    kb = agent.kb
+    plank = FluentRef("inventory", ("plank",))
+    revised = replace(kb.operators["craft_plank"], effects=tuple(
+        replace(e, value=type(e.value)(3)) if getattr(e, "fluent", None) == plank else e
+        for e in kb.operators["craft_plank"].effects))
+    kept = kb.revise_operator("craft_plank", revised, "observed:more_planks")
+    agent.enter_novelty("fewer_planks")
+    result = agent.run_episode(make_env(POGOSTICK), seed=0)
+    assert result.success and result.learned == [] and result.recalled == [kept]
+    assert kb.operators[kept].enabled and not kb.operators["craft_plank"].enabled
+    assert operator_era(kb.operators["craft_plank"]) == "more_planks" and not agent.records and not agent.experiments
+    assert any(f"{kept} is back in its place" in str(p) for _, p in agent.reporter.events)
