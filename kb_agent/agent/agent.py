@@ -35,7 +35,7 @@ from kb_agent.agent.rl import ExecutorTrainer
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import Entity, KnowledgeBase, Provenance, SlotsFull, State, operator_era
+from kb_agent.kb import Entity, KnowledgeBase, Predicate, Provenance, SlotsFull, State, operator_era
 from kb_agent.pddl import read_dir
 from kb_agent.planning import Planner, PlanResult, PlanStatus
 
@@ -221,6 +221,11 @@ class Agent:
             return
         for action in info["action_names"]:
             self.kb.add_action(action, "initial")
+        held = self.detector.names.selected
+        if "selected" in info and held not in self.kb.predicates:
+            # the world says what is held; a KB with no word for it could see no condition on it
+            self.kb.add_predicate(Predicate(held, (("?x", entity_type(self.kb, self.detector)),),
+                                            provenance=Provenance("observed", self.label)))
         for name, templates in self.spec.executors.items():
             for template in templates:
                 if not any(template_match(template, a) is not None for a in info["action_names"]):

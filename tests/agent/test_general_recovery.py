@@ -75,3 +75,18 @@ def test_no_learned_rule_tests_an_amount_of_the_map(planner):
     for op in rules:
         for bound in re.findall(r"\((?:>=|<=) \(world [^)]*\) (\d+)\)", format_operator(op)):
             assert bound in ("0", "1"), format_operator(op)
+
+
+def test_a_kb_with_no_word_for_what_is_held_gets_one_and_learns_a_tool_held(planner):
+    """The bakery's PDDL never says what is held, though the world documents it (``selected``):
+    at first contact the KB adopts the detector's predicate for it, so baking that needs a peel
+    selected (the peel carved from boards sawn from a birch log) is learned as such, with the
+    select that gives it, no RL (without the word: a coincidence, 2 dough, was written back,
+    and RL fell short: not recovered)."""
+    agent, env, result = recover(planner, "bakery", "baker_peel")
+    assert str(agent.kb.predicates["holding"].provenance) == "observed:initial"
+    assert result.success and novel(agent) and all(r.steps == 0 for r in novel(agent))
+    baking = [op for op in learned(agent, novel(agent)) if op.meta.action == "bake"]
+    assert baking and all("(holding peel)" in format_operator(op) for op in baking)
+    assert any(op.meta.action == "select peel" for op in learned(agent, novel(agent)))
+    assert agent.run_episode(env, seed=1, learn=False).success
