@@ -33,9 +33,17 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+class _Version(argparse.Action):
+    """``--version``, asked only when given (the commit takes three git calls)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"kb-agent {kb_agent.version()}")
+        parser.exit()
+
+
 def build_parser(argv: list[str]) -> argparse.ArgumentParser:
     parser = Parser(prog="kb-agent", description=__doc__.splitlines()[0])
-    parser.add_argument("--version", action="version", version=f"kb-agent {kb_agent.version()}")
+    parser.add_argument("--version", action=_Version, nargs=0, help="show the version (and git commit) and exit")
     parser.add_argument("--debug", action="store_true", help="show the traceback of any error")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module, help_text) in COMMANDS.items():

@@ -22,7 +22,7 @@ from kb_agent.agent.action_models.closing import explains
 from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
-from kb_agent.agent.eras import Trials, held_elsewhere, hypotheses
+from kb_agent.agent.eras import Trials, chronology, held_elsewhere, hypotheses
 from kb_agent.agent.executors import Outcome, Session, Transition, template_match
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.luck import Chance, Luck, Misses
@@ -49,8 +49,9 @@ class EpisodeResult:
     failures: list[Failure] = field(default_factory=list)
     learned: list[str] = field(default_factory=list)  # names of the operators written back
     events: list[str] = field(default_factory=list)
-    # superseded versions a plan used where the current operators gave none, and that held
-    # to the goal: the world (or this part of it) is one the KB passed through
+    # superseded versions a plan used where the current operators gave none, or brought back
+    # by a surprise they explained (:meth:`Agent.recall`), in an episode that reached the goal:
+    # the world (or this part of it) is one the KB passed through
     recalled: list[str] = field(default_factory=list)
 
 
@@ -174,11 +175,11 @@ class Agent:
                 self.reporter.emit("event", f"{failure.operator}, superseded, does not hold here: dropped")
                 continue
             result.failures.append(failure)
-            if learn and (back := self.recall(failure, session.transitions)):
-                recalled.add(back)
-                continue
             if not failure.blocking:
                 self.reporter.emit("event", f"unexpected effect of {failure.operator}: {', '.join(failure.unexpected)}")
+                if learn and surprises and (back := self.recall(failure, session.transitions, dropped)):
+                    recalled.add(back)
+                    continue
                 if learn and surprises and self._recovering(self.recovery.revise, self.label, failure,
                                                             session.transitions):
                     result.learned += self.records[-1].operators
@@ -189,6 +190,9 @@ class Agent:
                 continue  # not a gap: the action works by chance
             if learn and self.chance.retried(session, failure):
                 self.reporter.emit("event", f"{failure.operator} worked when tried again: it works by chance")
+                continue
+            if learn and (back := self.recall(failure, session.transitions, dropped)):
+                recalled.add(back)
                 continue
             key = (failure.operator, failure.args, failure.kind, failure.before)
             again = key in seen
@@ -222,7 +226,7 @@ class Agent:
         for action in info["action_names"]:
             self.kb.add_action(action, "initial")
         held = self.detector.names.selected
-        if "selected" in info and held not in self.kb.predicates:
+        if "selected" in info and held not in self.kb.predicates and held not in self.kb.fluents:
             # the world says what is held; a KB with no word for it could see no condition on it
             self.kb.add_predicate(Predicate(held, (("?x", entity_type(self.kb, self.detector)),),
                                             provenance=Provenance("observed", self.label)))
@@ -246,22 +250,30 @@ class Agent:
         """A plan from ``state`` to the task goal (cached: an unchanged KB costs no JVM)."""
         return self.planner.solve(self.kb, init=state)
 
-    def recall(self, failure: Failure, transitions: list[Transition]) -> str | None:
+    def recall(self, failure: Failure, transitions: list[Transition], dropped: set[str] = frozenset()) -> str | None:
         """Where the step that failed (the operator's one env step, the last of ``transitions``)
-        is what a version held in an earlier world predicts, that version is brought back in
-        the failed operator's place (which is kept, disabled, as the version of its own world):
-        one transition, nothing learned anew. The version brought back, or None."""
+        is what a version held in an earlier world predicts (the most recent era first; not one
+        ``dropped`` in this episode), that version is brought back in the failed operator's
+        place: the failed one, and the version that had superseded the one brought back, are
+        kept disabled as the versions of their own worlds. One transition, nothing learned
+        anew. Not over an operator itself brought back in this novelty (an outcome that varies
+        by chance would swap two versions for ever). The version brought back, or None."""
         step = transitions[-1] if transitions else None
         if step is None or (step.before, step.after) != (failure.before, failure.observed):
             return None
-        for name in self.superseded():
+        provenance = Provenance("observed", self.label)
+        if any(c.action == "reinstated" and c.name == failure.operator and c.provenance == provenance
+               for c in self.kb.history):
+            return None
+        recent = {era: k for k, era in enumerate(chronology(self.kb))}
+        for name in sorted(self.superseded(dropped), key=lambda n: -recent.get(operator_era(self.kb.operators[n]), -1)):
             trial = self.trials.with_enabled(self.kb, [name])
             if any(found == name and explains(trial, name, args, step.before, step.after)
                    for found, args in self.store.carried_out_by(trial, step.action, step.before)):
-                provenance = Provenance("observed", self.label)
                 self.kb.reinstate_operator(name, provenance)
-                if self.kb.operators[failure.operator].enabled:
-                    self.kb.disable_operator(failure.operator, provenance)
+                for other in (failure.operator, self.kb.operators[name].meta.successor):
+                    if other is not None and other != name and self.kb.operators[other].enabled:
+                        self.kb.disable_operator(other, provenance)
                 self.models.follow(self.kb)
                 self.reporter.emit("event", f"{failure.operator} did here what {name}, held in "
                                    f"{operator_era(self.kb.operators[name])}, says: {name} is back in its place")

@@ -78,7 +78,8 @@ class ExecutorStore:
 
     def check_complete(self) -> None:
         """Every operator the planner may choose has an executor (else a plan could not run)."""
-        missing = [op.name for op in self.kb.enabled_operators() if op.name not in self.executors]
+        # a version kept beside its successor is carried out as its successor is (:meth:`get`)
+        missing = [op.name for op in self.kb.enabled_operators() if self.get(op.name) is None]
         if missing:
             raise KBAgentError(f"agent.yaml [executors]: no executor for operator(s) {', '.join(missing)}; "
                                "map each to the env actions that carry it out")

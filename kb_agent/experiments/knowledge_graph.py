@@ -23,7 +23,7 @@ from kb_agent.kb import Add, Atom, Delete, FluentRef, KnowledgeBase, Not, Numeri
 def _mentioned(formula, positional: set[str]) -> dict[str, tuple[str, bool]]:
     """What a formula names, each as a node: ``name -> (kind, negated)``. A fluent's or a
     positional atom's (``facing``, ``holding``) constants are things; any other atom is a state
-    of its arguments, a node of its own (``(on_fire table)``); ``negated``: only under a ``not``."""
+    of its arguments, a node of its own (``(p c)``); ``negated``: only under a ``not``."""
     negated = {a for n in walk(formula) if isinstance(n, Not) for a in walk(n.body) if isinstance(a, Atom)}
     named: dict[str, tuple[str, bool]] = {}
     for node in walk(formula):
@@ -137,7 +137,13 @@ def _changed(graph: nx.DiGraph, before: nx.DiGraph, previous: KnowledgeBase | No
     operators enabled before and disabled here."""
     was_enabled = {n for n, d in before.nodes(data=True) if d.get("enabled")}
     gone = [n for n, d in graph.nodes(data=True) if d["kind"] == "operator" and not d["enabled"] and n in was_enabled]
-    return ({n for n in graph if n not in before} if previous is not None else set()), gone
+    if previous is None:
+        return set(), gone
+    edges = lambda g, n: (set(g.in_edges(n, data="role")), set(g.out_edges(n, data="role")))  # noqa: E731
+    # new, enabled again (a version brought back), or the same name with another model
+    new = {n for n, d in graph.nodes(data=True) if n not in before or (
+        d["kind"] == "operator" and d["enabled"] and (n not in was_enabled or edges(graph, n) != edges(before, n)))}
+    return new, gone
 
 
 def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None = None, title: str = "",

@@ -99,7 +99,8 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
                    reporter: QuietReporter | None = None, resume: bool = True,
                    plan_cache: Path | None = None) -> list[StageResult]:
     """Run every stage not already on disk; returns the results of all stages. All the run
-    says, in full, also goes to ``run.log`` in ``run_dir``.
+    says, in full, also goes to ``run.log`` in ``run_dir`` (the probes' fresh agents, which
+    report nothing, aside).
 
     Plans are cached on disk (in the run directory, or in ``plan_cache`` shared by runs),
     so a resumed run starts no JVM for a problem it has planned before. One process at a time
@@ -108,7 +109,8 @@ def run_curriculum(curriculum: Curriculum, config: RunConfig, run_dir: str | Pat
     reporter = reporter or QuietReporter()
     check_run(curriculum, config)
     with claim(run_dir, identity(curriculum, config), resume, lambda: finished(run_dir, curriculum, config)) as done:
-        log = Logged(reporter, run_dir / RUN_LOG, f"kb-agent {version()} {'resumed' if done else 'started'} "
+        again = (run_dir / RUN_LOG).is_file()  # a run that died in its first stage resumes too
+        log = Logged(reporter, run_dir / RUN_LOG, f"kb-agent {version()} {'resumed' if again else 'started'} "
                      f"{datetime.now().astimezone():%Y-%m-%d %H:%M:%S %Z}: {len(curriculum.stages)} stages, "
                      f"method {config.method}, seed {config.seed}")
         try:
@@ -227,8 +229,8 @@ class StepCounter(gym.Wrapper):
 def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str], config: RunConfig,
               reporter: QuietReporter) -> StageResult:
     """Learning episodes (until one succeeds with nothing new to learn, once the novelty has
-    shown itself: a gap closed, or the current operators gave no plan and versions held in an
-    earlier world led to the goal; then, if RL learned an executor, ``stage.confirm`` more that use it), then
+    shown itself: a gap closed, or versions held in an earlier world led to the goal, planned
+    with where the current operators gave none or brought back by a surprise; then, if RL learned an executor, ``stage.confirm`` more that use it), then
     evaluation. Every env step of the learning episodes (and of what they learn in) counts
     for the stage. A novelty that has not shown itself yet (nothing failed, nothing
     surprised) may on other maps (an obstacle that stood nowhere between the agent and its

@@ -58,7 +58,7 @@ class KBError(KBAgentError):
 class Change:
     """One entry of the KB's history."""
 
-    action: str  # added | replaced | disabled | annotated | reserved | filled | restored
+    action: str  # added | replaced | disabled | reinstated | annotated | reserved | filled | restored
     kind: str  # type | entity | predicate | fluent | operator | action | slot | slots
     name: str
     provenance: Provenance

@@ -164,3 +164,9 @@ def test_a_surprise_an_earlier_version_explains_brings_it_back_at_once(tmp_path)
     assert kb.operators[kept].enabled and not kb.operators["craft_plank"].enabled
     assert operator_era(kb.operators["craft_plank"]) == "more_planks" and not agent.records and not agent.experiments
     assert any(f"{kept} is back in its place" in str(p) for _, p in agent.reporter.events)
+    # written out and loaded again (the next stage, a probe, a resumed run): carried out as before
+    agent.save(tmp_path)
+    write(kb, tmp_path)
+    (tmp_path / "agent.yaml").write_text((POGOSTICK / "agent.yaml").read_text())
+    fresh = Agent.from_domain(tmp_path, seed=0)
+    assert fresh.kb.operators[kept].enabled and fresh.run_episode(make_env(POGOSTICK), seed=1, learn=False).success
