@@ -136,10 +136,6 @@ class Recovery:
         root = root_operator(self.kb, name)
         before = self.detector.state(start_info)
         goal = layout.goal(before, self.kb.apply(root, failure.args, before))
-        if not (goal.at_least.any() or goal.at_most.any()):
-            self.reporter.emit("warning", f"{name}: its effects give no learnable goal")
-            self.kb.restore(snapshot, keep_names=True)
-            return False
         # in the KB's new terms: where the episode began, where the operator began, and now
         states = list(dict.fromkeys(self.detector.state(i) for i in infos))
         started = time.perf_counter()
@@ -157,6 +153,10 @@ class Recovery:
         if self.budget.action_models and not escalate and (used := self.gaps.close(name, states, observed)):
             self._record_models(label, name, diagnosis, used, 0, 0, started, [])
             return True
+        if not (goal.at_least.any() or goal.at_most.any()):  # RL needs one; experiments and models did not
+            self.reporter.emit("warning", f"{name}: its effects give no learnable goal")
+            self.kb.restore(snapshot, keep_names=True)
+            return False
         tasks = self.practice.tasks(layout, failure, StartState.from_info(start_info), goal, before, infos)
         if refine:  # on what it was trained on, and on where it has now failed (dropped by 893e059)
             tasks = merge_tasks(self.store.tasks[name], tasks)

@@ -90,3 +90,17 @@ def test_a_kb_with_no_word_for_what_is_held_gets_one_and_learns_a_tool_held(plan
     assert baking and all("(holding peel)" in format_operator(op) for op in baking)
     assert any(op.meta.action == "select peel" for op in learned(agent, novel(agent)))
     assert agent.run_episode(env, seed=1, learn=False).success
+
+
+def test_an_operator_whose_effects_give_rl_no_goal_is_still_revised_by_experiments(planner):
+    """Flour is wholemeal now, kneaded (the rules learned say) with it selected. A select rule
+    learned from one try had no condition on carrying the item; refused where none was carried
+    (``not in inventory``), its effect, a thing held, is no count RL could aim at, and recovery
+    had stopped there ("no learnable goal"), failing every episode after. The experiments and
+    models come first: the refusal joins the evidence and the rule is learned again with it."""
+    agent, env, result = recover(planner, "bakery", "wholemeal")
+    assert result.success and all(r.steps == 0 for r in novel(agent))
+    assert agent.run_episode(env, seed=1).success  # a second map: the refusal, learned from
+    selecting = [op for op in agent.kb.enabled_operators() if op.meta.action == "select wholemeal"]
+    assert selecting and all("(>= (inventory wholemeal) 1)" in format_operator(op) for op in selecting)
+    assert agent.run_episode(env, seed=2, learn=False).success
