@@ -41,6 +41,7 @@ def run(args: argparse.Namespace) -> int:
     from kb_agent.experiments.report import write_report
     from kb_agent.experiments.summary import print_summary
     from kb_agent.experiments.runner import RunConfig, run_curriculum
+    from kb_agent.terminal import console
 
     from kb_agent.experiments.rundir import RunLock
 
@@ -55,8 +56,9 @@ def run(args: argparse.Namespace) -> int:
     results = run_curriculum(curriculum, config, run_dir, reporter=reporter_of(args), resume=True)
     print()
     print_summary(results, read_forgetting(run_dir))
+    out = console(highlight=False)  # the terminal's width (a long list of names folds), a pipe's none
     for r in results[1:]:
-        print(f"\nknowledge added by {r.stage}:\n{r.diff}")
+        out.print(f"\nknowledge added by {r.stage}:\n{r.diff}", markup=False)
     from kb_agent.experiments.knowledge_graph import draw_stages
     from kb_agent.experiments.runner import stage_dir
 
