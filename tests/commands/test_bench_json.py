@@ -1,0 +1,61 @@
+"""`kb-agent bench TARGET --json`: one JSON document on stdout, the progress on stderr, with
+the settings and the numbers the text shows. The numbers are measured, not asserted: each test
+checks that the document holds what was measured, the same the text prints.
+"""
+
+from __future__ import annotations
+
+import json
+
+from kb_agent.cli import main
+from kb_agent.commands.bench import her as bench_her
+
+def _parsed(out: str) -> dict:
+    """The whole of stdout as one JSON document; NaN or Infinity in it fails the test."""
+    def refuse(name):
+        raise AssertionError(f"{name} in the JSON")
+
+    return json.loads(out, parse_constant=refuse)
+
+
+def _recording(monkeypatch, module, names: list[str]) -> dict:
+    """Each of ``module``'s functions ``names`` still measuring, what it returned kept by name."""
+    returned = {}
+    for name in names:
+        def kept(*args, real=getattr(module, name), name=name, **kwargs):
+            returned[name] = real(*args, **kwargs)
+            return returned[name]
+        monkeypatch.setattr(module, name, kept)
+    return returned
+
+
+def test_env(monkeypatch, capsys):
+    import kb_agent.world.bench as world_bench
+
+    returned = _recording(monkeypatch, world_bench, ["single_env_rate", "vector_env_rate", "reset_time_ms"])
+    options = ["bench", "env", "--steps", "200", "--envs", "2", "--resets", "5"]
+    assert main([*options, "--json"]) == 0
+    found = _parsed(capsys.readouterr().out)
+    assert found["settings"] == {"domain": "pogostick", "novelties": [], "steps": 200, "envs": 2, "resets": 5,
+                                 "seed": 0}
+    assert (found["single_env_steps_per_s"], found["vector_env_steps_per_s"], found["reset_ms"]) == (
+        returned["single_env_rate"], returned["vector_env_rate"], returned["reset_time_ms"])
+    assert main(options) == 0
+    assert f"{returned['reset_time_ms']:>10.3f} ms (mean of 5)" in capsys.readouterr().out
+
+
+def test_her(monkeypatch, capsys):
+    from dataclasses import asdict
+
+    returned = []
+    real = bench_her.run_one
+    monkeypatch.setattr(bench_her, "run_one", lambda *args: returned.append(real(*args)) or returned[-1])
+    assert main(["bench", "her", "--bits", "1", "--steps", "50", "--eval-episodes", "1", "--jobs", "1",
+                 "--json"]) == 0
+    captured = capsys.readouterr()
+    found = _parsed(captured.out)
+    assert set(found) == {"settings", "rows", "wall_time"} and found["settings"]["bits"] == [1]
+    assert found["rows"] == [asdict(r) for r in sorted(returned, key=lambda r: r.learner)]
+    for row in found["rows"]:  # the progress lines, on stderr, say the same
+        assert row["budget"] == 50 and (f"done: {row['learner']} n=1: greedy {row['greedy_success']:.2f} after "
+                                        f"{row['steps']} steps") in captured.err
