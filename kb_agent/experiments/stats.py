@@ -26,6 +26,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -36,6 +37,7 @@ from kb_agent.experiments.runner import StageResult, load_results
 from kb_agent.files import read_json
 
 RESAMPLES = 10_000
+CONFIDENCE = 0.95  # of every interval the table shows
 
 
 @dataclass(frozen=True)
@@ -48,9 +50,13 @@ class Estimate:
     mean: float
     mean_ci: tuple[float, float]
 
+    def as_json(self) -> dict:
+        return {"n": self.n, "median": self.median, "median_ci": list(self.median_ci), "mean": self.mean,
+                "mean_ci": list(self.mean_ci)}
+
 
 def bootstrap_ci(values: Iterable[float], statistic: Callable = np.mean, resamples: int = RESAMPLES,
-                 confidence: float = 0.95, seed: int = 0) -> tuple[float, float]:
+                 confidence: float = CONFIDENCE, seed: int = 0) -> tuple[float, float]:
     """The percentile bootstrap interval of ``statistic`` (a numpy reduction taking ``axis``)."""
     data = np.asarray(list(values), dtype=float)
     if data.size == 0:
@@ -137,13 +143,23 @@ def _title(curriculum: Curriculum, config: dict) -> str:
     return f"{Path(curriculum.domain).name}: {stages}\n  budget: {budget}\n  run: {rest}"
 
 
-# metric name -> (value of a stage result, formats of the median and of the mean)
-METRICS: dict[str, tuple[Callable[[StageResult], float], str, str]] = {
-    "env steps to recover": (lambda r: r.env_steps, "{:,.0f}", "{:,.1f}"),
-    "jump-start": (lambda r: r.jump_start, "{:.2f}", "{:.2f}"),  # success before learning (None: not measured)
-    "final evaluation": (lambda r: r.eval_success, "{:.2f}", "{:.2f}"),
-    "planner calls": (lambda r: r.planner_calls, "{:,.0f}", "{:,.1f}"),
-    "wall time (s)": (lambda r: r.wall_time, "{:,.1f}", "{:,.1f}"),
+class Metric(NamedTuple):
+    """A figure of the table: its name there, the value of a stage result it is taken of (None:
+    not measured, e.g. a run from before the metric existed), formats of its median and mean."""
+
+    label: str
+    value: Callable[[StageResult], float | None]
+    median_format: str
+    mean_format: str
+
+
+RECOVER = "env_steps_to_recover"  # over the runs that recovered; the others over every run at the stage
+METRICS: dict[str, Metric] = {  # by key in the JSON document
+    RECOVER: Metric("env steps to recover", lambda r: r.env_steps, "{:,.0f}", "{:,.1f}"),
+    "jump_start": Metric("jump-start", lambda r: r.jump_start, "{:.2f}", "{:.2f}"),  # success before learning
+    "final_evaluation": Metric("final evaluation", lambda r: r.eval_success, "{:.2f}", "{:.2f}"),
+    "planner_calls": Metric("planner calls", lambda r: r.planner_calls, "{:,.0f}", "{:,.1f}"),
+    "wall_time": Metric("wall time (s)", lambda r: r.wall_time, "{:,.1f}", "{:,.1f}"),
 }
 
 
@@ -169,40 +185,96 @@ def success_auc(result: StageResult, horizon: int) -> float:
     return float(np.where(grid < result.env_steps, success, result.eval_success).mean())
 
 
-def table(groups: list[Group], resamples: int = RESAMPLES, seed: int = 0) -> str:
-    """The groups as plain text: a block per curriculum, a section per stage, lines per method."""
-    lines: list[str] = []
+@dataclass(frozen=True)
+class MethodFigures:
+    """One group's lines of the table: each metric's estimate over the runs it is taken over."""
+
+    group: Group
+    estimates: dict[str, Estimate | None]  # by METRICS key, then "success_auc"; None: no run measured it
+    after_curriculum: Estimate | None  # None: not probed (the last stage, or the probes were off)
+
+    def as_json(self) -> dict:
+        g = self.group
+        return {"method": g.method, "seeds": sorted(g.seeds), "recovered": len(g.recovered),
+                "metrics": {key: found and found.as_json() for key, found in self.estimates.items()},
+                "after_curriculum": self.after_curriculum and self.after_curriculum.as_json(),
+                "not_recovered": [{"seed": seed, "env_steps": r.env_steps, "eval_success": r.eval_success}
+                                  for seed, r in sorted(g.unrecovered.items())],
+                "no_record": g.missing}
+
+
+@dataclass(frozen=True)
+class StageFigures:
+    """A section of the table: one stage of one curriculum, a MethodFigures per method."""
+
+    title: str  # the curriculum and its settings, method and seed aside
+    index: int
+    stage: str
+    horizon: int  # the success AUC's H: the most env steps any compared run spent in the stage
+    methods: tuple[MethodFigures, ...]
+
+    def as_json(self) -> dict:
+        return {"curriculum": self.title, "index": self.index, "stage": self.stage, "success_auc_horizon": self.horizon,
+                "methods": [m.as_json() for m in self.methods]}
+
+
+def figures(groups: list[Group], resamples: int = RESAMPLES, seed: int = 0) -> list[StageFigures]:
+    """The groups' figures, a StageFigures per curriculum and stage, in curriculum order."""
+    found = []
     for title in dict.fromkeys(g.title for g in groups):
-        lines += [title, f"  median [95% CI] and mean [95% CI] over seeds (bootstrap, {resamples:,} resamples)"]
         for index in sorted({g.index for g in groups if g.title == title}):
             block = [g for g in groups if g.title == title and g.index == index]
-            lines += ["", f"stage {index}: {block[0].stage}",
-                      f"  {'method':<14}{'':<24}{'n':>5}  {'median [95% CI]':<30}mean [95% CI]"]
             horizon = max((r.env_steps for g in block for r in g.results.values()), default=0)
-            for group in block:
-                lines += _method_lines(group, resamples, seed, horizon)
+            found.append(StageFigures(title, index, block[0].stage, horizon,
+                                      tuple(_method_figures(g, resamples, seed, horizon) for g in block)))
+    return found
+
+
+def _method_figures(group: Group, resamples: int, seed: int, horizon: int) -> MethodFigures:
+    estimates = {}
+    for key, metric in _metrics(horizon).items():
+        over = group.recovered if key == RECOVER else list(group.results.values())
+        values = [v for v in map(metric.value, over) if v is not None]
+        estimates[key] = estimate(values, resamples, seed)
+    return MethodFigures(group, estimates, estimate(group.after_curriculum.values(), resamples, seed))
+
+
+def _metrics(horizon: int) -> dict[str, Metric]:
+    """METRICS, then the success AUC over the stage's first ``horizon`` env steps."""
+    auc = Metric(f"success AUC ({horizon:,})", lambda r: success_auc(r, horizon), "{:.2f}", "{:.2f}")
+    return {**METRICS, "success_auc": auc}
+
+
+def table(groups: list[Group], resamples: int = RESAMPLES, seed: int = 0) -> str:
+    """The groups as plain text: a block per curriculum, a section per stage, lines per method."""
+    stages = figures(groups, resamples, seed)
+    lines: list[str] = []
+    for title in dict.fromkeys(s.title for s in stages):
+        lines += [title, f"  median [95% CI] and mean [95% CI] over seeds (bootstrap, {resamples:,} resamples)"]
+        for section in (s for s in stages if s.title == title):
+            lines += ["", f"stage {section.index}: {section.stage}",
+                      f"  {'method':<14}{'':<24}{'n':>5}  {'median [95% CI]':<30}mean [95% CI]"]
+            for method in section.methods:
+                lines += _method_lines(method, section.horizon)
         lines.append("")
     return "\n".join(lines)
 
 
-def _method_lines(group: Group, resamples: int, seed: int, horizon: int) -> list[str]:
-    seeds = sorted(group.seeds)
+def _method_lines(figures: MethodFigures, horizon: int) -> list[str]:
+    group, seeds = figures.group, sorted(figures.group.seeds)
     lines = [f"  {group.method:<14}{'recovered':<24}{f'{len(group.recovered)}/{len(seeds)}':>5}  of seeds "
              + ", ".join(map(str, seeds))]
-    auc = (f"success AUC ({horizon:,})", (lambda r: success_auc(r, horizon), "{:.2f}", "{:.2f}"))
-    for name, (value, median_format, mean_format) in [*METRICS.items(), auc]:
-        over = group.recovered if name == "env steps to recover" else list(group.results.values())
-        over = [r for r in over if value(r) is not None]  # runs from before a metric existed
-        marked = name + (" *" if name == "env steps to recover" and len(over) < len(seeds) else "")
-        found = estimate([value(r) for r in over], resamples, seed)
+    for key, metric in _metrics(horizon).items():
+        found = figures.estimates[key]
+        marked = metric.label + (" *" if key == RECOVER and (found.n if found else 0) < len(seeds) else "")
         if found is None:
             lines.append(f"  {'':<14}{marked:<24}{0:>5}  -")
             continue
+        median_format, mean_format = metric.median_format, metric.mean_format
         median = f"{median_format.format(found.median)} [{', '.join(map(median_format.format, found.median_ci))}]"
         mean = f"{mean_format.format(found.mean)} [{', '.join(map(mean_format.format, found.mean_ci))}]"
         lines.append(f"  {'':<14}{marked:<24}{found.n:>5}  {median:<28}  {mean}")
-    if group.after_curriculum:
-        found = estimate(group.after_curriculum.values(), resamples, seed)
+    if found := figures.after_curriculum:
         lines.append(f"  {'':<14}{'after the curriculum':<24}{found.n:>5}  {found.median:.2f} "
                      f"[{found.median_ci[0]:.2f}, {found.median_ci[1]:.2f}]{'':<14}  {found.mean:.2f} "
                      f"[{found.mean_ci[0]:.2f}, {found.mean_ci[1]:.2f}]")

@@ -1,14 +1,24 @@
 """`kb-agent bench TARGET --json`: one JSON document on stdout, the progress on stderr, with
 the settings and the numbers the text shows. The numbers are measured, not asserted: each test
 checks that the document holds what was measured, the same the text prints.
+
+One real run of axe_to_break (experiments close it, no RL) is the run directory the targets
+that read runs (here: curriculum) are given.
 """
 
 from __future__ import annotations
 
 import json
 
+import pytest
+
+from kb_agent.agent import QuietReporter
 from kb_agent.cli import main
 from kb_agent.commands.bench import her as bench_her
+from kb_agent.experiments.curriculum import from_novelties
+from kb_agent.experiments.runner import RunConfig, load_results, run_curriculum
+from tests.conftest import POGOSTICK
+
 
 def _parsed(out: str) -> dict:
     """The whole of stdout as one JSON document; NaN or Infinity in it fails the test."""
@@ -16,6 +26,37 @@ def _parsed(out: str) -> dict:
         raise AssertionError(f"{name} in the JSON")
 
     return json.loads(out, parse_constant=refuse)
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    """A real run of axe_to_break (closed by experiments, no RL), its extras off."""
+    path = tmp_path_factory.mktemp("bench") / "run"
+    run_curriculum(from_novelties(POGOSTICK, ["axe_to_break"], with_initial=False),
+                   RunConfig(eval_episodes=2, extras=False), path, reporter=QuietReporter())
+    return path
+
+
+def test_curriculum(run_dir, capsys):
+    options = ["bench", "curriculum", str(run_dir), "--resamples", "100"]
+    assert main([*options, "--json"]) == 0
+    found = _parsed(capsys.readouterr().out)
+    assert set(found) == {"settings", "stages"} and found["settings"]["resamples"] == 100
+    (stage,) = found["stages"]
+    (method,) = stage["methods"]
+    (last,) = load_results(run_dir)
+    recover = method["metrics"]["env_steps_to_recover"]
+    assert (method["method"], method["seeds"], method["recovered"]) == ("infogain", [0], int(last.recovered))
+    assert method["metrics"]["final_evaluation"]["median"] == last.eval_success
+    assert main(options) == 0
+    text = capsys.readouterr().out
+    if last.recovered:
+        assert recover["median"] == last.env_steps
+        assert f"{last.env_steps:,} [{last.env_steps:,}, {last.env_steps:,}]" in text
+    else:
+        assert recover is None and method["not_recovered"][0]["env_steps"] == last.env_steps
+    horizon = stage["success_auc_horizon"]
+    assert f"success AUC ({horizon:,})" in text
 
 
 def _recording(monkeypatch, module, names: list[str]) -> dict:

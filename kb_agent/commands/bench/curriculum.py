@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 
 from kb_agent.commands._args import at_least
+from kb_agent.commands.bench._json import add_json_argument, print_json
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -17,10 +18,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a sweep directory (kb-agent sweep --sweep-dir), or run directories")
     parser.add_argument("--resamples", type=at_least(100), default=10_000, help="bootstrap resamples (default 10000)")
     parser.add_argument("--seed", type=at_least(0), default=0, help="the bootstrap's seed (default 0)")
+    add_json_argument(parser)
 
 
 def run(args: argparse.Namespace) -> int:
-    from kb_agent.experiments.stats import collect, table
+    from kb_agent.experiments.stats import CONFIDENCE, collect, figures, table
 
-    print(table(collect(args.sweep_dirs), resamples=args.resamples, seed=args.seed))
+    groups = collect(args.sweep_dirs)
+    if args.json:
+        print_json({"settings": {"sweep_dirs": args.sweep_dirs, "resamples": args.resamples, "seed": args.seed,
+                                 "confidence": CONFIDENCE},
+                    "stages": [s.as_json() for s in figures(groups, resamples=args.resamples, seed=args.seed)]})
+    else:
+        print(table(groups, resamples=args.resamples, seed=args.seed))
     return 0
