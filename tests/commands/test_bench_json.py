@@ -3,7 +3,7 @@ the settings and the numbers the text shows. The numbers are measured, not asser
 checks that the document holds what was measured, the same the text prints.
 
 One real run of axe_to_break (experiments close it, no RL) is the run directory the targets
-that read runs (here: curriculum) are given.
+that read runs (curriculum, score, refused) are given.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from kb_agent.cli import main
 from kb_agent.commands.bench import her as bench_her
 from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.runner import RunConfig, load_results, run_curriculum
+from kb_agent.experiments.scoring import score_run
 from tests.conftest import POGOSTICK
 
 
@@ -57,6 +58,32 @@ def test_curriculum(run_dir, capsys):
         assert recover is None and method["not_recovered"][0]["env_steps"] == last.env_steps
     horizon = stage["success_auc_horizon"]
     assert f"success AUC ({horizon:,})" in text
+
+
+def test_score(run_dir, capsys):
+    assert main(["bench", "score", str(run_dir), "--json"]) == 0
+    found = _parsed(capsys.readouterr().out)
+    (run,) = found["runs"]
+    (stage,) = run["stages"]
+    (score,) = score_run(run_dir)
+    assert run["run_dir"] == str(run_dir) and stage["stage"] == score.stage == "axe_to_break"
+    assert stage["rules"] == list(score.rules) and stage["matched"] == {k: list(v) for k, v in score.matched.items()}
+    hits, total = stage["pre_recall"]
+    assert (hits, total) == (score.pre_recall.hits, score.pre_recall.total)
+    assert main(["bench", "score", str(run_dir)]) == 0
+    assert f"{hits / total:.2f} ({hits}/{total})" in capsys.readouterr().out
+
+
+def test_refused(run_dir, capsys):
+    options = ["bench", "refused", str(run_dir), "--action", "break", "--maps", "2"]
+    assert main([*options, "--json"]) == 0
+    found = _parsed(capsys.readouterr().out)
+    assert found["settings"] == {"action": "break", "maps": 2, "stage": None}
+    (row,) = found["runs"]
+    assert (row["stage"], row["maps"], len(row["map_seeds"])) == ("axe_to_break", 2, 2)
+    assert row["eval_success"] == load_results(run_dir)[-1].eval_success and 0 <= row["won"] <= 2
+    assert main(options) == 0
+    assert f"{row['won']}/2 ({row['won_share']:.2f})" in capsys.readouterr().out
 
 
 def _recording(monkeypatch, module, names: list[str]) -> dict:

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 
+from kb_agent.commands.bench._json import add_json_argument, print_json
+
 CAPTION = ("P: share of the matched operators' literals true of their rules (side effects and implied "
            "preconditions count as true); R: share of the rules' required literals some matched operator has; "
            "a rule with no operator counts fully against R; *: an earlier novelty's operator revised in the stage")
@@ -14,6 +16,7 @@ CAPTION = ("P: share of the matched operators' literals true of their rules (sid
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("run_dirs", nargs="+", metavar="RUN_DIR",
                         help="run directories (kb-agent run --run-dir, or one of kb-agent bench agent --out)")
+    add_json_argument(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -21,6 +24,9 @@ def run(args: argparse.Namespace) -> int:
     from kb_agent.terminal import console as terminal_console
 
     scored = [(path, score_run(path)) for path in args.run_dirs]  # every directory checked before printing
+    if args.json:
+        print_json({"runs": [{"run_dir": path, "stages": [as_json(s) for s in scores]} for path, scores in scored]})
+        return 0
     console = terminal_console()
     for path, scores in scored:
         console.print(_table(path, scores))
@@ -45,6 +51,22 @@ def _table(path: str, scores: list):
                       str(s.eff_precision), str(s.eff_recall), "\n".join(s.unmatched_rules) or "-",
                       "\n".join(s.unscored) or "-")
     return table
+
+
+def as_json(score) -> dict:
+    """A stage's score as the table and its lines show it: ratios as ``[hits, total]``, each
+    untrue, missing and gap literal as an object."""
+    from kb_agent.experiments.suite import RATIOS
+
+    def literals(found: tuple, who: str) -> list[dict]:
+        return [{who: name, "part": part, "literal": literal} for name, part, literal in found]
+
+    return {"stage": score.stage, "rules": list(score.rules),
+            "matched": {rule: list(ops) for rule, ops in score.matched.items()},
+            **{name: [getattr(score, name).hits, getattr(score, name).total] for name in RATIOS},
+            "unmatched_rules": list(score.unmatched_rules), "unscored": list(score.unscored),
+            "revised": list(score.revised), "untrue": literals(score.untrue, "operator"),
+            "missing": literals(score.missing, "rule"), "gaps": literals(score.gaps, "operator")}
 
 
 def _details(scores: list) -> list[str]:
