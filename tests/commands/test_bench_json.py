@@ -3,12 +3,13 @@ the settings and the numbers the text shows. The numbers are measured, not asser
 checks that the document holds what was measured, the same the text prints.
 
 One real run of axe_to_break (experiments close it, no RL) is the run directory the targets
-that read runs (curriculum, score, refused) are given.
+that read runs (agent, curriculum, score, refused) are given.
 """
 
 from __future__ import annotations
 
 import json
+import shutil
 
 import pytest
 
@@ -19,6 +20,9 @@ from kb_agent.experiments.curriculum import from_novelties
 from kb_agent.experiments.runner import RunConfig, load_results, run_curriculum
 from kb_agent.experiments.scoring import score_run
 from tests.conftest import POGOSTICK
+
+AGENT = ["bench", "agent", "--novelty", "axe_to_break", "--method", "infogain", "--seeds", "1",
+         "--eval-episodes", "2", "--budget", "2000"]
 
 
 def _parsed(out: str) -> dict:
@@ -36,6 +40,35 @@ def run_dir(tmp_path_factory):
     run_curriculum(from_novelties(POGOSTICK, ["axe_to_break"], with_initial=False),
                    RunConfig(eval_episodes=2, extras=False), path, reporter=QuietReporter())
     return path
+
+
+def test_agent(run_dir, tmp_path, monkeypatch, capsys):
+    """The run itself is the module's run copied, not run again: the smallest real `bench agent`
+    (this curriculum, 2 evaluation episodes) took 17 s here (the initial stage, the jump-start,
+    GIF and forgetting probes it keeps on, the planner's start), over this file's budget. What
+    the command prints of the runs it was given is real: the report is written, read back."""
+    def run_curriculum(curriculum, config, path, **kwargs):
+        shutil.copytree(run_dir, path)
+        return load_results(path)
+
+    monkeypatch.setattr("kb_agent.experiments.runner.run_curriculum", run_curriculum)
+    out = tmp_path / "agent"
+    assert main([*AGENT, "--out", str(out), "--json"]) == 0
+    found = _parsed(capsys.readouterr().out)
+    assert set(found) == {"settings", "runs", "summary", "report"}
+    assert found["settings"]["budget"]["total_steps"] == 2000 and found["settings"]["novelties"] == ["axe_to_break"]
+    (run,) = found["runs"]
+    (result,) = load_results(out / "infogain-s0")
+    assert (run["method"], run["seed"]) == ("infogain", 0)
+    assert run["stages"] == [{"stage": "axe_to_break", "env_steps": result.env_steps, "recovered": result.recovered,
+                              "eval_success": result.eval_success}]
+    (summary,) = found["summary"]
+    steps = result.env_steps
+    assert (summary["novelty"], summary["env_steps_median"], summary["runs"]) == ("axe_to_break", steps, 1)
+    shutil.rmtree(out)
+    assert main([*AGENT, "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert f"{steps:,} [{steps:,}-{steps:,}], {summary['recovered']}/1" in text and f"report: {found['report']}" in text
 
 
 def test_curriculum(run_dir, capsys):
