@@ -10,7 +10,6 @@ from the median of the calls after it.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import subprocess
 import tempfile
@@ -18,6 +17,7 @@ import time
 from pathlib import Path
 
 from kb_agent.commands._args import at_least
+from kb_agent.commands.bench._json import add_json_argument, print_json
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "knowledge/NN_stage folder); default: pogostick")
     parser.add_argument("--repeats", type=at_least(1), default=5, help="timed calls of each kind (default: 5)")
     parser.add_argument("--engine", default="enhsp", help="UP engine name (default: enhsp)")
-    parser.add_argument("--json", action="store_true", help="print the measurements as JSON")
+    add_json_argument(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -87,7 +87,7 @@ def _show(folder: Path, search: str, rows: dict[str, dict], as_json: bool) -> No
     for row in rows.values():
         row["speedup_vs_cold"] = cold / row["median"] if cold else None
     if as_json:
-        print(json.dumps({"problem": str(folder), "search": search, "rows": rows}, indent=2))
+        print_json({"problem": str(folder), "search": search, "rows": rows})
         return
     print(f"{folder}: {search or 'default search'}, median of {next(iter(rows.values()))['calls']} calls each")
     print(f"  {'how':38} {'first':>8} {'median':>8} {'min':>8} {'max':>8} {'vs cold':>8}  plan")

@@ -20,13 +20,13 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import statistics
 import sys
 import time
 from pathlib import Path
 
 from kb_agent.commands._args import add_engine_argument, at_least, positive_float
+from kb_agent.commands.bench._json import print_json
 
 OUTCOMES = ("solved", "unsolvable", "timeout", "error")
 
@@ -65,7 +65,10 @@ def run(args: argparse.Namespace) -> int:
               "searches": list(engine.searches), "incomplete": sorted(engine.incomplete),
               "summary": {s: summary([p["runs"][s] for p in problems]) for s in engine.searches},
               "orders": orders(problems, engine.searches, engine.incomplete), "problems": problems}
-    print(json.dumps(report, indent=2) if args.json else "\n".join(table(report)))
+    if args.json:
+        print_json(report)
+    else:
+        print("\n".join(table(report)))
     return 0
 
 

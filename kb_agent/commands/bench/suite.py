@@ -9,7 +9,6 @@ measurement, not an error.
 from __future__ import annotations
 
 import argparse
-import json
 import shlex
 import sys
 from dataclasses import dataclass
@@ -18,6 +17,7 @@ from pathlib import Path
 from kb_agent import version
 from kb_agent.agent.methods import DEFAULT_METHOD, METHODS, LearningBudget
 from kb_agent.commands._args import add_budget_arguments, at_least, budget_of
+from kb_agent.commands.bench._json import print_json
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -54,9 +54,9 @@ def run(args: argparse.Namespace) -> int:
     worlds, each = by_world(rows), by_novelty(rows)
     sheets = [world_sheet(worlds, args), novelty_sheet(each)]
     if args.json:
-        print(json.dumps({"settings": _settings_json(args), "command": command_line(args),
-                          "worlds": [s.as_json() for s in worlds], "novelties": [s.as_json() for s in each],
-                          "runs": [r.as_json() for r in rows]}, indent=1))
+        print_json({"settings": _settings_json(args), "command": command_line(args),
+                    "worlds": [s.as_json() for s in worlds], "novelties": [s.as_json() for s in each],
+                    "runs": [r.as_json() for r in rows]})
     else:
         _print(sheets, rows)
     if args.markdown:
