@@ -160,3 +160,10 @@ def test_her(monkeypatch, capsys):
     for row in found["rows"]:  # the progress lines, on stderr, say the same
         assert row["budget"] == 50 and (f"done: {row['learner']} n=1: greedy {row['greedy_success']:.2f} after "
                                         f"{row['steps']} steps") in captured.err
+
+
+def test_nan_and_infinity_are_written_as_null(capsys):
+    from kb_agent.commands.bench._json import print_json
+
+    print_json({"rate": float("inf"), "rows": [{"mean": float("nan"), "n": 3}], "ci": (float("-inf"), 0.5)})
+    assert _parsed(capsys.readouterr().out) == {"rate": None, "rows": [{"mean": None, "n": 3}], "ci": [None, 0.5]}
