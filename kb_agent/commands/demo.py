@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     results = run_curriculum(curriculum, config, run_dir, reporter=reporter_of(args), resume=True)
     print()
     print_summary(results, read_forgetting(run_dir))
-    out = console(highlight=False)  # the terminal's width (a long list of names folds), a pipe's none
+    out = console(highlight=False)  # the terminal's width (a long list of names wraps), a pipe's none
     for r in results[1:]:
         out.print(f"\nknowledge added by {r.stage}:\n{r.diff}", markup=False)
     from kb_agent.experiments.knowledge_graph import draw_stages
