@@ -171,6 +171,10 @@ class Agent:
             if failure is None:
                 continue
             if not self.kb.operators[failure.operator].enabled:  # a hypothesis the world refuted
+                key = (failure.operator, failure.args, failure.kind, failure.before)
+                misses[key] = misses.get(key, 0) + 1
+                if not learn and misses[key] <= DEFAULTS.luck_retries:
+                    continue  # learning off, as for a current version: a step may fail by chance
                 dropped.add(failure.operator)
                 self.reporter.emit("event", f"{failure.operator}, superseded, does not hold here: dropped")
                 continue

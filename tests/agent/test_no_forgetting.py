@@ -18,7 +18,7 @@ from kb_agent.agent.writeback import Evidence, learn_operator, remodel
 from kb_agent.kb import Atom, FluentRef, Not, Provenance, conjuncts, operator_era
 from kb_agent.pddl import format_domain, round_trip, write
 from kb_agent.world import make_env
-from tests.conftest import POGOSTICK
+from tests.conftest import POGOSTICK, ROOT
 
 
 def test_a_revision_in_a_later_novelty_keeps_the_old_version_beside_the_new(pogostick_kb):
@@ -170,3 +170,20 @@ def test_a_surprise_an_earlier_version_explains_brings_it_back_at_once(tmp_path)
     (tmp_path / "agent.yaml").write_text((POGOSTICK / "agent.yaml").read_text())
     fresh = Agent.from_domain(tmp_path, seed=0)
     assert fresh.kb.operators[kept].enabled and fresh.run_episode(make_env(POGOSTICK), seed=1, learn=False).success
+
+
+def test_learning_off_a_superseded_version_gets_the_allowance_for_chance_a_current_one_gets():
+    """From a real run: the KB six stacked novelties ended with (seed 1; its fence stage fell
+    short, so it holds no executor of RL), back in the world with the axe. No plan with its
+    current operators; the versions of earlier eras are planned with, and one lifted version's
+    step missed once, as a step may by chance: dropped at once, the rest gave no plan, and
+    the final KB scored 0.00 there (20 of 20 maps failed). Learning off, a version tried as a
+    hypothesis is now dropped only past the retries a current one gets."""
+    kb_dir = ROOT / "tests" / "fixtures" / "learned" / "six_novelties"
+    agent = Agent.from_domain(kb_dir, seed=1, reporter=QuietReporter())
+    env = make_env(POGOSTICK, ["axe_to_break"])
+    from kb_agent import seeds
+
+    maps = [seeds.evaluation_episode(1, 1, k) for k in range(2)]  # the run's evaluation maps of that world
+    results = [agent.run_episode(env, seed=seed, learn=False) for seed in maps]
+    assert all(r.success for r in results), [r.events for r in results]
