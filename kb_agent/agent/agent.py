@@ -132,7 +132,8 @@ class Agent:
         operator the world refuses past the retries allowed to chance is set aside for the
         rest of the episode, the versions held in earlier worlds planned with instead. Where
         the current operators give no plan, superseded versions are tried as hypotheses
-        (:meth:`plan_superseded`); one that surprises is dropped for the episode."""
+        (:meth:`plan_superseded`); one whose step fails is dropped for the episode (learning
+        off, past the retries allowed to chance, as for a current version)."""
         session = self.start(env, seed)
         episode_start = session.info  # a gap closed by models must be closed from here too
         result = EpisodeResult(False, 0)
