@@ -29,6 +29,29 @@ class QuietReporter:
         pass
 
 
+class _Repeats:
+    """The plan said last, and how often the very same came again since, with nothing said in
+    between: an evaluation plans the same a hundred times, said once and counted."""
+
+    def __init__(self) -> None:
+        self._last: tuple | None = None
+        self._count = 0
+
+    def again(self, kind: str, payload: Any) -> bool:
+        """Whether this event is the plan said last once more (then counted, not to be said)."""
+        plan = tuple(payload.plan) if kind == "plan" else None
+        if plan is not None and plan == self._last:
+            self._count += 1
+            return True
+        self._last = plan
+        return False
+
+    def said(self) -> str | None:
+        """The line for the repeats counted since the plan was said, once (None: there were none)."""
+        count, self._count = self._count, 0
+        return f"the same plan {count} more time{'s' * (count > 1)}" if count else None
+
+
 class Reporter(QuietReporter):
     """Prints each event as it happens, with a progress bar while a learner runs; not
     ``verbose``, only warnings (on stderr). A plan is one line, cut to the terminal's width
@@ -44,8 +67,7 @@ class Reporter(QuietReporter):
         self.errors = Console(highlight=False, stderr=True)
         self.verbose, self.full_plans = verbose, full_plans
         self._progress = None
-        self._last_plan: tuple | None = None  # the plan printed last, with nothing printed since
-        self._repeats = 0  # how many times it came again since (one line says so, later)
+        self._plans = _Repeats()
 
     def emit(self, kind: str, payload: Any) -> None:
         super().emit(kind, payload)
@@ -53,16 +75,13 @@ class Reporter(QuietReporter):
             self.errors.print(f"[yellow]{kind}[/] {payload}")
         if not self.verbose or (kind == "progress" and not self.console.is_terminal):
             return
-        plan = tuple(payload.plan) if kind == "plan" else None
-        if plan is not None and plan == self._last_plan:
-            self._repeats += 1  # the same plan again (an evaluation's episodes): counted, not printed
+        if self._plans.again(kind, payload):
             return
-        if self._repeats:
-            self.console.print(f"[dim]  the same plan {self._repeats} more time{'s' * (self._repeats > 1)}[/]")
-        self._last_plan, self._repeats = plan, 0
+        if again := self._plans.said():
+            self.console.print(f"[dim]  {again}[/]")
         if kind == "plan":
-            head = f"plan {len(plan)} steps{' (cached)' if payload.cached else ''}: "
-            steps = [str(s) for s in plan]
+            head = f"plan {len(payload.plan)} steps{' (cached)' if payload.cached else ''}: "
+            steps = [str(s) for s in payload.plan]
             line = " ".join(steps) if self.full_plans else fit(steps, self.console.width - len(head))
             self.console.print(f"[bold]{head[:4]}[/]{head[4:]}{line}", soft_wrap=self.full_plans)
         elif kind == "diagnosis":
@@ -115,7 +134,7 @@ class Logged(QuietReporter):
         self.inner, self.events = inner, inner.events  # one list of events, the inner reporter's
         self._clock, self._start, self._lock = time.perf_counter, time.perf_counter(), threading.Lock()
         self._file = open(path, "a", encoding="utf-8")  # noqa: SIM115 (open for the run's life: close())
-        self._last_plan, self._repeats = None, 0
+        self._plans = _Repeats()
         self._write(heading)
 
     def emit(self, kind: str, payload: Any) -> None:
@@ -123,16 +142,13 @@ class Logged(QuietReporter):
         if kind == "progress":
             return
         with self._lock:
-            plan = tuple(payload.plan) if kind == "plan" else None
-            if plan is not None and plan == self._last_plan:
-                self._repeats += 1
+            if self._plans.again(kind, payload):
                 return
-            if self._repeats:
-                self._write(f"the same plan {self._repeats} more time{'s' * (self._repeats > 1)}")
-            self._last_plan, self._repeats = plan, 0
+            if again := self._plans.said():
+                self._write(again)
             if kind == "plan":
-                self._write(f"plan {len(plan)} steps{' (cached)' if payload.cached else ''}: "
-                            + " ".join(str(s) for s in plan))
+                self._write(f"plan {len(payload.plan)} steps{' (cached)' if payload.cached else ''}: "
+                            + " ".join(str(s) for s in payload.plan))
             else:
                 self._write(str(payload).strip("\n") if kind == "message" else f"{kind} {payload}")
 
@@ -150,8 +166,8 @@ class Logged(QuietReporter):
 
     def close(self) -> None:
         with self._lock:
-            if self._repeats:
-                self._write(f"the same plan {self._repeats} more time{'s' * (self._repeats > 1)}")
+            if again := self._plans.said():
+                self._write(again)
             self._file.close()
 
 
