@@ -171,8 +171,8 @@ class Agent:
             failure, start_info = self.execute(session, plan, learn)
             if failure is None:
                 continue
+            key = (failure.operator, failure.args, failure.kind, failure.before)
             if not self.kb.operators[failure.operator].enabled:  # a hypothesis the world refuted
-                key = (failure.operator, failure.args, failure.kind, failure.before)
                 misses[key] = misses.get(key, 0) + 1
                 if not learn and misses[key] <= DEFAULTS.luck_retries:
                     continue  # learning off, as for a current version: a step may fail by chance
@@ -199,7 +199,6 @@ class Agent:
             if learn and (back := self.recall(failure, session.transitions, dropped)):
                 recalled.add(back)
                 continue
-            key = (failure.operator, failure.args, failure.kind, failure.before)
             again = key in seen
             seen.add(key)
             misses[key] = misses.get(key, 0) + 1

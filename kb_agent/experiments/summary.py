@@ -45,10 +45,15 @@ def _episodes(results: list[StageResult]) -> str:
     return "/".join(map(str, counts))
 
 
+def kept(r: StageResult, forgetting: dict[str, float] | None) -> float | None:
+    """The final KB's success in stage ``r``'s world, by ``forgetting.json``'s key for it (None
+    where it was not measured: the last stage is its own world, or the check has not run)."""
+    return (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
+
+
 def kept_here(r: StageResult, forgetting: dict[str, float] | None) -> str:
-    """The final KB's success in stage ``r``'s world ("-" where it was not measured: the last
-    stage is its own world, or the check has not run)."""
-    value = (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
+    """:func:`kept` as a table shows it ("-" where it was not measured)."""
+    value = kept(r, forgetting)
     return "-" if value is None else f"{value:.2f}"
 
 
@@ -63,7 +68,7 @@ def transfer_matrix(results: list[StageResult], forgetting: dict[str, float] | N
         if i + 1 < len(results):
             matrix[i][i + 1] = results[i + 1].jump_start
     for j, r in enumerate(results[:-1]):
-        matrix[-1][j] = (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
+        matrix[-1][j] = kept(r, forgetting)
     return matrix
 
 
@@ -71,7 +76,7 @@ def backward_transfer(results: list[StageResult], forgetting: dict[str, float] |
     """The mean, over the earlier worlds, of the final KB's success there less that stage's own
     evaluation (Lopez-Paz and Ranzato's BWT: 0 is nothing forgotten, below 0 forgetting);
     None until the final KB's check has run."""
-    gaps = [(forgetting or {}).get(f"{r.index:02d}_{r.stage}") for r in results[:-1]]
+    gaps = [kept(r, forgetting) for r in results[:-1]]
     if not gaps or None in gaps:
         return None
     return sum(g - r.eval_success for g, r in zip(gaps, results)) / len(gaps)
