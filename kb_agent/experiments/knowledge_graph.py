@@ -146,6 +146,11 @@ def _changed(graph: nx.DiGraph, before: nx.DiGraph, previous: KnowledgeBase | No
     return new, gone
 
 
+# the drawing's fills, one per role, shared by the nodes and the legend that names them
+FILL = {"thing": "#d9d9d9", "state": "#d5c6e8", "operator": "#9fc5e8", "new thing": "#f4a259",
+        "new operator": "#8fce8f", "gone": "#e06666"}
+
+
 def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None = None, title: str = "",
                    hide: tuple[str, ...] | None = None) -> Path:
     """A PNG of ``kb``'s graph, top to bottom from the raw things: things as circles, entity
@@ -187,10 +192,10 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
 
     def colour(node: str, data: dict) -> str:
         if node in gone:
-            return "#e06666"
+            return FILL["gone"]
         if data["kind"] == "operator":
-            return "#8fce8f" if node in new else "#9fc5e8"
-        return "#f4a259" if node in new else "#d9d9d9" if data["kind"] == "thing" else "#d5c6e8"
+            return FILL["new operator"] if node in new else FILL["operator"]
+        return FILL["new thing"] if node in new else FILL[data["kind"]]
 
     nodes = list(graph.nodes(data=True))
     for kind, shape, size in (("thing", "o", 900), ("state", "D", 500), ("operator", "s", 420)):
@@ -205,7 +210,7 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
         edges_gone = [(u, v) for u, v in edges if u in gone or v in gone]
         nx.draw_networkx_edges(graph, pos, edgelist=[e for e in edges if e not in edges_gone], ax=ax,
                                edge_color=edge_colour, style=style, arrows=True, arrowsize=12, node_size=800)
-        nx.draw_networkx_edges(graph, pos, edgelist=edges_gone, ax=ax, edge_color="#e06666", style="dashed",
+        nx.draw_networkx_edges(graph, pos, edgelist=edges_gone, ax=ax, edge_color=FILL["gone"], style="dashed",
                                arrows=True, arrowsize=12, node_size=800)
     # a thing's name on it; an operator's and a state's beside it, over the edges on a white ground
     things = {n for n, d in nodes if d["kind"] == "thing"}
@@ -220,9 +225,9 @@ def draw_knowledge(kb: KnowledgeBase, path: Path, previous: KnowledgeBase | None
     ax.axis("off")
     marker = lambda shape, face: Line2D([], [], marker=shape, color="none", markerfacecolor=face,  # noqa: E731
                                         markeredgecolor="#555555", markersize=8)
-    legend = [(marker("o", "#d9d9d9"), "thing"), (marker("D", "#d5c6e8"), "entity state"),
-              (marker("s", "#9fc5e8"), "operator"), (marker("o", "#f4a259"), "new thing or state"),
-              (marker("s", "#8fce8f"), "new operator"), (marker("s", "#e06666"), "disabled by this stage")]
+    legend = [(marker("o", FILL["thing"]), "thing"), (marker("D", FILL["state"]), "entity state"),
+              (marker("s", FILL["operator"]), "operator"), (marker("o", FILL["new thing"]), "new thing or state"),
+              (marker("s", FILL["new operator"]), "new operator"), (marker("s", FILL["gone"]), "disabled by this stage")]
     legend += [(Line2D([], [], color=c, linestyle=style), role) for role, (c, style) in styles.items()]
     ax.legend([h for h, _ in legend], [label for _, label in legend], loc="upper center",
               bbox_to_anchor=(0.5, 0.0), ncol=5, fontsize=8, frameon=False)  # below: no node under it
