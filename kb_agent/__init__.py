@@ -4,12 +4,17 @@ The KnowledgeBase (:mod:`kb_agent.kb`) is the centre; planning, the world, the a
 the learners all point at it. Importing this package loads nothing heavy.
 """
 
+import functools
+
 __version__ = "0.1.0"
 
 
+@functools.lru_cache(maxsize=1)
 def version() -> str:
     """kb-agent's version and, in a git checkout of it, the commit (and whether kb_agent/
-    differs from it): what a run log, a report or a benchmark says made its numbers."""
+    differs from it): what a run log, a report or a benchmark says made its numbers. Asked of
+    git once per process (a report of many runs asked it three times a run): the code running
+    is the code imported, whatever is committed since."""
     import subprocess
     from pathlib import Path
 

@@ -230,11 +230,12 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
               reporter: QuietReporter) -> StageResult:
     """Learning episodes (until one succeeds with nothing new to learn, once the novelty has
     shown itself: a gap closed, or versions held in an earlier world led to the goal, planned
-    with where the current operators gave none or brought back by a surprise; then, if RL learned an executor, ``stage.confirm`` more that use it), then
-    evaluation. Every env step of the learning episodes (and of what they learn in) counts
-    for the stage. A novelty that has not shown itself yet (nothing failed, nothing
-    surprised) may on other maps (an obstacle that stood nowhere between the agent and its
-    targets on the first map); the stage's episodes go on."""
+    with where the current operators gave none or brought back by a surprise; then, if RL
+    learned an executor, ``stage.confirm`` more that use it), then evaluation. Every env step
+    of the learning episodes (and of what they learn in) counts for the stage. A novelty that
+    has not shown itself yet (nothing failed, nothing surprised) may on other maps (an
+    obstacle that stood nowhere between the agent and its targets on the first map); the
+    stage's episodes go on."""
     env = StepCounter(env)
     label = stage.label
     agent.enter_novelty(label)
