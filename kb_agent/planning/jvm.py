@@ -107,14 +107,17 @@ TINY_PROBLEM = "(define (problem ready) (:domain ready) (:init) (:goal (ready)))
 
 def _warm_up(engine: _Engine) -> None:
     """One solve of :data:`TINY_PROBLEM`, so that the first real problem does not also pay for
-    loading ENHSP's classes and compiling its reader and search (measurements: docs/planner.md)."""
+    loading ENHSP's classes and compiling its reader and search (measurements: docs/planner.md),
+    by the search the portfolio tries first."""
     import tempfile
+
+    from kb_agent.planning.engines import profile
 
     with tempfile.TemporaryDirectory() as tmp:
         domain, problem = Path(tmp) / "domain.pddl", Path(tmp) / "problem.pddl"
         domain.write_text(TINY_DOMAIN)
         problem.write_text(TINY_PROBLEM)
-        engine.run(["-o", str(domain), "-f", str(problem), "-planner", "sat-hmrph"])
+        engine.run(["-o", str(domain), "-f", str(problem), *profile("enhsp").searches[0].split()])
 
 
 def broken() -> bool:
