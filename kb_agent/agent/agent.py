@@ -22,7 +22,7 @@ from kb_agent.agent.action_models.closing import explains
 from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
-from kb_agent.agent.eras import Trials, chronology, held_elsewhere, hypotheses
+from kb_agent.agent.eras import Refutations, Trials, chronology, held_elsewhere, hypotheses
 from kb_agent.agent.executors import Outcome, Session, Transition, template_match
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.luck import Chance, Luck, Misses
@@ -141,8 +141,14 @@ class Agent:
         misses: dict[tuple, int] = {}  # learning off: how often each failure came
         unlucky = Misses(self.luck)  # misses taken for chance, per step and state
         dropped: set[str] = set()  # superseded versions that surprised in this episode
-        doubted: set[str] = set()  # learning off: current versions the world refused here, set aside
+        # versions whose env actions this world lacks; learning off, current ones are set aside at once
+        absent = self.store.unavailable(self.kb, session.info["action_names"])
+        doubted = set() if learn else {n for n in absent if self.kb.operators[n].enabled}
+        if doubted:  # learning off: current versions the world refused here, set aside
+            self.reporter.emit("event", f"this world has no action for {', '.join(sorted(doubted))}: planning without")
         recalled: set[str] = set()  # superseded versions planned with
+        refuted = Refutations(self.kb, self.store)  # superseded versions this episode's steps contradicted
+        allowed = 0 if learn else DEFAULTS.luck_retries  # contradictions taken for chance
         for _ in range(DEFAULTS.replans if learn else DEFAULTS.eval_replans):
             if session.info["is_success"] or session.done:
                 break
@@ -154,8 +160,9 @@ class Agent:
             if not plan.solved:
                 if self.adopt_unknowns(session.info):
                     continue
+                refuted.read(session.transitions)
                 with self.planner.purpose("evaluation" if not learn else "replan"):
-                    plan = self.plan_superseded(session.state, dropped, current) or plan
+                    plan = self.plan_superseded(session.state, dropped | absent | refuted.beyond(allowed), current) or plan
                 recalled |= {s.operator for s in plan.plan if held_elsewhere(self.kb.operators[s.operator])}
             if not plan.solved:
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
@@ -298,9 +305,12 @@ class Agent:
         is dropped for the episode; planning stays as it was where a plan exists."""
         usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
         kb = self.kb if kb is None else kb
-        for era, names in hypotheses(kb, usable):
+        # the era that last gave a plan first: a world that came back stays back a while, and
+        # a hypothesis that has no plan can cost the planner its whole timeout to say so
+        for era, names in sorted(hypotheses(kb, usable), key=lambda hypothesis: hypothesis[0] != self.trials.worked):
             plan = self.planner.solve(self.trials.with_enabled(kb, names), init=state)
             if plan.solved:
+                self.trials.worked = era
                 self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "
                                    + ", ".join(sorted({s.operator for s in plan.plan} & set(names))))
                 return plan

@@ -12,10 +12,16 @@ reachability in milliseconds where it has no plan.
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
-from kb_agent.kb import KnowledgeBase, Operator, operator_era
+from kb_agent.kb import KnowledgeBase, Operator, State, operator_era
+
+if TYPE_CHECKING:
+    from kb_agent.agent.executors import Transition
+    from kb_agent.agent.store import ExecutorStore
 
 
 def held_elsewhere(op: Operator) -> bool:
@@ -56,6 +62,46 @@ def hypotheses(kb: KnowledgeBase, usable: Callable[[str], bool]) -> list[tuple[s
     return tries
 
 
+class Refutations:
+    """How often each version held in an earlier world was contradicted in one episode: a
+    step whose env action carries the version out where its precondition holds, and after
+    which a fact it changes has another value than it says. Read from the episode's
+    transitions as they come (:meth:`read`); a version contradicted more often than chance
+    allows is not a hypothesis of that episode (the world it held in is not this one)."""
+
+    def __init__(self, kb: KnowledgeBase, store: ExecutorStore) -> None:
+        self.kb, self.store = kb, store
+        self.count: Counter[str] = Counter()
+        self._read = 0
+
+    def read(self, transitions: list[Transition]) -> None:
+        """Count the contradictions in the transitions not read yet."""
+        versions = [name for name, op in self.kb.operators.items() if held_elsewhere(op)]
+        universe = self.kb.universe()
+        for step in transitions[self._read:]:
+            context = sorted({x for atom in step.before.atoms for x in atom.args})
+            for name in versions:
+                op = self.kb.operators[name]
+                if any(op.applicable(args, step.before, universe)
+                       and _contradicts(op.apply(args, step.before, universe), step.before, step.after)
+                       for args in self.store.carries_out(self.kb, name, step.action, context)):
+                    self.count[name] += 1
+        self._read = len(transitions)
+
+    def beyond(self, allowed: int) -> set[str]:
+        """The versions contradicted more than ``allowed`` times."""
+        return {name for name, n in self.count.items() if n > allowed}
+
+
+def _contradicts(predicted: State, before: State, after: State) -> bool:
+    """Whether a fact the prediction changes from ``before`` has another value ``after``."""
+    changed = predicted.atoms ^ before.atoms
+    if any((atom in predicted.atoms) != (atom in after.atoms) for atom in changed):
+        return True
+    return any(after.values.get(ref) != value for ref, value in predicted.values.items()
+               if before.values.get(ref) != value)
+
+
 def _model(op: Operator) -> tuple:
     return op.params, op.precondition, op.effects
 
@@ -68,6 +114,7 @@ class Trials:
 
     def __init__(self) -> None:
         self._made: dict[tuple[int, bool], tuple[Operator, Operator]] = {}  # (id(op), enabled) -> (op, its copy)
+        self.worked: str | None = None  # the era of the hypothesis that last gave a plan
 
     def with_enabled(self, kb: KnowledgeBase, names: list[str], disabled: set[str] = frozenset()) -> KnowledgeBase:
         """A snapshot of ``kb`` with the versions ``names`` enabled and those ``disabled`` not."""

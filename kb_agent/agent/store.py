@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Iterator
 
 from kb_agent.agent.executors import (
-    Executor, LearnedExecutor, Reserve, ScriptedExecutor, groundings, scripted_executors,
+    Executor, LearnedExecutor, Reserve, ScriptedExecutor, groundings, scripted_executors, template_match,
 )
 from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.errors import KBAgentError
@@ -91,15 +91,26 @@ class ExecutorStore:
         the entities in the state's facts (``approach ?from ?to``: ``?from`` is what is faced)."""
         context = sorted({x for atom in state.atoms for x in atom.args})
         for name, op in kb.operators.items():
-            if not op.enabled:
-                continue
-            if op.meta.action is not None:
-                if op.meta.action == action:
-                    yield name, ()
-                continue
-            executor = self.get(name)  # a kept version is carried out as its successor is
-            if executor is not None and len(executor.template) == 1:
-                yield from ((name, args) for args in groundings(op, executor.template[0], action, context))
+            if op.enabled:
+                yield from ((name, args) for args in self.carries_out(kb, name, action, context))
+
+    def carries_out(self, kb: KnowledgeBase, name: str, action: str, context: list[str]) -> Iterator[tuple[str, ...]]:
+        """The arguments with which the one env ``action`` carries out operator ``name`` of
+        ``kb``, enabled or not (``context``: the entities its free parameters range over)."""
+        op = kb.operators[name]
+        if op.meta.action is not None:
+            if op.meta.action == action:
+                yield ()
+            return
+        executor = self.get(name)  # a kept version is carried out as its successor is
+        if executor is not None and len(executor.template) == 1:
+            yield from groundings(op, executor.template[0], action, context)
+
+    def unavailable(self, kb: KnowledgeBase, actions: list[str]) -> set[str]:
+        """The operators of ``kb`` (enabled or not) carried out by env actions of which this
+        world has none of ``actions`` to match: one template entry that names no action."""
+        return {name for name in kb.operators if (executor := self.get(name)) is not None
+                and any(not any(template_match(t, a) is not None for a in actions) for t in executor.template)}
 
     def holding(self, reserve: Reserve, spare: set[str]):
         """What a policy with ``reserve`` holds back in a state: the env actions that carry out,
