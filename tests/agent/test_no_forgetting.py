@@ -187,3 +187,20 @@ def test_learning_off_a_superseded_version_gets_the_allowance_for_chance_a_curre
     maps = [seeds.evaluation_episode(1, 1, k) for k in range(2)]  # the run's evaluation maps of that world
     results = [agent.run_episode(env, seed=seed, learn=False) for seed in maps]
     assert all(r.success for r in results), [r.events for r in results]
+
+
+def test_learning_off_a_version_whose_action_the_world_lacks_is_set_aside_from_the_start():
+    """The same KB back in the world with fire and no rubber tree or scraping (its stage 3):
+    its current plank and rubber operators are carried out by actions this world has none
+    of. Each was tried until refused, and then every earlier era searched, some to the
+    timeout: 0 of 20 maps, 11 s an episode. The env's ``action_names`` say so at the start:
+    they are set aside, and the versions held there planned with."""
+    kb_dir = ROOT / "tests" / "fixtures" / "learned" / "six_novelties"
+    agent = Agent.from_domain(kb_dir, seed=1, reporter=QuietReporter())
+    env = make_env(POGOSTICK, ["axe_to_break", "dynamite", "fire"])
+    lacking = agent.store.unavailable(agent.kb, agent.start(env, 0).info["action_names"])
+    assert {"observed_scrape_1", "observed_scrape_2"} <= lacking and "craft_plank" not in lacking
+    from kb_agent import seeds
+
+    result = agent.run_episode(env, seed=seeds.evaluation_episode(1, 3, 0), learn=False)
+    assert result.success, result.events
