@@ -204,3 +204,25 @@ def test_learning_off_a_version_whose_action_the_world_lacks_is_set_aside_from_t
 
     result = agent.run_episode(env, seed=seeds.evaluation_episode(1, 3, 0), learn=False)
     assert result.success, result.events
+
+
+def test_a_step_that_contradicts_a_superseded_version_counts_against_it():
+    """An env step whose action carries out a version held in an earlier world, where its
+    precondition held, and after which what it says it changes did not change: that
+    version is contradicted there (and not one the step agrees with)."""
+    from kb_agent.agent.eras import Refutations
+    from kb_agent.agent.executors import Transition
+    from kb_agent.kb import State
+
+    kb_dir = ROOT / "tests" / "fixtures" / "learned" / "six_novelties"
+    agent = Agent.from_domain(kb_dir, seed=1, reporter=QuietReporter())
+    assert not agent.kb.operators["craft_plank"].enabled
+    logs, planks = FluentRef("inventory", ("tree_log",)), FluentRef("inventory", ("plank",))
+    before = State(frozenset(), {logs: 1, planks: 0})
+    refuted = Refutations(agent.kb, agent.store)
+    refuted.read([Transition("craft_plank", before, before, False)])
+    assert refuted.beyond(0) == {"craft_plank"}
+    refuted.read([Transition("craft_plank", before, before, False),
+                  Transition("craft_plank", before, State(frozenset(), {logs: 0, planks: 4}), True)])
+    assert refuted.count["craft_plank"] == 1, "a step read before is not read again; one that agrees counts nothing"
+    assert refuted.beyond(1) == set()
