@@ -77,6 +77,7 @@ class Inquiry:
         self._sources: list = []
         self.made: Counter[str] = Counter()  # every experiment made in the agent's life, by kind
         self._refused: list[Refusal] = []  # the steps refused at this impasse where the KB's precondition held
+        self._gone: set[str] = set()  # KB operators with no parameters refused in a plan at this impasse
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
@@ -87,6 +88,7 @@ class Inquiry:
         seen_from, self._unlucky = len(session.transitions), Misses(self.luck)
         # the KB operators that failed here, with their arguments: those groundings go, the rest stands
         self._failing = {failure.operator: [failure.args]} if failure is not None else {}
+        self._gone = set()
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
         self._refused = [r for r in (refusal_of(self.kb, self.store, failure),) if r is not None]
@@ -146,7 +148,9 @@ class Inquiry:
     def models(self, failed: str, provenance: Provenance, failing: dict[str, list[tuple[str, ...]]] | None = None):
         """Rules from all evidence (for a KB action with chance outcomes, where it can work), and a trial KB with
         them and without the failed operator (or, of the lifted ones ``failing`` names, without
-        the groundings that failed; gated where a new thing tells where they work)."""
+        the groundings that failed; gated where a new thing tells where they work); with
+        ``failing`` (at an impasse), without the KB operators with no parameters that the
+        world refused in a plan there too."""
         self.curiosity.label = provenance.novelty
         names = self.detector.names
         # a chance outcome of an action the KB models is a miss to replan on; of one it does
@@ -157,11 +161,14 @@ class Inquiry:
                                families, self._foreseen(families, entities))
         self._spared = {op: scopes for op, args in (failing or {}).items() if (scopes := self._scopes(op, args))}
         self._gates = {op: gate for op in sorted(set(families.values())) if (gate := self._gated(op, families, suspected))}
-        return self.gaps.trial(failed, provenance, self._spared, self._gates, min_support=1, anchored=(names.facing,),
-                               cautious=new & set(self.kb.predicates),
-                               held=(names.selected,), nothing=names.nothing,
-                               actions=[a for a in self.log.actions() if a not in self.log.chance or a in modelled],
-                               by_chance=self.log.chance & modelled, suspected=suspected)
+        rules, trial = self.gaps.trial(failed, provenance, self._spared, self._gates, min_support=1,
+                                       anchored=(names.facing,), cautious=new & set(self.kb.predicates),
+                                       held=(names.selected,), nothing=names.nothing,
+                                       actions=[a for a in self.log.actions() if a not in self.log.chance or a in modelled],
+                                       by_chance=self.log.chance & modelled, suspected=suspected)
+        for name in (self._gone if failing is not None else set()) & set(trial.operators):
+            trial.operators[name] = replace(trial.operators[name], enabled=False)
+        return rules, trial
 
     def _gated(self, operator: str, families: dict[str, str], suspected: dict) -> Gate | None:
         """What a lifted operator needs, learned from a grounding of it that failed: the
@@ -257,6 +264,10 @@ class Inquiry:
                 lucky = not self._count(actions[0], before, not blocked) and actions[0] in self.log.chance
                 if blocked and not lucky and not observed(op) and step.args:
                     self._failing.setdefault(step.operator, []).append(step.args)
+                elif blocked and not lucky and not observed(op):
+                    # its one grounding: planned again, it is the same refusal until the
+                    # experiments' steps run out (the action now does another thing)
+                    self._gone.add(step.operator)
             if failure is not None or session.done:
                 break  # a surprise is evidence: the caller learns from it and plans again
         return session.steps > first_step
