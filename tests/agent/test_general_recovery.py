@@ -104,3 +104,15 @@ def test_an_operator_whose_effects_give_rl_no_goal_is_still_revised_by_experimen
     selecting = [op for op in agent.kb.enabled_operators() if op.meta.action == "select wholemeal"]
     assert selecting and all("(>= (inventory wholemeal) 1)" in format_operator(op) for op in selecting)
     assert agent.run_episode(env, seed=2, learn=False).success
+
+
+def test_swapped_actions_are_learned_with_no_rl(planner):
+    """knead now bakes and bake kneads. The trial KB's plan from the dough the experiments
+    made was the KB's own ``bake``, refused by the world; planned again, it was the same
+    refusal until the experiments' steps ran out (3,051 env steps, RL, not recovered). A KB
+    operator refused so leaves the trial for the rest of the impasse, and each action's
+    new model is learned from its transitions."""
+    agent, env, result = recover(planner, "bakery", "swapped_ovenwork")
+    assert result.success and novel(agent) and all(r.steps == 0 for r in novel(agent))
+    assert result.steps < 200, result.steps
+    assert agent.run_episode(env, seed=1, learn=False).success
