@@ -287,11 +287,14 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
     recovered = rate >= agent.budget.success_threshold
     reporter.emit("message", f"stage {label}: evaluation success {rate:.2f} over {config.eval_episodes} episodes "
                   f"after {env_steps:,} env steps" + ("" if recovered else " (not recovered)"))
-    if not recovered:
-        tried = ", ".join(f"{r.failed_operator}: {r.closed_by} {r.steps:,} steps" for r in records) or "nothing"
-        reporter.emit("warning", f"stage {label} not recovered: evaluation {rate:.2f} is below "
-                      f"{agent.budget.success_threshold}; tried {tried}")
     made = Counter(agent.experiments) - made  # the stage's experiments, by kind
+    if not recovered:
+        tried = [f"{r.failed_operator}: {r.closed_by} {r.steps:,} steps" for r in records]
+        if made:  # experiments that closed nothing leave no record
+            tried.append(f"{sum(made.values())} experiments ("
+                         + ", ".join(f"{n} {kind}" for kind, n in sorted(made.items())) + ")")
+        reporter.emit("warning", f"stage {label} not recovered: evaluation {rate:.2f} is below "
+                      f"{agent.budget.success_threshold}; tried {', '.join(tried) or 'nothing'}")
     result = StageResult(index, label, novelties, config.method, config.seed,
                          sum(r.steps for r in records), sum(r.episodes for r in records),
                          recovered, list(dict.fromkeys(name for r in records for name in r.operators)),
