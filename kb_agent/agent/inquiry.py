@@ -124,14 +124,27 @@ class Inquiry:
             self._run(trial, experiment, session)
             self._meet(session, label, episode_start)
         experiments = sum(self.made.values()) - made_before
+        rules, trial = self.models(failed, provenance, self._failing)  # with what the last steps showed
         if not session.info["is_success"]:
+            # what the experiments used up may be what the goal needs: the models that plan it
+            # from where the episode began and where the operator failed are kept all the same
+            starts = [self.detector.state(episode_start), *([failure.before] if failure is not None else [])]
+            plans = [self.planner.solve(trial, init=state) for state in starts] if experiments else []
+            if plans and all(p.solved for p in plans) and any(observed(trial.operators[s.operator]) for s in plans[0].plan):
+                used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
+                self.reporter.emit("event", f"{experiments} experiments in {session.steps - first} env steps: "
+                                   "their models plan the goal from where the episode began, not from here")
+                return self._record(label, failed, started, used, experiments)
             self.reporter.emit("event", f"experiments: {experiments} in {session.steps - first} env steps left "
                                "the gap open")
             return None
-        rules, trial = self.models(failed, provenance, self._failing)  # with what the last steps showed
         used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
         self.reporter.emit("event", f"{experiments} experiments and the plans they allowed took "
                            f"{session.steps - first} env steps to the goal")
+        return self._record(label, failed, started, used, experiments)
+
+    @staticmethod
+    def _record(label: str, failed: str, started: float, used: list[str], experiments: int) -> LearningRecord:
         return LearningRecord(label, failed or "no plan", None, 0, 0, True, time.perf_counter() - started, [],
                               operators=used, evaluation=float("nan"), closed_by="experiments",
                               experiments=experiments)

@@ -116,3 +116,17 @@ def test_swapped_actions_are_learned_with_no_rl(planner):
     assert result.success and novel(agent) and all(r.steps == 0 for r in novel(agent))
     assert result.steps < 200, result.steps
     assert agent.run_episode(env, seed=1, learn=False).success
+
+
+def test_models_that_plan_from_the_episode_start_are_kept_when_the_experiments_used_up_the_world(planner):
+    """The tap takes 12 planks and 3 sticks, not 4 and 1. The amount search crafts the
+    planks it needs and finds the amounts, but by then the trees it needed are felled: no
+    plan from here, and RL was tried (500 steps, short) before the next episode planned the
+    goal at once with the models. Models that plan it from where the episode began and where
+    the operator failed are kept with no RL."""
+    agent, env, result = recover(planner, "pogostick", "tap_of_twelve")
+    assert novel(agent) and all(r.steps == 0 for r in novel(agent)), [(r.closed_by, r.steps) for r in novel(agent)]
+    tapping = [op for op in learned(agent, novel(agent)) if op.meta.action == "craft_tree_tap"]
+    assert tapping and all("(>= (inventory plank) 12)" in format_operator(op) for op in tapping)
+    assert agent.run_episode(env, seed=1).success and all(r.steps == 0 for r in novel(agent))
+    assert agent.run_episode(env, seed=2, learn=False).success
