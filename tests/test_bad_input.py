@@ -206,7 +206,8 @@ def test_a_torn_metrics_line_and_a_missing_stage_folder_resume(capsys, tmp_path)
     metrics.write_text(lines[0] + "\n" + lines[1][: len(lines[1]) // 2])  # a kill during the append
     assert main(["report", str(run_dir), "--out", str(tmp_path / "r.html")]) == 0
     assert main(quick_run(run_dir, "--resume")) == 0
-    assert [json.loads(x)["stage"] for x in metrics.read_text().splitlines()] == ["initial", "double_logs"]
+    # the stages, then the final KB's check
+    assert [json.loads(x).get("stage") for x in metrics.read_text().splitlines()] == ["initial", "double_logs", None]
     capsys.readouterr()
     shutil.rmtree(run_dir / "knowledge" / "00_initial")  # a middle stage lost: refused, no record is dropped
     before = metrics.read_text()

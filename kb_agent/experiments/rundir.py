@@ -1,5 +1,5 @@
 """A run's directory on disk: ``config.json`` (the run's identity), ``metrics.jsonl`` (a
-:class:`StageResult` per stage) and ``knowledge/NN_<stage>/`` (the KB after the stage, as a
+:class:`StageResult` per stage, then the final KB's check: :func:`after_curriculum`) and ``knowledge/NN_<stage>/`` (the KB after the stage, as a
 domain folder). A stage is on disk whole or not at all, so a killed run resumes from the
 stages finished in order (:func:`finished`). One process at a time writes a run directory
 (:func:`claim` holds its ``lock`` file), and a resume never drops a record: a directory whose
@@ -103,6 +103,8 @@ def load_results(run_dir: Path) -> list[StageResult]:
     adapter, names = TypeAdapter(StageResult), {f.name for f in fields(StageResult)}
     results = []
     for number, data in enumerate(read_records(path), start=1):
+        if isinstance(data, dict) and AFTER in data:
+            continue  # the final KB's check (:func:`after_curriculum`), not a stage
         if not isinstance(data, dict):
             raise SourceError("not a stage record: expected a JSON object", file=str(path), line=number)
         if unknown := sorted(set(data) - names):
@@ -114,6 +116,18 @@ def load_results(run_dir: Path) -> list[StageResult]:
             raise SourceError(f"not a stage record: {first['msg']}", file=str(path), line=number,
                               field=".".join(map(str, first["loc"]))) from None
     return results
+
+
+AFTER = "after_curriculum"  # the key of metrics.jsonl's last record, the final KB's check
+
+
+def after_curriculum(run_dir: Path) -> dict | None:
+    """metrics.jsonl's record of the final KB's check, once made: ``after_curriculum`` (its
+    success, learning off, in each earlier stage's world), ``backward_transfer`` per world
+    (that less the world's own evaluation) and its mean ``bwt``; None before."""
+    path = run_dir / "metrics.jsonl"
+    found = [r for r in read_records(path) if isinstance(r, dict) and AFTER in r] if path.is_file() else []
+    return found[-1] if found else None
 
 
 def finished(run_dir: Path, curriculum: Curriculum, config: RunConfig) -> list[StageResult]:

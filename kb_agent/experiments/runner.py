@@ -35,7 +35,9 @@ from kb_agent.errors import KBAgentError
 from kb_agent.files import append_record
 from kb_agent.experiments.curriculum import Curriculum, Stage
 from kb_agent.experiments.probes import EPISODE_GIF, film_episode, measure_forgetting, probe_success
-from kb_agent.experiments.rundir import StageResult, claim, finished, load_results, save_knowledge, stage_dir
+from kb_agent.experiments.rundir import (
+    AFTER, StageResult, after_curriculum, claim, finished, load_results, save_knowledge, stage_dir,
+)
 
 __all__ = ["RunConfig", "StageResult", "check_run", "identity", "load_results", "run_curriculum", "run_stage",
            "stage_dir"]
@@ -159,6 +161,13 @@ def _run(curriculum: Curriculum, config: RunConfig, run_dir: Path, reporter: Qui
         reporter.emit("message", f"the final KB, learning off, back in each of the {len(results) - 1} earlier worlds")
         with Heartbeat(reporter, "the final KB's check", probes, _Shared()):
             rates = measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, probes)
+        if after_curriculum(run_dir) is None:  # a resumed run that checked before has its record
+            from kb_agent.experiments.summary import backward_transfer  # it reads this module's StageResult
+
+            own = {f"{r.index:02d}_{r.stage}": r.eval_success for r in results}
+            append_record(run_dir / "metrics.jsonl", {AFTER: rates, "backward_transfer": {
+                world: rate - own[world] for world, rate in rates.items() if world in own},
+                "bwt": backward_transfer(results, rates)})
         reporter.emit("message", "the final KB back in each earlier world: "
                       + ", ".join(f"{world} {rate:.2f}" for world, rate in rates.items())
                       + f" ({time.perf_counter() - began:.0f} s)")

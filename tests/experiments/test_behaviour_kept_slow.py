@@ -44,7 +44,7 @@ def test_runs_recorded_before_the_split_are_repeated(tmp_path, name):
                        budget={"total_steps": 20_000, "episode_steps": 40, "action_models": action_models})
     run_curriculum(from_novelties(POGOSTICK, ["axe_to_break", "dynamite"]), config, tmp_path)
     before = [json.loads(line) for line in (BEFORE / name / "metrics.jsonl").read_text().splitlines()]
-    after = [json.loads(line) for line in (tmp_path / "metrics.jsonl").read_text().splitlines()]
+    after = [r for line in (tmp_path / "metrics.jsonl").read_text().splitlines() if "stage" in (r := json.loads(line))]
     assert [_comparable(x) for x in after] == [_comparable(x) for x in before]
     for stage in sorted(p.name for p in (BEFORE / name).iterdir() if p.is_dir()):
         old = parse_domain(Source((BEFORE / name / stage / "domain.pddl").read_text(), "before"))

@@ -26,7 +26,14 @@ def test_run_writes_metrics_knowledge_and_report(tmp_path):
     assert all(r.eval_success == 1.0 for r in results)
     assert [r.jump_start for r in results] == [1.0, 1.0]  # more logs a tree spoils no plan
     lines = (tmp_path / "metrics.jsonl").read_text().splitlines()
-    assert [json.loads(line)["stage"] for line in lines] == ["initial", "double_logs"]
+    assert [json.loads(line).get("stage") for line in lines] == ["initial", "double_logs", None]
+    # the last line is the final KB's check: its success in each earlier world, and the backward transfer
+    assert json.loads(lines[-1]) == {"after_curriculum": {"00_initial": 1.0}, "backward_transfer": {"00_initial": 0.0},
+                                     "bwt": 0.0}
+    assert [r.stage for r in load_results(tmp_path)] == ["initial", "double_logs"]  # stages only
+    again = run_curriculum(CURRICULUM, CONFIG, tmp_path, reporter=QuietReporter())  # resumed: nothing is run again
+    assert [r.stage for r in again] == ["initial", "double_logs"]
+    assert (tmp_path / "metrics.jsonl").read_text().splitlines() == lines  # nor written twice
     knowledge = tmp_path / "knowledge" / "01_double_logs"
     assert {p.name for p in knowledge.iterdir()} >= {"domain.pddl", "problem.pddl", "agent.yaml", "diff.txt",
                                                      "episode.gif"}
@@ -153,7 +160,7 @@ def test_a_stage_whose_evaluation_falls_short_is_not_recovered(tmp_path, capsys)
 
     code = main(["run", str(POGOSTICK), "--novelty", "fence", "--method", "rapid_dqn", "--no-action-models",
                  "--budget", "300", "--episodes", "1", "--eval-episodes", "2", "--run-dir", str(tmp_path), "--quiet"])
-    stage = json.loads((tmp_path / "metrics.jsonl").read_text().splitlines()[-1])
+    stage = json.loads((tmp_path / "metrics.jsonl").read_text().splitlines()[-2])  # the last: the final KB's check
     assert code == 1 and stage["stage"] == "fence"
     assert stage["recovered"] is False and stage["eval_success"] < 0.99
     assert stage["jump_start"] == 0.0  # the KB the stage began with fails on its maps, before any learning

@@ -19,7 +19,7 @@ import subprocess
 import sys
 
 from kb_agent.experiments.curriculum import from_novelties
-from kb_agent.experiments.runner import RunConfig, StageResult, run_curriculum
+from kb_agent.experiments.runner import RunConfig, StageResult, load_results, run_curriculum
 from kb_agent.planning import PlanStatus, backends
 
 CURRICULUM = from_novelties("pogostick", ["axe_to_break"])
@@ -64,7 +64,7 @@ def test_a_busy_machine_and_timed_out_planner_calls_change_nothing(tmp_path, mon
     finally:
         for process in busy:
             process.kill()
-    timeouts = [json.loads(x)["planner_timeouts"] for x in (tmp_path / "busy" / "metrics.jsonl").open()]
+    timeouts = [r.planner_timeouts for r in load_results(tmp_path / "busy")]
     assert tight.given > 0 and sum(timeouts) > 0  # the calls timed out and were made again
     assert _metrics(tmp_path / "busy") == _metrics(tmp_path / "quiet")
     assert _knowledge(tmp_path / "busy") == _knowledge(tmp_path / "quiet")

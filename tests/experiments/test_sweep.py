@@ -38,7 +38,7 @@ def tiny_sweep(tmp_path_factory):
 
 def _metrics(run_dir) -> list[dict]:
     lines = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
-    return [{k: v for k, v in line.items() if k not in StageResult.MACHINE_DEPENDENT} for line in lines]
+    return [{k: v for k, v in line.items() if k not in StageResult.MACHINE_DEPENDENT} for line in lines if "stage" in line]
 
 
 def test_each_run_of_the_grid_has_its_own_directory(tiny_sweep):
