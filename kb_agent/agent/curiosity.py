@@ -20,6 +20,9 @@ probe), not holding another. Actions the KB has no operator for and had from the
 (turning, stepping) are not experimented with: no plan uses them; nor are chance actions
 (their outcomes teach little), but for the failed step's own where something new holds (a
 new entity X removed). A new action never tried is tried once anywhere, new things at hand or not.
+As a last resort, an action on a thing the KB names (``A X``, X an entity) that the agent never
+saw do anything (selecting, where the KB has no operator that selects) is tried in each
+context it was not tried in, as a known one is; bare ones (turning, stepping) are not.
 """
 
 from __future__ import annotations
@@ -69,6 +72,10 @@ class Curiosity:
         marked = self._marked(new, state)
         tried, rates, met, most = self._tried(actions, new, marked)
         ranks = self.ranks(trial, actions, failure)
+        if last_resort:  # an action on a thing, never seen to do anything, may where it was not tried
+            lifted = self.modelled(trial, actions)[1]
+            ranks.update({a: 1 for a in actions if not ranks[a] and a not in lifted and not self.log.effective.get(a)
+                          and any(word in self.kb.entities for word in a.split()[1:])})
         best: Experiment | None = None
         expect = self._predictor(trial)
         for setup, reached in self._reachable(expect, state, actions, new):

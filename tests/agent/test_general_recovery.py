@@ -102,7 +102,9 @@ def test_an_operator_whose_effects_give_rl_no_goal_is_still_revised_by_experimen
     assert result.success and all(r.steps == 0 for r in novel(agent))
     assert agent.run_episode(env, seed=1).success  # a second map: the refusal, learned from
     selecting = [op for op in agent.kb.enabled_operators() if op.meta.action == "select wholemeal"]
-    assert selecting and all("(>= (inventory wholemeal) 1)" in format_operator(op) for op in selecting)
+    # the refusal learned from: a rule with the carried condition (beside narrower ones, each
+    # gated on what was held and faced where the selections the experiments made were seen)
+    assert any("(>= (inventory wholemeal) 1)" in format_operator(op) for op in selecting)
     assert agent.run_episode(env, seed=2, learn=False).success
 
 
@@ -130,3 +132,18 @@ def test_models_that_plan_from_the_episode_start_are_kept_when_the_experiments_u
     assert tapping and all("(>= (inventory plank) 12)" in format_operator(op) for op in tapping)
     assert agent.run_episode(env, seed=1).success and all(r.steps == 0 for r in novel(agent))
     assert agent.run_episode(env, seed=2, learn=False).success
+
+
+def test_a_held_condition_is_found_where_the_kb_has_no_operator_that_selects(planner):
+    """Kneading needs the water selected, and the bakery KB has no operator that selects: the
+    env's ``select X`` actions were never tried, so no experiment held anything (24 of them,
+    then RL). As a last resort an action on a thing, never seen to do anything, is tried
+    where it was not: ``select water`` with water carried shows what it does, and the knead
+    after it what kneading needs."""
+    agent, env, result = recover(planner, "bakery", "water_in_hand")
+    assert result.success and novel(agent) and all(r.steps == 0 for r in novel(agent))
+    kneading = [op for op in learned(agent, novel(agent)) if op.meta.action == "knead"]
+    assert kneading and all("(holding water)" in format_operator(op) for op in kneading)
+    assert not [op for op in learned(agent, novel(agent)) if op.meta.action in ("left", "right", "forward")]
+    assert all(agent.run_episode(env, seed=seed).success for seed in (1, 2))  # the stage's other episodes
+    assert all(r.steps == 0 for r in novel(agent)) and agent.run_episode(env, seed=3, learn=False).success
