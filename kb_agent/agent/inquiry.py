@@ -126,12 +126,10 @@ class Inquiry:
         experiments = sum(self.made.values()) - made_before
         rules, trial = self.models(failed, provenance, self._failing)  # with what the last steps showed
         if not session.info["is_success"]:
-            # what the experiments used up may be what the goal needs (the relaxation cannot
-            # reach it from here): the models that plan it from where the episode began and
-            # where the operator failed are kept all the same
+            # what the experiments used up may be what the goal needs: the models that plan it
+            # from where the episode began and where the operator failed are kept all the same
             starts = [self.detector.state(episode_start), *([failure.before] if failure is not None else [])]
-            used_up = experiments and unreachable(trial, session.state)[0]
-            plans = [self.planner.solve(trial, init=state) for state in starts] if used_up else []
+            plans = [self.planner.solve(trial, init=state) for state in starts] if experiments else []
             if plans and all(p.solved for p in plans) and any(observed(trial.operators[s.operator]) for s in plans[0].plan):
                 used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
                 self.reporter.emit("event", f"{experiments} experiments in {session.steps - first} env steps: "
