@@ -9,8 +9,8 @@ on top of those before (they stack, as in the paper), or takes one in force away
       - novelty: A
       - novelty: B
       - novelty: C
-        episodes: 5        # task episodes the agent learns in (default 3), more while each learns something
-        confirm: 20        # the most of those more; then, if RL learned an executor, episodes it is used in (default 20)
+        episodes: 5        # task episodes the agent may learn in (default 3)
+        confirm: 20        # then, if RL learned an executor, episodes it is used in (default 20)
       - remove: C          # the world of the two before it again
 
 The paper's own is shipped (``kb_agent/data/curricula/paper.yaml``, :func:`default_curriculum`).

@@ -239,9 +239,8 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
               reporter: QuietReporter) -> StageResult:
     """Learning episodes (until one succeeds with nothing new to learn, once the novelty has
     shown itself: a gap closed, or versions held in an earlier world led to the goal, planned
-    with where the current operators gave none or brought back by a surprise; past
-    ``stage.episodes``, while each learns something, up to ``stage.confirm`` more; then, if
-    RL learned an executor, ``stage.confirm`` more that use it), then evaluation. Every env step
+    with where the current operators gave none or brought back by a surprise; then, if RL
+    learned an executor, ``stage.confirm`` more that use it), then evaluation. Every env step
     of the learning episodes (and of what they learn in) counts for the stage. A novelty that
     has not shown itself yet (nothing failed, nothing surprised) may on other maps (an
     obstacle that stood nowhere between the agent and its targets on the first map); the
@@ -266,19 +265,11 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
 
     with Heartbeat(reporter, f"stage {label}", planner, env.counts):
         shown = False  # whether the novelty has shown itself: a gap closed, or a world the KB passed through
-        episode = 0
-        while True:
+        for episode in range(stage.episodes):
             outcome = learn(episode, "learning")
-            episode += 1
             shown = shown or bool(outcome.recalled) or len(agent.records) > first_record
             if outcome.success and not outcome.learned and shown:
                 break
-            # past the stage's episodes, one that learned something is followed by another
-            # (what it learned is put to use, and a gap behind the one it closed shows), up to
-            # ``confirm`` more; one that learned nothing ends them
-            if episode >= stage.episodes and (not outcome.learned or episode >= stage.episodes + stage.confirm):
-                break
-        learned_in = episode  # the learning episodes run; the confirming ones come after them
         # confirming episodes put what was learned to use: a failure in them is learned from (an
         # executor refined where it failed), a surprise that blocks nothing is replanned from, as in
         # evaluation; a world that moves by itself would otherwise have them all to teach
@@ -286,7 +277,7 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
         # The pure-HER baseline's one policy has no plan to be used in, nor anything refined in use;
         # an RL attempt that fell short wrote nothing back, so there is nothing to confirm
         if agent.plans and any(r.closed_by == "rl" and r.operators for r in agent.records[first_record:]):
-            for episode in range(learned_in, learned_in + stage.confirm):
+            for episode in range(stage.episodes, stage.episodes + stage.confirm):
                 learn(episode, "confirming", surprises=False)
         records = agent.records[first_record:]
         env_steps = env.counts.steps
