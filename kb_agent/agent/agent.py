@@ -112,6 +112,7 @@ class Agent:
         what it learns is recorded with it, and its action models start a new era."""
         self.label = label
         self.luck.start(label)
+        self.trials.worked = None  # a new world: no era is known to hold in it
 
     # --- the loop --------------------------------------------------------------------
 
@@ -133,7 +134,10 @@ class Agent:
         rest of the episode, the versions held in earlier worlds planned with instead. Where
         the current operators give no plan, superseded versions are tried as hypotheses
         (:meth:`plan_superseded`); one whose step fails is dropped for the episode (learning
-        off, past the retries allowed to chance, as for a current version)."""
+        off, past the retries allowed to chance, as for a current version), and so is one a
+        step of the episode contradicted (:class:`~kb_agent.agent.eras.Refutations`). Learning
+        off, the operators carried out by env actions this world lacks (its
+        ``info["action_names"]``) are set aside from the first plan."""
         session = self.start(env, seed)
         episode_start = session.info  # a gap closed by models must be closed from here too
         result = EpisodeResult(False, 0)
@@ -147,7 +151,7 @@ class Agent:
         if doubted:  # learning off: current versions the world refused here, set aside
             self.reporter.emit("event", f"this world has no action for {', '.join(sorted(doubted))}: planning without")
         recalled: set[str] = set()  # superseded versions planned with
-        refuted = Refutations(self.kb, self.store)  # superseded versions this episode's steps contradicted
+        refuted = Refutations(self.kb, self.store, self.models.chance)  # versions this episode's steps contradicted
         allowed = 0 if learn else DEFAULTS.luck_retries  # contradictions taken for chance
         for _ in range(DEFAULTS.replans if learn else DEFAULTS.eval_replans):
             if session.info["is_success"] or session.done:
@@ -169,10 +173,12 @@ class Agent:
                 self.reporter.emit("event", result.events[-1])
                 # no plan, or none in time, may be a gap in the KB; an engine that cannot run or
                 # read the problem (unavailable, unsupported, an error) is not, and nothing learned helps
+                records = len(self.records)
                 if learn and plan.status in (PlanStatus.UNSOLVABLE, PlanStatus.TIMEOUT) and \
                         self._recovering(self.recovery.no_plan, self.label, session, episode_start):
-                    result.learned += self.records[-1].operators
-                    continue
+                    result.learned += [name for r in self.records[records:] for name in r.operators]
+                    if all(r.reached for r in self.records[records:]):
+                        continue  # (else its models plan the goal from the start, not from here)
                 break
             self.reporter.emit("plan", plan)
             failure, start_info = self.execute(session, plan, learn)
@@ -224,6 +230,8 @@ class Agent:
                                                  escalate=again):
                 break
             result.learned += [name for r in self.records[records:] for name in r.operators]
+            if any(not r.reached for r in self.records[records:]):
+                break  # its models plan the goal from where the episode began, not from here
         result.success, result.steps = bool(session.info["is_success"]), session.steps
         result.recalled = sorted(recalled - dropped) if result.success else []
         return result
@@ -301,7 +309,8 @@ class Agent:
         """Where the current operators of ``kb`` (None: the agent's; else the agent's with some
         set aside) give no plan (a world the agent passed through may have come back): a plan
         with superseded versions enabled too, as hypotheses, one era's at a time
-        (:func:`~kb_agent.agent.eras.hypotheses`); None when none gives one. One that surprises
+        (:func:`~kb_agent.agent.eras.hypotheses`; the single era that last gave a plan in this
+        novelty first); None when none gives one. One that surprises
         is dropped for the episode; planning stays as it was where a plan exists."""
         usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
         kb = self.kb if kb is None else kb
@@ -310,7 +319,9 @@ class Agent:
         for era, names in sorted(hypotheses(kb, usable), key=lambda hypothesis: hypothesis[0] != self.trials.worked):
             plan = self.planner.solve(self.trials.with_enabled(kb, names), init=state)
             if plan.solved:
-                self.trials.worked = era
+                # "all" gives a plan wherever one era does: first always, it would mix the
+                # eras for good and run the hardest search first
+                self.trials.worked = era if era != "all" else self.trials.worked
                 self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "
                                    + ", ".join(sorted({s.operator for s in plan.plan} & set(names))))
                 return plan

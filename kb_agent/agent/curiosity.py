@@ -63,7 +63,8 @@ class Curiosity:
         As a ``last_resort`` (nothing else is left to try at the impasse), a known action is
         tried in any context it was not seen in since the novelty, whatever the KB predicts
         there and whether or not something new is at hand: the novelty may have changed what
-        it does where the KB was sure (a source that now also gives a new item)."""
+        it does where the KB was sure (a source that now also gives a new item), and so is an
+        action on a thing the KB names that was never seen to do anything."""
         # chance outcomes teach little, but for the failed step's own action where something new
         # holds: blocked where the KB could not say why, it may work with the new thing gone
         focus = self._focus(failure)

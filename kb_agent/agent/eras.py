@@ -67,10 +67,11 @@ class Refutations:
     step whose env action carries the version out where its precondition holds, and after
     which a fact it changes has another value than it says. Read from the episode's
     transitions as they come (:meth:`read`); a version contradicted more often than chance
-    allows is not a hypothesis of that episode (the world it held in is not this one)."""
+    allows is not a hypothesis of that episode (the world it held in is not this one). A step
+    of an action seen to work by chance (``chance``) contradicts nothing."""
 
-    def __init__(self, kb: KnowledgeBase, store: ExecutorStore) -> None:
-        self.kb, self.store = kb, store
+    def __init__(self, kb: KnowledgeBase, store: ExecutorStore, chance: set[str] = frozenset()) -> None:
+        self.kb, self.store, self.chance = kb, store, chance
         self.count: Counter[str] = Counter()
         self._read = 0
 
@@ -79,6 +80,8 @@ class Refutations:
         versions = [name for name, op in self.kb.operators.items() if held_elsewhere(op)]
         universe = self.kb.universe()
         for step in transitions[self._read:]:
+            if step.action in self.chance:
+                continue
             context = sorted({x for atom in step.before.atoms for x in atom.args})
             for name in versions:
                 op = self.kb.operators[name]

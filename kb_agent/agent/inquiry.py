@@ -24,8 +24,10 @@ At an impasse (an operator failed, or no plan exists) the agent, in the episode 
    takes the steps, logs the outcome, and goes back to 1.
 
 It stops when the goal is reached (the rules that explain the steps taken on the way, and
-those a plan from the episode's start uses, join the KB as observed operators), or when its step budget is spent (recovery falls back to the paper's RL, whose
-transitions feed the same models). No rule is ever contradicted by a transition seen: the
+those a plan from the episode's start uses, join the KB as observed operators), or when its step budget is spent: then
+the models join the KB all the same where they plan the goal from where the episode began and
+where the operator failed (the experiments used up what the goal needs; the next episode
+tries them), else recovery falls back to the paper's RL, whose transitions feed the same models. No rule is ever contradicted by a transition seen: the
 covering learner excludes every counter-example.
 """
 
@@ -81,7 +83,10 @@ class Inquiry:
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
-        operators adopted (KB changed), or None when the budget or the episode ran out."""
+        operators adopted (KB changed), or None when the budget or the episode ran out. Where
+        it ran out but the models plan the goal from where the episode began and where the
+        operator failed (what the experiments used up is what the goal needs), they are
+        adopted all the same, in a record that did not reach the goal (``reached`` False)."""
         failed = failure.operator if failure is not None else ""
         provenance, self.curiosity.label = Provenance("observed", label), label
         first, started, made_before = session.steps, time.perf_counter(), sum(self.made.values())
@@ -134,7 +139,7 @@ class Inquiry:
                 used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
                 self.reporter.emit("event", f"{experiments} experiments in {session.steps - first} env steps: "
                                    "their models plan the goal from where the episode began, not from here")
-                return self._record(label, failed, started, used, experiments)
+                return self._record(label, failed, started, used, experiments, reached=False)
             self.reporter.emit("event", f"experiments: {experiments} in {session.steps - first} env steps left "
                                "the gap open")
             return None
@@ -144,8 +149,9 @@ class Inquiry:
         return self._record(label, failed, started, used, experiments)
 
     @staticmethod
-    def _record(label: str, failed: str, started: float, used: list[str], experiments: int) -> LearningRecord:
-        return LearningRecord(label, failed or "no plan", None, 0, 0, True, time.perf_counter() - started, [],
+    def _record(label: str, failed: str, started: float, used: list[str], experiments: int,
+                reached: bool = True) -> LearningRecord:
+        return LearningRecord(label, failed or "no plan", None, 0, 0, reached, time.perf_counter() - started, [],
                               operators=used, evaluation=float("nan"), closed_by="experiments",
                               experiments=experiments)
 

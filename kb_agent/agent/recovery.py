@@ -62,7 +62,8 @@ class Recovery:
 
     def no_plan(self, label: str, session: Session, episode_start: dict) -> bool:
         """No plan exists from where the agent is: say what the planner cannot reach, then
-        (``infogain``) experiment until the goal is reached; False when it is not."""
+        (``infogain``) experiment until the goal is reached (or models that plan it from where
+        the episode began are adopted: :meth:`Inquiry.recover`); False when neither."""
         diagnosis = diagnose_no_plan(self.kb, self.detector, session.info, label, episode_start)
         self.models.follow(self.kb)
         self.reporter.emit("diagnosis", diagnosis)

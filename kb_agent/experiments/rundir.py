@@ -103,7 +103,7 @@ def load_results(run_dir: Path) -> list[StageResult]:
     adapter, names = TypeAdapter(StageResult), {f.name for f in fields(StageResult)}
     results = []
     for number, data in enumerate(read_records(path), start=1):
-        if isinstance(data, dict) and AFTER in data:
+        if isinstance(data, dict) and AFTER in data and "stage" not in data:
             continue  # the final KB's check (:func:`after_curriculum`), not a stage
         if not isinstance(data, dict):
             raise SourceError("not a stage record: expected a JSON object", file=str(path), line=number)

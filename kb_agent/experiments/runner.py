@@ -2,7 +2,7 @@
 (:mod:`kb_agent.experiments.rundir` is the run directory).
 
 A run directory holds ``config.json``; ``metrics.jsonl`` (one line per stage, written
-atomically when the stage ends); ``knowledge/NN_<stage>/`` with the KB as PDDL after that
+atomically when the stage ends, then one of the final KB back in each earlier world); ``knowledge/NN_<stage>/`` with the KB as PDDL after that
 stage, its ``agent.yaml``, the learned executors' checkpoints, the readable diff from the
 stage before and the diagnoses; ``report.html`` (self-contained: its plots are in it); and
 ``lock``, held by the one process writing the directory. Everything a run needs
