@@ -319,7 +319,7 @@ class Agent:
         for era, names in sorted(hypotheses(kb, usable), key=lambda hypothesis: hypothesis[0] != self.trials.worked):
             plan = self.planner.solve(self.trials.with_enabled(kb, names), init=state)
             if plan.solved:
-                # "all" gives a plan wherever one era does: first always, it would mix the
+                # "all" gives a plan wherever one era does: first always, it would join the
                 # eras for good and run the hardest search first
                 self.trials.worked = era if era != "all" else self.trials.worked
                 self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "

@@ -118,6 +118,22 @@ def load_results(run_dir: Path) -> list[StageResult]:
     return results
 
 
+def kept(r: StageResult, forgetting: dict[str, float] | None) -> float | None:
+    """The final KB's success in stage ``r``'s world, by ``forgetting.json``'s key for it (None
+    where it was not measured: the last stage is its own world, or the check has not run)."""
+    return (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
+
+
+def backward_transfer(results: list[StageResult], forgetting: dict[str, float] | None) -> float | None:
+    """The mean, over the earlier worlds, of the final KB's success there less that stage's own
+    evaluation (Lopez-Paz and Ranzato's BWT: 0 is nothing forgotten, below 0 forgetting);
+    None until the final KB's check has run."""
+    gaps = [kept(r, forgetting) for r in results[:-1]]
+    if not gaps or None in gaps:
+        return None
+    return sum(g - r.eval_success for g, r in zip(gaps, results)) / len(gaps)
+
+
 AFTER = "after_curriculum"  # the key of metrics.jsonl's last record, the final KB's check
 
 

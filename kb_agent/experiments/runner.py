@@ -36,7 +36,8 @@ from kb_agent.files import append_record
 from kb_agent.experiments.curriculum import Curriculum, Stage
 from kb_agent.experiments.probes import EPISODE_GIF, film_episode, measure_forgetting, probe_success
 from kb_agent.experiments.rundir import (
-    AFTER, StageResult, after_curriculum, claim, finished, load_results, save_knowledge, stage_dir,
+    AFTER, StageResult, after_curriculum, backward_transfer, claim, finished, load_results, save_knowledge,
+    stage_dir,
 )
 
 __all__ = ["RunConfig", "StageResult", "check_run", "identity", "load_results", "run_curriculum", "run_stage",
@@ -162,8 +163,6 @@ def _run(curriculum: Curriculum, config: RunConfig, run_dir: Path, reporter: Qui
         with Heartbeat(reporter, "the final KB's check", probes, _Shared()):
             rates = measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, probes)
         if after_curriculum(run_dir) is None:  # a resumed run that checked before has its record
-            from kb_agent.experiments.summary import backward_transfer  # it reads this module's StageResult
-
             own = {f"{r.index:02d}_{r.stage}": r.eval_success for r in results}
             append_record(run_dir / "metrics.jsonl", {AFTER: rates, "backward_transfer": {
                 world: rate - own[world] for world, rate in rates.items() if world in own},

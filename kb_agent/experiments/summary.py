@@ -3,6 +3,7 @@ operators listed under it (the HTML page of runs: :mod:`report`)."""
 
 from __future__ import annotations
 
+from kb_agent.experiments.rundir import backward_transfer, kept
 from kb_agent.experiments.runner import StageResult
 
 
@@ -45,12 +46,6 @@ def _episodes(results: list[StageResult]) -> str:
     return "/".join(map(str, counts))
 
 
-def kept(r: StageResult, forgetting: dict[str, float] | None) -> float | None:
-    """The final KB's success in stage ``r``'s world, by ``forgetting.json``'s key for it (None
-    where it was not measured: the last stage is its own world, or the check has not run)."""
-    return (forgetting or {}).get(f"{r.index:02d}_{r.stage}")
-
-
 def kept_here(r: StageResult, forgetting: dict[str, float] | None) -> str:
     """:func:`kept` as a table shows it ("-" where it was not measured)."""
     value = kept(r, forgetting)
@@ -70,16 +65,6 @@ def transfer_matrix(results: list[StageResult], forgetting: dict[str, float] | N
     for j, r in enumerate(results[:-1]):
         matrix[-1][j] = kept(r, forgetting)
     return matrix
-
-
-def backward_transfer(results: list[StageResult], forgetting: dict[str, float] | None) -> float | None:
-    """The mean, over the earlier worlds, of the final KB's success there less that stage's own
-    evaluation (Lopez-Paz and Ranzato's BWT: 0 is nothing forgotten, below 0 forgetting);
-    None until the final KB's check has run."""
-    gaps = [kept(r, forgetting) for r in results[:-1]]
-    if not gaps or None in gaps:
-        return None
-    return sum(g - r.eval_success for g, r in zip(gaps, results)) / len(gaps)
 
 
 def learned_once(r: StageResult) -> str:
