@@ -72,11 +72,7 @@ class Curiosity:
         new = self.new()
         marked = self._marked(new, state)
         tried, rates, met, most = self._tried(actions, new, marked)
-        ranks = self.ranks(trial, actions, failure)
-        if last_resort:  # an action on a thing, never seen to do anything, may where it was not tried
-            lifted = self.modelled(trial, actions)[1]
-            ranks.update({a: 1 for a in actions if not ranks[a] and a not in lifted and not self.log.effective.get(a)
-                          and any(word in self.kb.entities for word in a.split()[1:])})
+        ranks = self.ranks(trial, actions, failure, last_resort)
         best: Experiment | None = None
         expect = self._predictor(trial)
         for setup, reached in self._reachable(expect, state, actions, new):
@@ -111,9 +107,11 @@ class Curiosity:
                     best = Experiment(setup, action, score)
         return best
 
-    def ranks(self, trial: KnowledgeBase, actions: list[str], failure: Failure | None) -> dict[str, int]:
+    def ranks(self, trial: KnowledgeBase, actions: list[str], failure: Failure | None,
+              last_resort: bool = False) -> dict[str, int]:
         """Per action, 3: the failed operator's action; 2: a new action; 1: a known action
-        with a model written before the novelty; 0: not experimented with (a lifted model
+        with a model written before the novelty (as a ``last_resort``, also one on a thing the
+        KB names, ``A X``, never seen to do anything); 0: not experimented with (a lifted model
         covers new entities too; an action no operator uses since the start)."""
         focus, new = self._focus(failure), self.new()
         modelled, lifted = self.modelled(trial, actions)
@@ -125,7 +123,11 @@ class Curiosity:
                 return 0
             if is_new_action(self.kb, action, new):
                 return 2
-            return 1 if action in modelled else 0
+            if action in modelled:
+                return 1
+            # it may do something where it was not tried
+            untried = not self.log.effective.get(action) and any(w in self.kb.entities for w in action.split()[1:])
+            return 1 if last_resort and untried else 0
         return {a: rank(a) for a in actions}
 
     def context(self, state: State, new: set[str] = frozenset()) -> tuple:
