@@ -103,7 +103,7 @@ def load_results(run_dir: Path) -> list[StageResult]:
     adapter, names = TypeAdapter(StageResult), {f.name for f in fields(StageResult)}
     results = []
     for number, data in enumerate(read_records(path), start=1):
-        if isinstance(data, dict) and AFTER in data and "stage" not in data:
+        if is_after(data):
             continue  # the final KB's check (:func:`after_curriculum`), not a stage
         if not isinstance(data, dict):
             raise SourceError("not a stage record: expected a JSON object", file=str(path), line=number)
@@ -137,12 +137,23 @@ def backward_transfer(results: list[StageResult], forgetting: dict[str, float] |
 AFTER = "after_curriculum"  # the key of metrics.jsonl's last record, the final KB's check
 
 
-def after_curriculum(run_dir: Path) -> dict | None:
-    """metrics.jsonl's record of the final KB's check, once made: ``after_curriculum`` (its
+def is_after(record) -> bool:
+    """Whether a metrics.jsonl record is the final KB's check, not a stage's."""
+    return isinstance(record, dict) and AFTER in record and "stage" not in record
+
+
+def after_record(results: list[StageResult], rates: dict[str, float]) -> dict:
+    """The final KB's check as metrics.jsonl keeps it: ``after_curriculum`` (``rates``, its
     success, learning off, in each earlier stage's world), ``backward_transfer`` per world
-    (that less the world's own evaluation) and its mean ``bwt``; None before."""
+    (that less the world's own evaluation) and its mean ``bwt``."""
+    per_world = {f"{r.index:02d}_{r.stage}": k - r.eval_success for r in results if (k := kept(r, rates)) is not None}
+    return {AFTER: rates, "backward_transfer": per_world, "bwt": backward_transfer(results, rates)}
+
+
+def after_curriculum(run_dir: Path) -> dict | None:
+    """metrics.jsonl's record of the final KB's check (:func:`after_record`), once made; None before."""
     path = run_dir / "metrics.jsonl"
-    found = [r for r in read_records(path) if isinstance(r, dict) and AFTER in r] if path.is_file() else []
+    found = [r for r in read_records(path) if is_after(r)] if path.is_file() else []
     return found[-1] if found else None
 
 

@@ -36,8 +36,7 @@ from kb_agent.files import append_record
 from kb_agent.experiments.curriculum import Curriculum, Stage
 from kb_agent.experiments.probes import EPISODE_GIF, film_episode, measure_forgetting, probe_success
 from kb_agent.experiments.rundir import (
-    AFTER, StageResult, after_curriculum, backward_transfer, claim, finished, load_results, save_knowledge,
-    stage_dir,
+    StageResult, after_curriculum, after_record, claim, finished, load_results, save_knowledge, stage_dir,
 )
 
 __all__ = ["RunConfig", "StageResult", "check_run", "identity", "load_results", "run_curriculum", "run_stage",
@@ -163,10 +162,7 @@ def _run(curriculum: Curriculum, config: RunConfig, run_dir: Path, reporter: Qui
         with Heartbeat(reporter, "the final KB's check", probes, _Shared()):
             rates = measure_forgetting(run_dir, stage_dir(run_dir, last.index, last.stage), curriculum, config, probes)
         if after_curriculum(run_dir) is None:  # a resumed run that checked before has its record
-            own = {f"{r.index:02d}_{r.stage}": r.eval_success for r in results}
-            append_record(run_dir / "metrics.jsonl", {AFTER: rates, "backward_transfer": {
-                world: rate - own[world] for world, rate in rates.items() if world in own},
-                "bwt": backward_transfer(results, rates)})
+            append_record(run_dir / "metrics.jsonl", after_record(results, rates))
         reporter.emit("message", "the final KB back in each earlier world: "
                       + ", ".join(f"{world} {rate:.2f}" for world, rate in rates.items())
                       + f" ({time.perf_counter() - began:.0f} s)")

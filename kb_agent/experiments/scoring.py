@@ -33,7 +33,7 @@ from pathlib import Path
 from kb_agent.agent.spec import load_agent_spec
 from kb_agent.errors import KBAgentError, SourceError
 from kb_agent.experiments.literals import LearnedLiterals, RuleTruth, learned_literals, rule_truth
-from kb_agent.experiments.rundir import AFTER
+from kb_agent.experiments.rundir import is_after
 from kb_agent.files import read_json, read_records
 from kb_agent.kb import KnowledgeBase, Operator
 from kb_agent.resources import domain_dir
@@ -165,7 +165,7 @@ def _run_records(run_dir: Path) -> tuple[list[dict], str]:
     try:
         domain = read_json(config)["curriculum"]["domain"]
         records = [{key: r[key] for key in ("index", "stage", "novelties")} for r in read_records(metrics)
-                   if not (isinstance(r, dict) and AFTER in r)]
+                   if not is_after(r)]
     except (KeyError, TypeError) as err:
         raise SourceError(f"not a run's config.json and metrics.jsonl ({type(err).__name__}: {err})",
                           file=str(run_dir)) from None
