@@ -23,7 +23,7 @@ from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
 from kb_agent.agent.eras import Refutations, Trials, chronology, held_elsewhere, hypotheses
-from kb_agent.agent.executors import Outcome, Session, Transition, template_match
+from kb_agent.agent.executors import Outcome, Session, Transition, names_an_action
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.luck import Chance, Luck, Misses
 from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method
@@ -251,7 +251,7 @@ class Agent:
                                             provenance=Provenance("observed", self.label)))
         for name, templates in self.spec.executors.items():
             for template in templates:
-                if not any(template_match(template, a) is not None for a in info["action_names"]):
+                if not names_an_action(template, info["action_names"]):
                     raise KBAgentError(f"agent.yaml [executors.{name}]: {template!r} names no action of the "
                                        f"world; its actions are {', '.join(info['action_names'])}")
 

@@ -17,10 +17,10 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
+from kb_agent.agent.executors import Transition, entities_in
 from kb_agent.kb import KnowledgeBase, Operator, State, operator_era
 
 if TYPE_CHECKING:
-    from kb_agent.agent.executors import Transition
     from kb_agent.agent.store import ExecutorStore
 
 
@@ -82,7 +82,7 @@ class Refutations:
         for step in transitions[self._read:]:
             if step.action in self.chance:
                 continue
-            context = sorted({x for atom in step.before.atoms for x in atom.args})
+            context = entities_in(step.before)
             for name in versions:
                 op = self.kb.operators[name]
                 if any(op.applicable(args, step.before, universe)

@@ -338,6 +338,17 @@ def lifted_template(executor) -> str | None:
     return None
 
 
+def names_an_action(template: str, actions: list[str]) -> bool:
+    """Whether ``template`` names one of the env ``actions`` (under some parameter values)."""
+    return any(template_match(template, a) is not None for a in actions)
+
+
+def entities_in(state: State) -> list[str]:
+    """The entities a state's facts name, sorted: where the free parameters of a template's
+    :func:`groundings` range."""
+    return sorted({x for atom in state.atoms for x in atom.args})
+
+
 def groundings(op: Operator, template: str, action: str, context: list[str]) -> Iterator[tuple[str, ...]]:
     """Arguments of ``op`` under which ``template`` names ``action``: parameters the template
     shows are read off the action, the others range over ``context``."""

@@ -45,7 +45,7 @@ from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import diagnose
 from kb_agent.agent.executors import (
-    ScriptedExecutor, Session, groundings, lifted_template, template_match, template_params,
+    ScriptedExecutor, Session, entities_in, groundings, lifted_template, template_match, template_params,
 )
 from kb_agent.agent.luck import Luck, Misses
 from kb_agent.agent.methods import LearningBudget
@@ -221,8 +221,8 @@ class Inquiry:
             if families.get(action) not in known:
                 return False
             op, template = known[families[action]]
-            context = sorted({x for atom in state.atoms for x in atom.args})
-            return not any(op.applicable(args, state, universe) for args in groundings(op, template, action, context))
+            return not any(op.applicable(args, state, universe)
+                           for args in groundings(op, template, action, entities_in(state)))
         return foreseen
 
     def _families(self) -> dict[str, str]:

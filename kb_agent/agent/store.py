@@ -15,7 +15,8 @@ from pathlib import Path
 from typing import Iterator
 
 from kb_agent.agent.executors import (
-    Executor, LearnedExecutor, Reserve, ScriptedExecutor, groundings, scripted_executors, template_match,
+    Executor, LearnedExecutor, Reserve, ScriptedExecutor, entities_in, groundings, names_an_action,
+    scripted_executors,
 )
 from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.errors import KBAgentError
@@ -89,7 +90,7 @@ class ExecutorStore:
         ``action`` carries out, with their arguments: an observed operator by the action it
         models, a scripted one by its single-action template, whose free parameters range over
         the entities in the state's facts (``approach ?from ?to``: ``?from`` is what is faced)."""
-        context = sorted({x for atom in state.atoms for x in atom.args})
+        context = entities_in(state)
         for name, op in kb.operators.items():
             if op.enabled:
                 yield from ((name, args) for args in self.carries_out(kb, name, action, context))
@@ -110,7 +111,7 @@ class ExecutorStore:
         """The operators of ``kb`` (enabled or not) carried out by env actions of which this
         world has none of ``actions`` to match: one template entry that names no action."""
         return {name for name in kb.operators if (executor := self.get(name)) is not None
-                and any(not any(template_match(t, a) is not None for a in actions) for t in executor.template)}
+                and not all(names_an_action(t, actions) for t in executor.template)}
 
     def holding(self, reserve: Reserve, spare: set[str]):
         """What a policy with ``reserve`` holds back in a state: the env actions that carry out,
