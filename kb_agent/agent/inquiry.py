@@ -129,8 +129,10 @@ class Inquiry:
             self._run(trial, experiment, session)
             self._meet(session, label, episode_start)
         experiments = sum(self.made.values()) - made_before
-        rules, trial = self.models(failed, provenance, self._failing)  # with what the last steps showed
-        if not session.info["is_success"]:
+        reached = session.info["is_success"]
+        if reached or experiments:
+            rules, trial = self.models(failed, provenance, self._failing)  # with what the last steps showed
+        if not reached:
             # what the experiments used up may be what the goal needs: the models that plan it
             # from where the episode began and where the operator failed are kept all the same
             starts = [self.detector.state(episode_start), *([failure.before] if failure is not None else [])]
