@@ -86,7 +86,13 @@ class Inquiry:
         operators adopted (KB changed), or None when the budget or the episode ran out. Where
         it ran out but the models plan the goal from where the episode began and where the
         operator failed (what the experiments used up is what the goal needs), they are
-        adopted all the same, in a record that did not reach the goal (``reached`` False)."""
+        adopted all the same, in a record that did not reach the goal (``reached`` False).
+        The planner is hurried meanwhile (:meth:`Planner.hurried`): a plan that does not come
+        within its timeout is no plan yet, and the experiments go on."""
+        with self.planner.hurried():
+            return self._recover(label, failure, session, episode_start)
+
+    def _recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         failed = failure.operator if failure is not None else ""
         provenance, self.curiosity.label = Provenance("observed", label), label
         first, started, made_before = session.steps, time.perf_counter(), sum(self.made.values())

@@ -82,6 +82,8 @@ class Planner:
         # cache, which holds answers only
         self.retry_timeouts = retry_timeouts
         self._timed_out: set[str] = set()
+        self._hurried = False  # inside hurried(): no patience
+        self._timed_out_hurried: set[str] = set()  # problems that timed out there, at the timeout
         self._projecting: set[str] = set()  # domains whose projection answered where they timed out
         self.recorder = ProblemRecorder.from_environment()
 
@@ -98,6 +100,19 @@ class Planner:
             yield
         finally:
             self._purpose = before
+
+    @contextmanager
+    def hurried(self) -> Iterator[None]:
+        """Inside, a problem that no search answers within the timeout is a timeout (the
+        patience is not waited out), and one that timed out so times out again without a run.
+        For a caller to whom "no plan yet" is an answer: at an impasse the experiments go on,
+        and what they teach changes the problem. Outside, such a problem is searched again
+        with the patience."""
+        before, self._hurried = self._hurried, True
+        try:
+            yield
+        finally:
+            self._hurried = before
 
     def solve(self, kb: KnowledgeBase, init: State | None = None) -> PlanResult:
         """A plan for the KB's task, from ``init`` when given (the KB is not changed). A metric
@@ -146,7 +161,7 @@ class Planner:
         cached = self.cache.get(key)
         if cached is not None:
             return replace(cached, seconds=0.0, cached=True)
-        if key in self._timed_out:
+        if key in self._timed_out or (self._hurried and key in self._timed_out_hurried):
             return PlanResult(PlanStatus.TIMEOUT, (), self.engine, 0.0, "timed out before on this problem", cached=True)
         reason = refute() if refute is not None else None
         if reason is not None:
@@ -157,7 +172,9 @@ class Planner:
             result = self._run(domain, problem, kb, alternative)
             if result.solved and finish is not None:
                 result = finish(result)
-        if result.status is PlanStatus.TIMEOUT and not self.retry_timeouts:
+        if result.status is PlanStatus.TIMEOUT and self._hurried:
+            self._timed_out_hurried.add(key)
+        elif result.status is PlanStatus.TIMEOUT and not self.retry_timeouts:
             self._timed_out.add(key)
         if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
             self.cache.put(key, result)
@@ -214,8 +231,9 @@ class Planner:
             status, steps, message = self._engine(domain, problem, limit, search)
             if status is not PlanStatus.TIMEOUT:
                 break
-        while status is PlanStatus.TIMEOUT and limit < self.patience:  # then the first, with more time
-            limit = min(2 * limit, self.patience)
+        patience = self.timeout if self._hurried else self.patience
+        while status is PlanStatus.TIMEOUT and limit < patience:  # then the first, with more time
+            limit = min(2 * limit, patience)
             status, steps, message = self._engine(domain, problem, limit, portfolio[0])
         if status is PlanStatus.TIMEOUT and alternative is not None and not asked:
             found = alternative()
