@@ -1,4 +1,4 @@
-"""Role experiments: a known operator tried with a new entity in the place of one that is gone.
+"""Role experiments: a known operator tried with another entity in the place of one that is gone.
 
 When a novelty moves a role (a station X gone, a new entity Y doing X's part), no
 plan exists, and no single action facing the new entity teaches anything while the things
@@ -8,8 +8,9 @@ context is the operator's precondition with the gone entity replaced by the new 
 with the planner (the KB's own operators gather what it needs); there the operator's action
 is tried once, and its outcome, like every step, is evidence for the action models.
 
-An entity is *gone* when the world counts none of it where the KB's operators need it; a new
-entity is a candidate while the world counts some. An item plays a role too: one an operator
+An entity is *gone* when the world counts none of it where the KB's operators need it; any
+other entity the world counts some of is a candidate, the new ones first (a role may also move
+onto an entity the KB knew). An item plays a role too: one an operator
 consumes that none is carried of and nothing can make any more (its maker now makes a new
 item, say), with a new item carried in its place. Nothing here knows any entity's name.
 """
@@ -52,14 +53,18 @@ def role_probes(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[
     or, with ``reached`` (the facts the relaxation reaches, :func:`~kb_agent.kb.reachability.reached`),
     an item none is carried of and no operator can make any more, named in a count of the
     ``inventory`` fluent (what an operator consumes: a new item made in its place). Present is
-    a new entity the world counts some of, or, for an item, one carried."""
+    an entity the world counts some of (the new ones first, then those of the domain file), or,
+    for an item, a new one carried."""
     count = {ref.args[0]: v for ref, v in state.values.items() if ref.fluent == world and ref.args}
     held = {ref.args[0]: v for ref, v in state.values.items() if ref.fluent == inventory and ref.args}
     initial = {e for e, ent in kb.entities.items() if ent.provenance == INITIAL}
     gone = {e for e in initial if count.get(e, 1) == 0}
     spent = {e for e in initial if held.get(e, 0) <= 0 and f"({inventory} {e}) up" not in reached} \
         if reached is not None and inventory else set()
-    stands = sorted(e for e in new if count.get(e, 0) > 0)
+    # a new entity first; then one the KB knew, which may have taken the part on (nothing new
+    # need come with a moved role)
+    stands = [*sorted(e for e in new if count.get(e, 0) > 0),
+              *sorted(e for e in initial - gone - set(new) if count.get(e, 0) > 0)]
     carried = sorted(e for e in new if held.get(e, 0) > 0)
     probes = []
     for name, op in kb.operators.items():

@@ -147,3 +147,14 @@ def test_a_held_condition_is_found_where_the_kb_has_no_operator_that_selects(pla
     assert not [op for op in learned(agent, novel(agent)) if op.meta.action in ("left", "right", "forward")]
     assert all(agent.run_episode(env, seed=seed).success for seed in (1, 2))  # the stage's other episodes
     assert all(r.steps == 0 for r in novel(agent)) and agent.run_episode(env, seed=3, learn=False).success
+
+
+def test_a_role_moved_onto_an_entity_the_kb_knew_is_found_with_no_rl(planner):
+    """No crafting table, nothing new on the map, and the trader is where the pogo stick is put
+    together: no plan from the start, and the role experiments try the operator facing each
+    entity the world has (nothing new came), the trader among them."""
+    agent, env, result = recover(planner, "trading", "trader_assembles")
+    assert result.success and novel(agent) and all(r.steps == 0 for r in novel(agent))
+    crafted = [op for op in learned(agent, novel(agent)) if op.meta.action == "craft_pogo_stick"]
+    assert crafted and all("(facing trader)" in format_operator(op) for op in crafted)
+    assert agent.run_episode(env, seed=1, learn=False).success
