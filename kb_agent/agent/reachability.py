@@ -1,9 +1,11 @@
 """What the planner cannot reach: the diagnosis's view of the KB's relaxed reachability.
 
 When no plan exists, the diagnosis names the goal facts no enabled operator can make true
-from the current state, and the *roots*: facts some operator on the way to them needs that
-no enabled operator produces at all (a role that moved to an entity the KB does not know,
-an item whose only source is gone). The relaxation is :mod:`kb_agent.kb.reachability`'s, so
+from the current state, and the *roots*: facts that no enabled operator produces at all, met
+going back from the goal through facts not reached (an operator that would give one lacks
+something; a need already reached blocks nothing). Where some roots alone would let the goal
+be reached, only those are named: a role that moved to an entity the KB does not know, an
+item whose only source is gone. The relaxation is :mod:`kb_agent.kb.reachability`'s, so
 what it calls unreachable is unreachable for the real planner too.
 """
 
@@ -24,12 +26,21 @@ def unreachable(kb: KnowledgeBase, state: State) -> tuple[list[str], list[str]]:
         graph.add_edges_from((op.key, f) for f in op.gives)
     facts = reached(ground, state)
     missing = [f for f, _ in missing_goals(kb, state, facts)]
+    # back from each missing fact through what is not reached only: an operator that gives it
+    # lacks some need, and a need already reached blocks nothing
     roots: set[str] = set()
-    for fact in missing:
-        if fact not in graph:
+    seen, todo = set(missing), list(missing)
+    while todo:
+        fact = todo.pop()
+        makers = list(graph.predecessors(fact)) if fact in graph else []
+        if not makers:
             roots.add(fact)
-            continue
-        for node in nx.ancestors(graph, fact) | {fact}:
-            if isinstance(node, str) and node not in facts and not any(True for _ in graph.predecessors(node)):
-                roots.add(node)
-    return missing, sorted(roots)
+        for maker in makers:
+            for need in graph.predecessors(maker):
+                if need not in facts and need not in seen:
+                    seen.add(need)
+                    todo.append(need)
+    # of those, the ones that alone would let the relaxation reach the goal, where some do
+    decisive = [root for root in roots
+                if not missing_goals(kb, state, reached(ground, state, frozenset({root})))]
+    return missing, sorted(decisive or roots)

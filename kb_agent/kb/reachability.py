@@ -126,14 +126,15 @@ def ground_operators(kb) -> list[Ground] | None:
     return ground
 
 
-def reached(ground: list[Ground], state: State) -> set[str]:
-    """Every fact the relaxation reaches from ``state`` (a fixpoint over ``ground``)."""
-    return _fixpoint(ground, state)[0]
+def reached(ground: list[Ground], state: State, given: frozenset[str] = frozenset()) -> set[str]:
+    """Every fact the relaxation reaches from ``state`` (a fixpoint over ``ground``), with the
+    facts ``given`` granted from the start."""
+    return _fixpoint(ground, state, given)[0]
 
 
-def _fixpoint(ground: list[Ground], state: State) -> tuple[set[str], list[Ground]]:
-    """The facts the relaxation reaches from ``state``, and the operators it reaches."""
-    facts = {str(a) for a in state.atoms}
+def _fixpoint(ground: list[Ground], state: State, given: frozenset[str] = frozenset()) -> tuple[set[str], list[Ground]]:
+    """The facts the relaxation reaches from ``state`` (and ``given``), and the operators it reaches."""
+    facts = {str(a) for a in state.atoms} | given
     waiting, fired = list(ground), []
     changed = True
     while changed:

@@ -61,7 +61,19 @@ def test_no_plan_is_diagnosed_with_what_nothing_produces(pogostick_kb):
     kb.disable_operator("craft_plank", "test")  # planks now have no source
     missing, roots = unreachable(kb, kb.task.init)
     assert missing == ["(inventory pogo_stick) up"]
-    assert "(inventory plank) up" in roots
+    assert roots == ["(inventory plank) up"]  # what alone would let it be reached, nothing else
+
+
+def test_no_plan_names_the_gone_station_not_every_entity_none_is_carried_of(pogostick_kb):
+    """No crafting table on the map: the operators that need one are blocked, and so are the
+    approaches of things never on the map (none is carried of them either); only the table,
+    which alone would let the goal be reached, is named."""
+    kb = pogostick_kb
+    init = kb.task.init
+    no_table = replace(init, values=dict(init.values) | {FluentRef("world", ("crafting_table",)): 0})
+    missing, roots = unreachable(kb, no_table)
+    assert missing == ["(inventory pogo_stick) up"]
+    assert roots == ["(world crafting_table) up"]
 
 
 def test_a_reachable_goal_has_nothing_missing():
