@@ -80,6 +80,7 @@ class Inquiry:
         self.made: Counter[str] = Counter()  # every experiment made in the agent's life, by kind
         self._refused: list[Refusal] = []  # the steps refused at this impasse where the KB's precondition held
         self._gone: set[str] = set()  # KB operators with no parameters refused in a plan at this impasse
+        self._start: State | None = None  # where the episode of this impasse began
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
@@ -100,6 +101,7 @@ class Inquiry:
         # the KB operators that failed here, with their arguments: those groundings go, the rest stands
         self._failing = {failure.operator: [failure.args]} if failure is not None else {}
         self._gone = set()
+        self._start = self.detector.state(episode_start)
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
         self._refused = [r for r in (refusal_of(self.kb, self.store, failure),) if r is not None]
@@ -120,7 +122,8 @@ class Inquiry:
             if experiment is None and (probe := self._probe(rules, trial, session, failure)) is not None:
                 self.made[probe[0].kind] += 1
                 self.reporter.emit("event", f"{probe[0].kind} experiment: {probe[1]}")
-                outcome = run_probe(trial, probe[1], session, self.planner, self._follow)
+                left = min(self.budget.experiment_steps - (session.steps - first), session.max_steps - session.steps)
+                outcome = run_probe(trial, probe[1], session, self.planner, self._follow, left)
                 probe[0].observe(probe[1], outcome)
                 if outcome.reached and not outcome.effect and (refused := probe[1].refused_step()) is not None:
                     self._refused.append(refused)  # refused there too: may need more
@@ -253,7 +256,7 @@ class Inquiry:
         layers = fact_layers(ground, session.state) if ground is not None else None
         impasse = Impasse(self.kb, trial, self.store, failure, session.state, tuple(session.info["action_names"]),
                           self.curiosity.new(), names, rules, worth, self.log.tried, self._refused,
-                          set(layers) if layers is not None else None)
+                          set(layers) if layers is not None else None, self._start)
         best = None
         for order, source in enumerate(self._sources):
             for rank, probe in enumerate(source.candidates(impasse)):

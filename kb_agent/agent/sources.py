@@ -74,8 +74,8 @@ class Impasse:
     models (``trial``: plans to a context use it), the failure (None: no plan from the start),
     the state, the env's action names, the new things of the novelty, the learned rules, the
     actions worth experimenting with (``worth``, asked only by the sources that need it), the
-    states an action was tried from since the novelty (``tried``), and the steps refused
-    where the KB's precondition held (``refused``)."""
+    states an action was tried from since the novelty (``tried``), the steps refused where
+    the KB's precondition held (``refused``), and where the episode began (``start``)."""
 
     kb: KnowledgeBase
     trial: KnowledgeBase
@@ -90,6 +90,7 @@ class Impasse:
     tried: Callable[[str], list[State]] = field(default=lambda action: [])  # where an action was tried since the novelty
     refused: list[Refusal] = field(default_factory=list)  # the failed step's, then refused role experiments'
     reached: set[str] | None = None  # the facts the relaxation reaches from the state (None: not worked out)
+    start: State | None = None  # where the episode began (None: not known)
 
 
 class Source(Protocol):
@@ -104,17 +105,19 @@ class Source(Protocol):
         the source's search says otherwise)."""
 
 
-def run_probe(kb: KnowledgeBase, probe: Probe, session, planner, follow) -> ProbeOutcome:
+def run_probe(kb: KnowledgeBase, probe: Probe, session, planner, follow, left: int | None = None) -> ProbeOutcome:
     """Plan to the probe's context with the KB's operators, go there (``follow``: the
     inquiry's monitored plan following), and try the action once. A context the relaxed
     reachability already shows out of reach costs no planner call (proving it unsolvable
-    can take the engine minutes: every count combination is a state)."""
+    can take the engine minutes: every count combination is a state); one whose plan has more
+    steps than the ``left`` env steps the caller has (each step takes one at least) is out of
+    reach too, before a step is taken."""
     way = context_kb(kb, probe)
     if not in_context(way, probe, session.state):
         if unreachable(way, session.state)[0]:
             return ProbeOutcome(False)
         plan = planner.solve(way, init=session.state)
-        if not plan.solved:
+        if not plan.solved or (left is not None and len(plan.plan) >= left):
             return ProbeOutcome(False)
         if not follow(way, plan, session) or not in_context(way, probe, session.state) or session.done:
             return ProbeOutcome(False, planned=True)

@@ -42,3 +42,21 @@ def test_a_spurious_condition_is_removed_by_an_experiment(planner):
 
     [rule], _ = draw_sap_rules(inquiry)
     assert [str(c) for c in rule.conditions] == ["(facing sap_well)"]
+
+
+def test_a_context_whose_plan_is_longer_than_the_steps_left_is_out_of_reach(planner):
+    """The same doubt with fewer env steps left than the plan to its context has steps: no
+    step is taken, and the outcome says the context was not reached (nor planned to)."""
+    agent = Agent.from_domain("pogostick", method="infogain", planner=planner, budget=LearningBudget(total_steps=500))
+    agent.enter_novelty("sap_well")
+    session = agent.start(make_env("pogostick", ["sap_well"]), seed=0)
+    assert agent.adopt_unknowns(session.info, actions=True)
+    for action in TO_THE_WELL:
+        assert session.step(action) and session.info["action_effect"], (action, session.info["reason"])
+    inquiry = agent.recovery.inquiry
+    [rule], trial = draw_sap_rules(inquiry)
+    doubt = next_doubt([rule], {"draw_sap"}, {"facing"}, set())
+    steps = session.steps
+    outcome = run_probe(trial, doubt, session, planner, inquiry._follow, left=1)
+    assert not outcome.reached and not outcome.planned and session.steps == steps
+    assert run_probe(trial, doubt, session, planner, inquiry._follow, left=50).reached
