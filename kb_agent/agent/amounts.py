@@ -12,9 +12,11 @@ How much more is a search, not a factor. Every count is raised by the same ``d``
 the KB's bound (any one of them, or several, may be short: a requirement of 3 where 1 was
 written, beside others unchanged). ``d`` doubles (1, 2, 4, ...) while the world refuses in a
 context the planner reached, until a context is out of reach (no plan: the world cannot supply
-that much, as far as the KB knows); then ``d`` is bisected between the largest refused and the
-smallest out of reach. A search ends when the action works, when no ``d`` is left between the
-two, or at the impasse's end. So a requirement ``r`` where the KB says ``k`` is found in
+that much, as far as the KB knows) or ``d`` passes twice the most of every raised count seen
+before the impasse (the world had not been seen to supply more: a source never used up would
+let the doubling walk on without end, each context reached); then ``d`` is bisected between
+the largest refused and the smallest out of reach. A search ends when the action works, when
+no ``d`` is left between the two, or at the impasse's end. So a requirement ``r`` where the KB says ``k`` is found in
 about ``log2(r - k) + 1`` experiments, and an amount the world cannot supply costs plans,
 not env steps.
 
@@ -80,12 +82,17 @@ class Search:
         self.done = False  # the action worked: the models know the amounts now
         self.detoured: set[int] = set()  # steps whose way there surprised once
 
-    def next_step(self) -> int | None:
+    def next_step(self, most: float = math.inf) -> int | None:
+        """The next ``d`` to try (None: the search is over); past ``most``, the largest ``d``
+        the world's supply bears out, a context counts as out of reach."""
         if self.done:
             return None
-        if self.beyond is None:
+        beyond = self.beyond
+        if beyond is None and 2 * self.refused > most:
+            beyond = int(most) + 1
+        if beyond is None:
             return max(1, 2 * self.refused)
-        middle = (self.refused + self.beyond) // 2
+        middle = (self.refused + beyond) // 2
         return middle if middle > self.refused else None
 
     def observe(self, step: int, outcome: ProbeOutcome) -> None:
@@ -111,7 +118,10 @@ class AmountSource:
         probes = []
         for refusal in impasse.refused:
             base = bases(impasse.kb, refusal) if refusal.operator in impasse.kb.operators else {}
-            step = self.searches.setdefault(refusal, Search()).next_step()
+            # one doubling past the most ever seen of any count raised: a world that supplies
+            # without end (a source never used up) gives no out-of-reach context to stop at
+            most = 2 * max((impasse.most(ref) for ref in base), default=math.inf)
+            step = self.searches.setdefault(refusal, Search()).next_step(max(most, 1))
             if base and step is not None:
                 probes.append(AmountProbe(refusal, step, raised(refusal.precondition, base, step)))
         return probes

@@ -34,7 +34,7 @@ covering learner excludes every counter-example.
 from __future__ import annotations
 
 import time
-from collections import Counter
+from collections import Counter, defaultdict
 from dataclasses import replace
 
 from kb_agent.agent.action_models import TransitionLog
@@ -81,6 +81,7 @@ class Inquiry:
         self._refused: list[Refusal] = []  # the steps refused at this impasse where the KB's precondition held
         self._gone: set[str] = set()  # KB operators with no parameters refused in a plan at this impasse
         self._start: State | None = None  # where the episode of this impasse began
+        self._most: defaultdict = defaultdict(int)
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
@@ -102,6 +103,7 @@ class Inquiry:
         self._failing = {failure.operator: [failure.args]} if failure is not None else {}
         self._gone = set()
         self._start = self.detector.state(episode_start)
+        self._most = defaultdict(int, self.log.peak)  # what the world was seen to supply before this impasse
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
         self._refused = [r for r in (refusal_of(self.kb, self.store, failure),) if r is not None]
@@ -256,7 +258,7 @@ class Inquiry:
         layers = fact_layers(ground, session.state) if ground is not None else None
         impasse = Impasse(self.kb, trial, self.store, failure, session.state, tuple(session.info["action_names"]),
                           self.curiosity.new(), names, rules, worth, self.log.tried, self._refused,
-                          set(layers) if layers is not None else None, self._start)
+                          set(layers) if layers is not None else None, self._start, self._most.__getitem__)
         best = None
         for order, source in enumerate(self._sources):
             for rank, probe in enumerate(source.candidates(impasse)):

@@ -20,6 +20,7 @@ marked ``lifelong``, whose experiments are worth making once in the agent's life
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from importlib import import_module
 from typing import Callable, Protocol
@@ -29,7 +30,7 @@ from kb_agent.agent.monitor import Failure, FailureKind
 from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.spec import DetectorMap
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.kb import Formula, KnowledgeBase, State, holds
+from kb_agent.kb import FluentRef, Formula, KnowledgeBase, State, holds
 
 
 class Probe(Protocol):
@@ -75,7 +76,8 @@ class Impasse:
     the state, the env's action names, the new things of the novelty, the learned rules, the
     actions worth experimenting with (``worth``, asked only by the sources that need it), the
     states an action was tried from since the novelty (``tried``), the steps refused where
-    the KB's precondition held (``refused``), and where the episode began (``start``)."""
+    the KB's precondition held (``refused``), where the episode began (``start``), and the
+    most of a fluent seen before the impasse began (``most``)."""
 
     kb: KnowledgeBase
     trial: KnowledgeBase
@@ -91,6 +93,7 @@ class Impasse:
     refused: list[Refusal] = field(default_factory=list)  # the failed step's, then refused role experiments'
     reached: set[str] | None = None  # the facts the relaxation reaches from the state (None: not worked out)
     start: State | None = None  # where the episode began (None: not known)
+    most: Callable[[FluentRef], float] = field(default=lambda ref: math.inf)  # the most of a fluent seen before the impasse
 
 
 class Source(Protocol):

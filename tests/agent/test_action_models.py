@@ -96,6 +96,16 @@ def test_the_log_round_trips_through_disk(tmp_path):
     assert back.effective == log.effective and back.ineffective == log.ineffective
     assert back.classes(1) == log.classes(1) == 1
     assert [str(r) for r in learn_rules(back, min_support=1)] == [str(r) for r in learn_rules(log, min_support=1)]
+    assert back.peak == log.peak and log.peak  # the most of each fluent seen, read back from the states
+
+
+def test_the_log_knows_the_most_of_each_fluent_seen():
+    log = tap_log()
+    values = [v for t in (log.effective, log.ineffective) for table in t.values()
+              for s in table for v in s.values.items()]
+    for ref, _ in values:
+        assert log.most(ref) >= max(v for r, v in values if r == ref)
+    assert log.most(FluentRef("inventory", ("nothing_seen",))) == 0
 
 
 def test_a_bad_log_file_is_refused_with_its_name(tmp_path):

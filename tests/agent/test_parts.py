@@ -485,3 +485,21 @@ def test_a_learned_executor_tries_the_operator_it_repairs_first(pogostick_kb):
     assert [t.action for t in session.transitions[-4:]] == ["approach tree", "left", "left", "left"]
     plain = LearnedExecutor(kb, "approach", policy, "approach", max_steps=3)  # no `first`: the policy alone
     assert plain.run(session, ("air", "crafting_table")).steps == 3 and policy.asked == 6
+
+
+def test_an_amount_search_stops_one_doubling_past_the_most_ever_seen():
+    """A world that supplies without end never puts a context out of reach: the doubling
+    stops past twice the most seen, and what is left between is bisected."""
+    from kb_agent.agent.amounts import Search
+    from kb_agent.agent.sources import ProbeOutcome
+
+    search, tried = Search(), []
+    while (step := search.next_step(most=6)) is not None:
+        tried.append(step)
+        search.observe(step, ProbeOutcome(True, False))  # reached, refused
+    assert tried == [1, 2, 4, 5, 6]
+    unbounded = Search()
+    for step in (1, 2, 4, 8):
+        assert unbounded.next_step() == step
+        unbounded.observe(step, ProbeOutcome(True, False))
+    assert unbounded.next_step() == 16

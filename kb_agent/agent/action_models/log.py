@@ -8,6 +8,7 @@ is saved beside a written domain so a resumed run learns from all it saw.
 from __future__ import annotations
 
 import gzip
+import math
 import json
 import zlib
 from collections import Counter, OrderedDict
@@ -70,6 +71,7 @@ class TransitionLog:
         self.era, self.era_label = 0, ""
         self.words: list[frozenset[str] | None] = [None]  # vocabularies (None: everything)
         self.words_era: list[int] = [0]  # the era each vocabulary began in
+        self.peak: dict = {}  # FluentRef -> the largest value seen in any state, in any era
 
     def follow(self, kb: KnowledgeBase) -> None:
         """Describe the states seen from now on in the KB's words as they are now."""
@@ -94,7 +96,18 @@ class TransitionLog:
             self.era += 1 if self.era_label else 0
             self.era_label = label
 
+    def most(self, ref) -> float:
+        """The largest value of the fluent ``ref`` seen in any state (0 where never seen)."""
+        return self.peak.get(ref, 0)
+
+    def _peaks(self, state: State) -> None:
+        for ref, value in state.values.items():
+            if value > self.peak.get(ref, -math.inf):
+                self.peak[ref] = value
+
     def add(self, action: str, before: State, after: State) -> None:
+        self._peaks(before)
+        self._peaks(after)
         effect = effect_of(before, after)
         self.seen[action] += 1
         effective = self.effective.setdefault(action, OrderedDict())
@@ -192,6 +205,11 @@ class TransitionLog:
                                                       for s, n, (era, words) in tables["ineffective"])
                 for seen in log.effective[action].values():
                     log.support[action, seen.effect] += seen.times
+            for table in (*log.effective.values(), *log.ineffective.values()):
+                for state, seen in table.items():
+                    log._peaks(state)
+                    if seen.effect is not None:
+                        log._peaks(after(state, seen.effect))
             for action, rows in data.get("blocked", {}).items():
                 log.blocked[action] = OrderedDict((State.from_data(s), Seen(None, n, era, words))
                                                   for s, n, (era, words) in rows)
