@@ -82,7 +82,7 @@ class Planner:
         # cache, which holds answers only
         self.retry_timeouts = retry_timeouts
         self._timed_out: set[str] = set()
-        self._hurried = False  # inside hurried(): no patience
+        self._hurried = False  # inside hurried(): the patience cut short
         self._timed_out_hurried: set[str] = set()  # problems that timed out there, at the timeout
         self._projecting: set[str] = set()  # domains whose projection answered where they timed out
         self.recorder = ProblemRecorder.from_environment()
@@ -103,11 +103,13 @@ class Planner:
 
     @contextmanager
     def hurried(self) -> Iterator[None]:
-        """Inside, a problem that no search answers within the timeout is a timeout (the
-        patience is not waited out), and one that timed out so times out again without a run.
-        For a caller to whom "no plan yet" is an answer: at an impasse the experiments go on,
-        and what they teach changes the problem. Outside, such a problem is searched again
-        with the patience."""
+        """Inside, the patience is at most twice the timeout, and a problem that timed out
+        there times out again without a run. For a caller to whom "no plan yet" is an answer:
+        at an impasse the experiments go on, and what they teach changes the problem. A
+        problem the engine solves within the timeout on a quiet machine is still solved on
+        one twice as slow (what is learned does not depend on the load, to that factor); one
+        harder is not waited for up to the patience. Outside, such a problem is searched
+        again with the whole patience."""
         before, self._hurried = self._hurried, True
         try:
             yield
@@ -231,7 +233,7 @@ class Planner:
             status, steps, message = self._engine(domain, problem, limit, search)
             if status is not PlanStatus.TIMEOUT:
                 break
-        patience = self.timeout if self._hurried else self.patience
+        patience = min(self.patience, 2 * self.timeout) if self._hurried else self.patience
         while status is PlanStatus.TIMEOUT and limit < patience:  # then the first, with more time
             limit = min(2 * limit, patience)
             status, steps, message = self._engine(domain, problem, limit, portfolio[0])

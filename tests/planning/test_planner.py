@@ -115,11 +115,11 @@ def test_a_planner_told_so_does_not_wait_out_a_timeout_twice(pogostick_kb, monke
     assert len(calls) == 2 * runs  # a planner not told tries again
 
 
-def test_a_hurried_planner_waits_out_no_patience_and_leaves_the_problem_to_a_patient_call(pogostick_kb,
+def test_a_hurried_planner_waits_one_doubling_and_leaves_the_problem_to_a_patient_call(pogostick_kb,
                                                                                        monkeypatch):
     """Hurried (at an impasse, where experiments go on), a problem is searched once per search
-    of the portfolio within the timeout, with no doubling to the patience, and not again while
-    hurried; asked outside, the same problem gets the patience."""
+    of the portfolio within the timeout and once with twice it, not up to the patience, and
+    not again while hurried; asked outside, the same problem gets the patience."""
     limits = []
 
     def slow(domain, problem, engine, timeout, search="", warm=False):
@@ -128,11 +128,11 @@ def test_a_hurried_planner_waits_out_no_patience_and_leaves_the_problem_to_a_pat
 
     monkeypatch.setattr(planner_module, "java_problem", lambda: None)
     monkeypatch.setattr("kb_agent.planning.up_bridge.solve", slow)
-    planner = Planner(timeout=1, patience=4, retry_timeouts=False)
+    planner = Planner(timeout=1, patience=8, retry_timeouts=False)
     with planner.hurried():
         assert planner.solve(pogostick_kb).status is PlanStatus.TIMEOUT
         hurried = len(limits)
         assert planner.solve(pogostick_kb).cached and len(limits) == hurried
-    assert max(limits) == 1 and hurried == len(planner.profile.searches) + 1  # and the projection
+    assert max(limits) == 2 and hurried == len(planner.profile.searches) + 2  # and the projection
     assert planner.solve(pogostick_kb).status is PlanStatus.TIMEOUT
-    assert 4 in limits[hurried:]  # the patience, outside
+    assert 8 in limits[hurried:]  # the patience, outside
