@@ -18,11 +18,10 @@ from typing import Any
 
 from kb_agent import resources
 from kb_agent.agent.action_models import ModelGaps, TransitionLog
-from kb_agent.agent.action_models.closing import explains
 from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
-from kb_agent.agent.eras import Refutations, Trials, chronology, held_elsewhere, hypotheses
+from kb_agent.agent.eras import Eras, Refutations, held_elsewhere
 from kb_agent.agent.executors import Outcome, Session, Transition, names_an_action
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.luck import Chance, Luck, Misses
@@ -35,7 +34,7 @@ from kb_agent.agent.rl import ExecutorTrainer
 from kb_agent.agent.spec import AgentSpec, load_agent_spec
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.errors import KBAgentError
-from kb_agent.kb import Entity, KnowledgeBase, Predicate, Provenance, SlotsFull, State, operator_era
+from kb_agent.kb import Entity, KnowledgeBase, Predicate, Provenance, SlotsFull, State
 from kb_agent.pddl import read_dir
 from kb_agent.planning import Planner, PlanResult, PlanStatus
 
@@ -50,7 +49,7 @@ class EpisodeResult:
     learned: list[str] = field(default_factory=list)  # names of the operators written back
     events: list[str] = field(default_factory=list)
     # superseded versions a plan used where the current operators gave none, or brought back
-    # by a surprise they explained (:meth:`Agent.recall`), in an episode that reached the goal:
+    # by a surprise they explained (:meth:`~kb_agent.agent.eras.Eras.recall`), in an episode that reached the goal:
     # the world (or this part of it) is one the KB passed through
     recalled: list[str] = field(default_factory=list)
 
@@ -76,7 +75,6 @@ class Agent:
         self.store = ExecutorStore(kb, spec.executors, self.budget.episode_steps)
         self.models = models or TransitionLog()  # every transition seen, for action models
         self.label = "initial"  # the novelty the agent is in: the provenance of what it learns
-        self.trials = Trials()  # superseded versions enabled, as hypotheses
         self.luck = Luck()  # how often each action did what its step said, this novelty
         if not any(kb.slots.capacity.values()):
             p = spec.placeholders
@@ -88,6 +86,7 @@ class Agent:
                           self.luck)
         self.recovery = Recovery(kb, self.detector, self.store, self.models, gaps, self.trainer, inquiry,
                                  self.method, self.budget, self.reporter)
+        self.eras = Eras(kb, self.store, self.models, self.planner, self.reporter)  # the worlds passed through
         self.chance = Chance(kb, self.store, self.models, self.luck, self.reporter,
                              retries=self.method.experiments and self.budget.action_models)
 
@@ -112,7 +111,7 @@ class Agent:
         what it learns is recorded with it, and its action models start a new era."""
         self.label = label
         self.luck.start(label)
-        self.trials.worked = None  # a new world: no era is known to hold in it
+        self.eras.enter()
 
     # --- the loop --------------------------------------------------------------------
 
@@ -133,7 +132,7 @@ class Agent:
         operator the world refuses past the retries allowed to chance is set aside for the
         rest of the episode, the versions held in earlier worlds planned with instead. Where
         the current operators give no plan, superseded versions are tried as hypotheses
-        (:meth:`plan_superseded`); one whose step fails is dropped for the episode (learning
+        (:meth:`Eras.plan <kb_agent.agent.eras.Eras.plan>`); one whose step fails is dropped for the episode (learning
         off, past the retries allowed to chance, as for a current version), and so is one a
         step of the episode contradicted (:class:`~kb_agent.agent.eras.Refutations`). Learning
         off, the operators carried out by env actions this world lacks (its
@@ -157,7 +156,7 @@ class Agent:
             if session.info["is_success"] or session.done:
                 break
             # the KB planned with: the agent's own, less the versions set aside in this episode
-            current = self.trials.with_enabled(self.kb, [], doubted) if doubted else self.kb
+            current = self.eras.trials.with_enabled(self.kb, [], doubted) if doubted else self.kb
             with self.planner.purpose("evaluation" if not learn else "replan" if result.plans else "plan"):
                 plan = self.planner.solve(current, init=session.state)
             result.plans += 1
@@ -166,7 +165,7 @@ class Agent:
                     continue
                 refuted.read(session.transitions)
                 with self.planner.purpose("evaluation" if not learn else "replan"):
-                    plan = self.plan_superseded(session.state, dropped | absent | refuted.beyond(allowed), current) or plan
+                    plan = self.eras.plan(session.state, dropped | absent | refuted.beyond(allowed), current) or plan
                 recalled |= {s.operator for s in plan.plan if held_elsewhere(self.kb.operators[s.operator])}
             if not plan.solved:
                 result.events.append(f"planning {plan.status.value}: {plan.message}")
@@ -195,7 +194,7 @@ class Agent:
             result.failures.append(failure)
             if not failure.blocking:
                 self.reporter.emit("event", f"unexpected effect of {failure.operator}: {', '.join(failure.unexpected)}")
-                if learn and surprises and (back := self.recall(failure, session.transitions, dropped)):
+                if learn and surprises and (back := self.eras.recall(self.label, failure, session.transitions, dropped)):
                     recalled.add(back)
                     continue
                 if learn and surprises and self._recovering(self.recovery.revise, self.label, failure,
@@ -209,7 +208,7 @@ class Agent:
             if learn and self.chance.retried(session, failure):
                 self.reporter.emit("event", f"{failure.operator} worked when tried again: it works by chance")
                 continue
-            if learn and (back := self.recall(failure, session.transitions, dropped)):
+            if learn and (back := self.eras.recall(self.label, failure, session.transitions, dropped)):
                 recalled.add(back)
                 continue
             again = key in seen
@@ -217,7 +216,7 @@ class Agent:
             misses[key] = misses.get(key, 0) + 1
             if not learn and misses[key] <= DEFAULTS.luck_retries:
                 continue  # replanned from here: a world that moves may allow next time what it refused
-            if not learn and failure.operator not in doubted and self.superseded(dropped):
+            if not learn and failure.operator not in doubted and self.eras.superseded(dropped):
                 # an earlier world may be back: the versions that held there are planned with
                 doubted.add(failure.operator)
                 self.reporter.emit("event", f"{failure.operator} is refused here: planning without it")
@@ -268,64 +267,6 @@ class Agent:
     def plan(self, state: State) -> PlanResult:
         """A plan from ``state`` to the task goal (cached: an unchanged KB costs no JVM)."""
         return self.planner.solve(self.kb, init=state)
-
-    def recall(self, failure: Failure, transitions: list[Transition], dropped: set[str] = frozenset()) -> str | None:
-        """Where the step that failed (the operator's one env step, the last of ``transitions``)
-        is what a version held in an earlier world predicts (the most recent era first; not one
-        ``dropped`` in this episode), that version is brought back in the failed operator's
-        place: the failed one, and the version that had superseded the one brought back, are
-        kept disabled as the versions of their own worlds. One transition, nothing learned
-        anew. Not over an operator itself brought back in this novelty (an outcome that varies
-        by chance would swap two versions for ever). The version brought back, or None."""
-        step = transitions[-1] if transitions else None
-        if step is None or (step.before, step.after) != (failure.before, failure.observed):
-            return None
-        provenance = Provenance("observed", self.label)
-        if any(c.action == "reinstated" and c.name == failure.operator and c.provenance == provenance
-               for c in self.kb.history):
-            return None
-        recent = {era: k for k, era in enumerate(chronology(self.kb))}
-        for name in sorted(self.superseded(dropped), key=lambda n: -recent.get(operator_era(self.kb.operators[n]), -1)):
-            trial = self.trials.with_enabled(self.kb, [name])
-            if any(found == name and explains(trial, name, args, step.before, step.after)
-                   for found, args in self.store.carried_out_by(trial, step.action, step.before)):
-                self.kb.reinstate_operator(name, provenance)
-                for other in (failure.operator, self.kb.operators[name].meta.successor):
-                    if other is not None and other != name and self.kb.operators[other].enabled:
-                        self.kb.disable_operator(other, provenance)
-                self.models.follow(self.kb)
-                self.reporter.emit("event", f"{failure.operator} did here what {name}, held in "
-                                   f"{operator_era(self.kb.operators[name])}, says: {name} is back in its place")
-                return name
-        return None
-
-    def superseded(self, dropped: set[str] = frozenset()) -> list[str]:
-        """The superseded versions that may hold again (:func:`~kb_agent.agent.eras.held_elsewhere`),
-        with an executor, not ``dropped``."""
-        return [name for name, op in self.kb.operators.items()
-                if held_elsewhere(op) and name not in dropped and self.store.get(name) is not None]
-
-    def plan_superseded(self, state: State, dropped: set[str], kb: KnowledgeBase | None = None) -> PlanResult | None:
-        """Where the current operators of ``kb`` (None: the agent's; else the agent's with some
-        set aside) give no plan (a world the agent passed through may have come back): a plan
-        with superseded versions enabled too, as hypotheses, one era's at a time
-        (:func:`~kb_agent.agent.eras.hypotheses`; the single era that last gave a plan in this
-        novelty first); None when none gives one. One that surprises
-        is dropped for the episode; planning stays as it was where a plan exists."""
-        usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
-        kb = self.kb if kb is None else kb
-        # the era that last gave a plan first: a world that came back stays back a while, and
-        # a hypothesis that has no plan can cost the planner its whole timeout to say so
-        for era, names in sorted(hypotheses(kb, usable), key=lambda hypothesis: hypothesis[0] != self.trials.worked):
-            plan = self.planner.solve(self.trials.with_enabled(kb, names), init=state)
-            if plan.solved:
-                # "all" gives a plan wherever one era does: first always, it would join the
-                # eras for good and run the hardest search first
-                self.trials.worked = era if era != "all" else self.trials.worked
-                self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "
-                                   + ", ".join(sorted({s.operator for s in plan.plan} & set(names))))
-                return plan
-        return None
 
     def adopt_unknowns(self, info: dict[str, Any], actions: bool = False) -> bool:
         """Give unknown entities (and, if asked, actions) KB names and slots, e.g. when no plan

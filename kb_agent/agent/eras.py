@@ -17,8 +17,13 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
+from kb_agent.agent.action_models import TransitionLog
+from kb_agent.agent.action_models.closing import explains
 from kb_agent.agent.executors import Transition, entities_in
-from kb_agent.kb import KnowledgeBase, Operator, State, operator_era
+from kb_agent.agent.monitor import Failure
+from kb_agent.agent.reporter import QuietReporter
+from kb_agent.kb import KnowledgeBase, Operator, Provenance, State, operator_era
+from kb_agent.planning import Planner, PlanResult
 
 if TYPE_CHECKING:
     from kb_agent.agent.store import ExecutorStore
@@ -133,3 +138,77 @@ class Trials:
                 kept = self._made[id(op), enabled] = (op, replace(op, enabled=enabled))
             trial.operators[name] = kept[1]
         return trial
+
+
+class Eras:
+    """The worlds a KB passed through, put to use: a superseded version brought back where a
+    step does what it predicts (:meth:`recall`), and superseded versions planned with, one
+    era's at a time, where the current operators give no plan (:meth:`plan`)."""
+
+    def __init__(self, kb: KnowledgeBase, store: ExecutorStore, models: TransitionLog, planner: Planner,
+                 reporter: QuietReporter) -> None:
+        self.kb, self.store, self.models, self.planner, self.reporter = kb, store, models, planner, reporter
+        self.trials = Trials()  # superseded versions enabled, as hypotheses
+
+    def enter(self) -> None:
+        """A new world: no era is known to hold in it."""
+        self.trials.worked = None
+
+    def recall(self, label: str, failure: Failure, transitions: list[Transition],
+               dropped: set[str] = frozenset()) -> str | None:
+        """Where the step that failed (the operator's one env step, the last of ``transitions``)
+        is what a version held in an earlier world predicts (the most recent era first; not one
+        ``dropped`` in this episode), that version is brought back in the failed operator's
+        place: the failed one, and the version that had superseded the one brought back, are
+        kept disabled as the versions of their own worlds. One transition, nothing learned
+        anew. Not over an operator itself brought back in this novelty (``label``) (an outcome that varies
+        by chance would swap two versions for ever). The version brought back, or None."""
+        step = transitions[-1] if transitions else None
+        if step is None or (step.before, step.after) != (failure.before, failure.observed):
+            return None
+        provenance = Provenance("observed", label)
+        if any(c.action == "reinstated" and c.name == failure.operator and c.provenance == provenance
+               for c in self.kb.history):
+            return None
+        recent = {era: k for k, era in enumerate(chronology(self.kb))}
+        for name in sorted(self.superseded(dropped), key=lambda n: -recent.get(operator_era(self.kb.operators[n]), -1)):
+            trial = self.trials.with_enabled(self.kb, [name])
+            if any(found == name and explains(trial, name, args, step.before, step.after)
+                   for found, args in self.store.carried_out_by(trial, step.action, step.before)):
+                self.kb.reinstate_operator(name, provenance)
+                for other in (failure.operator, self.kb.operators[name].meta.successor):
+                    if other is not None and other != name and self.kb.operators[other].enabled:
+                        self.kb.disable_operator(other, provenance)
+                self.models.follow(self.kb)
+                self.reporter.emit("event", f"{failure.operator} did here what {name}, held in "
+                                   f"{operator_era(self.kb.operators[name])}, says: {name} is back in its place")
+                return name
+        return None
+
+    def superseded(self, dropped: set[str] = frozenset()) -> list[str]:
+        """The superseded versions that may hold again (:func:`held_elsewhere`),
+        with an executor, not ``dropped``."""
+        return [name for name, op in self.kb.operators.items()
+                if held_elsewhere(op) and name not in dropped and self.store.get(name) is not None]
+
+    def plan(self, state: State, dropped: set[str], kb: KnowledgeBase | None = None) -> PlanResult | None:
+        """Where the current operators of ``kb`` (None: the agent's; else the agent's with some
+        set aside) give no plan (a world the agent passed through may have come back): a plan
+        with superseded versions enabled too, as hypotheses, one era's at a time
+        (:func:`hypotheses`; the single era that last gave a plan in this
+        novelty first); None when none gives one. One that surprises
+        is dropped for the episode; planning stays as it was where a plan exists."""
+        usable = lambda name: name not in dropped and self.store.get(name) is not None  # noqa: E731
+        kb = self.kb if kb is None else kb
+        # the era that last gave a plan first: a world that came back stays back a while, and
+        # a hypothesis that has no plan can cost the planner its whole timeout to say so
+        for era, names in sorted(hypotheses(kb, usable), key=lambda hypothesis: hypothesis[0] != self.trials.worked):
+            plan = self.planner.solve(self.trials.with_enabled(kb, names), init=state)
+            if plan.solved:
+                # "all" gives a plan wherever one era does: first always, it would join the
+                # eras for good and run the hardest search first
+                self.trials.worked = era if era != "all" else self.trials.worked
+                self.reporter.emit("event", f"no plan with the current operators; with those of {era}: "
+                                   + ", ".join(sorted({s.operator for s in plan.plan} & set(names))))
+                return plan
+        return None

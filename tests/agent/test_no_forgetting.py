@@ -119,7 +119,7 @@ def test_the_final_kb_of_a_two_stage_run_acts_in_the_first_world(label, tmp_path
     agent.save(tmp_path)
     write(agent.kb, tmp_path)
     (tmp_path / "agent.yaml").write_text((POGOSTICK / "agent.yaml").read_text())
-    assert agent.superseded(), "nothing superseded was kept"
+    assert agent.eras.superseded(), "nothing superseded was kept"
     fresh = Agent.from_domain(tmp_path, planner=planner, seed=0, reporter=QuietReporter())
     first = make_env(POGOSTICK)
     results = [fresh.run_episode(first, seed=500 + k, learn=False) for k in range(3)]
