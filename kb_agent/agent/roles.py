@@ -8,13 +8,12 @@ context is the operator's precondition with the gone entity replaced by the new 
 with the planner (the KB's own operators gather what it needs); there the operator's action
 is tried once, and its outcome, like every step, is evidence for the action models.
 
-An entity is *gone* when the world counts none of it where the KB's operators need it; a new
-entity is a candidate while the world counts some. Where the world had none of it when the
-episode began (the agent did not use it up) and the KB's operators cannot make one, so is
-every other entity it counts some of, after the new ones: a role may move onto an entity the
-KB knew. An item plays a role too: one an operator
-consumes that none is carried of and nothing can make any more (its maker now makes a new
-item, say), with a new item carried in its place. Nothing here knows any entity's name.
+An entity is *gone* when the world counts none of it where the KB's operators need it, had
+none when the episode began (one the agent used up, the last tree felled, has not moved its
+part) and the KB's operators cannot make one. Every entity the world counts some of is a
+candidate, the new ones first: a role may also move onto an entity the KB knew. An item
+plays a role too: one an operator consumes that none is carried of and nothing can make any
+more (its maker now makes a new item, say), with a new item carried in its place. Nothing here knows any entity's name.
 """
 
 from __future__ import annotations
@@ -49,28 +48,28 @@ def role_probes(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[
                 inventory: str = "", reached: set[str] | None = None, start: State | None = None) -> list[RoleProbe]:
     """The role experiments the state allows, the operators of the domain file first in
     their order: each operator without parameters carried out by one env action, whose
-    precondition names a gone entity, once per present new entity.
+    precondition names a gone entity, once per present entity.
 
     Gone is a station or source the world counts none of, named in an atom (what is faced),
-    or, with ``reached`` (the facts the relaxation reaches, :func:`~kb_agent.kb.reachability.reached`),
+    that none stood of at ``start`` (where the episode began) and ``reached`` holds no way to
+    make, or, with ``reached`` (the facts the relaxation reaches, :func:`~kb_agent.kb.reachability.reached`),
     an item none is carried of and no operator can make any more, named in a count of the
     ``inventory`` fluent (what an operator consumes: a new item made in its place). Present is
-    a new entity the world counts some of, then, for a station none stood of at ``start`` (where
-    the episode began) that ``reached`` holds no way to make, one of the domain file's; for an
+    an entity the world counts some of, the new ones first, then the domain file's; for an
     item, a new one carried."""
     count = {ref.args[0]: v for ref, v in state.values.items() if ref.fluent == world and ref.args}
     held = {ref.args[0]: v for ref, v in state.values.items() if ref.fluent == inventory and ref.args}
     initial = {e for e, ent in kb.entities.items() if ent.provenance == INITIAL}
-    gone = {e for e in initial if count.get(e, 1) == 0}
     spent = {e for e in initial if held.get(e, 0) <= 0 and f"({inventory} {e}) up" not in reached} \
         if reached is not None and inventory else set()
-    # a new entity first; then, for one the world had none of when the episode began (not one
-    # the agent used up) and the KB cannot make, one it knew, which may have taken the part on
+    # a part moves from an entity the world had none of when the episode began (not one the
+    # agent used up) and the KB cannot make: to a new entity first, then to one the KB knew
     at_start = {ref.args[0]: v for ref, v in start.values.items() if ref.fluent == world and ref.args} \
-        if start is not None else {}
-    moved = {e for e in gone if at_start.get(e, 1) == 0 and (reached is None or f"({world} {e}) up" not in reached)}
-    stands = sorted(e for e in new if count.get(e, 0) > 0)
-    known = sorted(e for e in initial - gone - set(new) if count.get(e, 0) > 0)
+        if start is not None else count
+    gone = {e for e in initial if count.get(e, 1) == 0 and at_start.get(e, 1) == 0
+            and (reached is None or f"({world} {e}) up" not in reached)}
+    stands = [*sorted(e for e in new if count.get(e, 0) > 0),
+              *sorted(e for e in initial - gone - set(new) if count.get(e, 0) > 0)]
     carried = sorted(e for e in new if held.get(e, 0) > 0)
     probes = []
     for name, op in kb.operators.items():
@@ -82,7 +81,7 @@ def role_probes(kb: KnowledgeBase, store: ExecutorStore, state: State, new: set[
         faced = {arg for part in parts if isinstance(part, Atom) for arg in part.args}
         consumed = {ref.args[0] for part in parts if isinstance(part, Compare)
                     for ref in (part.left, part.right) if isinstance(ref, FluentRef) and ref.fluent == inventory}
-        for entity, others in [*((e, stands + (known if e in moved else [])) for e in sorted(faced & gone)),
+        for entity, others in [*((e, stands) for e in sorted(faced & gone)),
                                *((e, carried) for e in sorted(consumed & spent))]:
             probes += [RoleProbe(name, actions[0], entity, other, op.precondition.bind({entity: other}))
                        for other in others if other != entity]
