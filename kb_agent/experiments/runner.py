@@ -235,9 +235,9 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
     """Learning episodes (until one succeeds with nothing new to learn, once the novelty has
     shown itself: a gap closed, or versions held in an earlier world led to the goal, planned
     with where the current operators gave none or brought back by a surprise; then, if RL
-    learned an executor, ``stage.confirm`` more that use it), then evaluation. Every env step
-    of the learning episodes (and of what they learn in) counts for the stage. A novelty that
-    has not shown itself yet (nothing failed, nothing surprised) may on other maps (an
+    learned an executor, ``stage.confirm`` more that use it, until one's repair by RL falls
+    short), then evaluation. Every env step of the learning episodes (and of what they learn
+    in) counts for the stage. A novelty that has not shown itself yet (nothing failed, nothing surprised) may on other maps (an
     obstacle that stood nowhere between the agent and its targets on the first map); the
     stage's episodes go on."""
     env = StepCounter(env)
@@ -273,7 +273,14 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
         # an RL attempt that fell short wrote nothing back, so there is nothing to confirm
         if agent.plans and any(r.closed_by == "rl" and r.operators for r in agent.records[first_record:]):
             for episode in range(stage.episodes, stage.episodes + stage.confirm):
+                tried = len(agent.records)
                 learn(episode, "confirming", surprises=False)
+                if any(r.closed_by == "rl" and not r.operators for r in agent.records[tried:]):
+                    # a repair that used its whole budget and wrote nothing back: more episodes
+                    # would fail there again and pay another budget each, confirming nothing
+                    reporter.emit("event", f"confirming episode {episode}: its repair fell short, "
+                                  "so the confirming ends")
+                    break
         records = agent.records[first_record:]
         env_steps = env.counts.steps
         successes = sum(agent.run_episode(env, seed=seeds.evaluation_episode(config.seed, index, k),

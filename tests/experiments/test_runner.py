@@ -200,6 +200,8 @@ def test_an_executor_learned_by_rl_is_put_to_use_before_the_evaluation(tmp_path,
     ``confirm`` more learning episodes, on maps of their own, that learn from failures but
     replan from surprises; one closed without RL does not, nor one where RL fell short and
     wrote nothing back (it had run 20 more attempts, each its whole budget, confirming nothing).
+    A confirming episode whose repair by RL falls short ends them (an executor refined 20
+    times, each attempt its whole budget short, had cost 10,000 RL steps).
     (double_logs surprises in its first episode, so its second ends the learning episodes.)"""
     from kb_agent import seeds
     from kb_agent.agent import Agent
@@ -211,13 +213,15 @@ def test_an_executor_learned_by_rl_is_put_to_use_before_the_evaluation(tmp_path,
         if learn and self.label == "double_logs":
             played.append((seed, surprises))
             if rl is not None and len(played) == 1:  # as if RL had closed a gap here, or fallen short
-                self.recovery.records.append(LearningRecord("double_logs", "break", None, 0, 0, rl, 0.0, [],
+                self.recovery.records.append(LearningRecord("double_logs", "break", None, 0, 0, bool(rl), 0.0, [],
                                                             operators=["break"] if rl else []))
+            if rl == "short" and len(played) == 4:  # the second confirming one's repair falls short
+                self.recovery.records.append(LearningRecord("double_logs", "break", None, 500, 1, False, 0.0, []))
         return real(self, env, seed=seed, learn=learn, surprises=surprises)
 
     monkeypatch.setattr(Agent, "run_episode", watched)
     curriculum = from_novelties(POGOSTICK, ["double_logs"], episodes=2, confirm=3)
-    for rl, episodes in ((True, 2 + 3), (False, 2), (None, 2)):
+    for rl, episodes in ((True, 2 + 3), (False, 2), (None, 2), ("short", 2 + 2)):
         played.clear()
         run_curriculum(curriculum, CONFIG, tmp_path / str(rl))
         # the confirming ones replan from a surprise, as the evaluation does, and learn from failures
