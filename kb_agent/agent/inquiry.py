@@ -34,7 +34,7 @@ covering learner excludes every counter-example.
 from __future__ import annotations
 
 import time
-from collections import Counter, defaultdict
+from collections import Counter
 from dataclasses import replace
 
 from kb_agent.agent.action_models import TransitionLog
@@ -81,7 +81,8 @@ class Inquiry:
         self._refused: list[Refusal] = []  # the steps refused at this impasse where the KB's precondition held
         self._gone: set[str] = set()  # KB operators with no parameters refused in a plan at this impasse
         self._start: State | None = None  # where the episode of this impasse began
-        self._most: defaultdict = defaultdict(int)
+        self._most: dict = {}
+        self._far: set[tuple[str, str]] = set()  # (kind, probe) too far for the steps left at this impasse
 
     def recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         """Experiment and plan until the task goal is reached in this episode; the observed
@@ -103,7 +104,8 @@ class Inquiry:
         self._failing = {failure.operator: [failure.args]} if failure is not None else {}
         self._gone = set()
         self._start = self.detector.state(episode_start)
-        self._most = defaultdict(int, self.log.peak)  # what the world was seen to supply before this impasse
+        self._most = dict(self.log.peak)  # what the world was seen to supply before this impasse
+        self._far = set()
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
         self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
         self._refused = [r for r in (refusal_of(self.kb, self.store, failure),) if r is not None]
@@ -112,7 +114,7 @@ class Inquiry:
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
             if planned is None or planned[0] != models or planned[2] >= DEFAULTS.replan_every:
                 # the relaxed reachability spares the planner goals it cannot reach
-                plan = None if unreachable(trial, session.state)[0] else self.planner.solve(trial, init=session.state)
+                plan = None if unreachable(trial, session.state, explain=False)[0] else self.planner.solve(trial, init=session.state)
                 if plan is not None and plan.solved and self._follow(trial, plan, session):
                     planned = None
                     continue
@@ -126,6 +128,12 @@ class Inquiry:
                 self.reporter.emit("event", f"{probe[0].kind} experiment: {probe[1]}")
                 left = min(self.budget.experiment_steps - (session.steps - first), session.max_steps - session.steps)
                 outcome = run_probe(trial, probe[1], session, self.planner, self._follow, left)
+                if outcome.far:  # not made: the source may make it at an impasse with more steps left
+                    self.made[probe[0].kind] -= 1
+                    self._far.add((probe[0].kind, str(probe[1])))
+                    self.reporter.emit("event", f"not made: its context is {outcome.far} steps away, "
+                                       f"{left} are left")
+                    continue
                 probe[0].observe(probe[1], outcome)
                 if outcome.reached and not outcome.effect and (refused := probe[1].refused_step()) is not None:
                     self._refused.append(refused)  # refused there too: may need more
@@ -258,10 +266,10 @@ class Inquiry:
         layers = fact_layers(ground, session.state) if ground is not None else None
         impasse = Impasse(self.kb, trial, self.store, failure, session.state, tuple(session.info["action_names"]),
                           self.curiosity.new(), names, rules, worth, self.log.tried, self._refused,
-                          set(layers) if layers is not None else None, self._start, self._most.__getitem__)
+                          set(layers) if layers is not None else None, self._start, lambda ref: self._most.get(ref, 0))
         best = None
         for order, source in enumerate(self._sources):
-            for rank, probe in enumerate(source.candidates(impasse)):
+            for rank, probe in enumerate(p for p in source.candidates(impasse) if (source.kind, str(p)) not in self._far):
                 cost = depth(layers, probe.context, session.state) if layers is not None else 0
                 # out of the relaxation's reach now; the models may reach it after the next step
                 if cost is not None and (best is None or (cost, order, rank) < best[0]):

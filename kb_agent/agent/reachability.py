@@ -11,33 +11,33 @@ what it calls unreachable is unreachable for the real planner too.
 
 from __future__ import annotations
 
-import networkx as nx
-
-from kb_agent.kb import KnowledgeBase, State
+from kb_agent.kb import KnowledgeBase, State, holds
 from kb_agent.kb.reachability import ground_operators, missing_goals, reached
 
 
-def unreachable(kb: KnowledgeBase, state: State) -> tuple[list[str], list[str]]:
-    """(goal facts the relaxation cannot reach, the root facts blocking them)."""
+def unreachable(kb: KnowledgeBase, state: State, explain: bool = True) -> tuple[list[str], list[str]]:
+    """(goal facts the relaxation cannot reach, the root facts blocking them; with ``explain``
+    False, no roots: what a caller that only asks whether to plan needs)."""
     ground = ground_operators(kb) or []
-    graph = nx.DiGraph()  # fact -> ground operator (needs), ground operator -> fact (gives)
-    for op in ground:
-        graph.add_edges_from((f, op.key) for f in op.needs)
-        graph.add_edges_from((op.key, f) for f in op.gives)
     facts = reached(ground, state)
     missing = [f for f, _ in missing_goals(kb, state, facts)]
+    if not explain or not missing:
+        return missing, []
+    makers: dict[str, list] = {}  # fact -> the ground operators that give it
+    for op in ground:
+        for given in op.gives:
+            makers.setdefault(given, []).append(op)
     # back from each missing fact through what is not reached only: an operator that gives it
-    # lacks some need, and a need already reached blocks nothing
+    # lacks some need, and a need already reached (or holding now) blocks nothing
     roots: set[str] = set()
     seen, todo = set(missing), list(missing)
     while todo:
         fact = todo.pop()
-        makers = list(graph.predecessors(fact)) if fact in graph else []
-        if not makers:
+        if not makers.get(fact):
             roots.add(fact)
-        for maker in makers:
-            for need in graph.predecessors(maker):
-                if need not in facts and need not in seen:
+        for maker in makers.get(fact, ()):
+            for need, part in maker.needs.items():
+                if need not in facts and need not in seen and not holds(part, state):
                     seen.add(need)
                     todo.append(need)
     # of those, the ones that alone would let the relaxation reach the goal, where some do

@@ -55,6 +55,7 @@ class ProbeOutcome:
     reached: bool
     effect: bool = False
     planned: bool = False
+    far: int = 0  # the steps of a plan there longer than the caller had left (then not made)
 
 
 @dataclass(frozen=True)
@@ -112,16 +113,18 @@ def run_probe(kb: KnowledgeBase, probe: Probe, session, planner, follow, left: i
     """Plan to the probe's context with the KB's operators, go there (``follow``: the
     inquiry's monitored plan following), and try the action once. A context the relaxed
     reachability already shows out of reach costs no planner call (proving it unsolvable
-    can take the engine minutes: every count combination is a state); one whose plan has more
-    steps than the ``left`` env steps the caller has (each step takes one at least) is out of
-    reach too, before a step is taken."""
+    can take the engine minutes: every count combination is a state). Where the plan there and
+    the action take more env steps than the ``left`` the caller has (each step takes one at
+    least), nothing is done, and the outcome says how far it was (``far``)."""
     way = context_kb(kb, probe)
     if not in_context(way, probe, session.state):
-        if unreachable(way, session.state)[0]:
+        if unreachable(way, session.state, explain=False)[0]:
             return ProbeOutcome(False)
         plan = planner.solve(way, init=session.state)
-        if not plan.solved or (left is not None and len(plan.plan) >= left):
+        if not plan.solved:
             return ProbeOutcome(False)
+        if left is not None and len(plan.plan) >= left:
+            return ProbeOutcome(False, far=len(plan.plan))
         if not follow(way, plan, session) or not in_context(way, probe, session.state) or session.done:
             return ProbeOutcome(False, planned=True)
     first = len(session.transitions)

@@ -83,7 +83,7 @@ class Planner:
         self.retry_timeouts = retry_timeouts
         self._timed_out: set[str] = set()
         self._hurried = False  # inside hurried(): the patience cut short
-        self._timed_out_hurried: set[str] = set()  # problems that timed out there, at the timeout
+        self._timed_out_hurried: set[str] = set()  # problems that timed out in this hurried stretch
         self._projecting: set[str] = set()  # domains whose projection answered where they timed out
         self.recorder = ProblemRecorder.from_environment()
 
@@ -105,12 +105,15 @@ class Planner:
     def hurried(self) -> Iterator[None]:
         """Inside, the patience is at most twice the timeout, and a problem that timed out
         there times out again without a run. For a caller to whom "no plan yet" is an answer:
-        at an impasse the experiments go on, and what they teach changes the problem. A
+        at an impasse the experiments go on, and what they teach changes the problem (what
+        timed out is forgotten when the next hurried stretch begins). A
         problem the engine solves within the timeout on a quiet machine is still solved on
         one twice as slow (what is learned does not depend on the load, to that factor); one
         harder is not waited for up to the patience. Outside, such a problem is searched
         again with the whole patience."""
         before, self._hurried = self._hurried, True
+        if not before:  # one stretch's "not yet" (an impasse's), forgotten at the next
+            self._timed_out_hurried.clear()
         try:
             yield
         finally:

@@ -99,6 +99,17 @@ def test_the_log_round_trips_through_disk(tmp_path):
     assert back.peak == log.peak and log.peak  # the most of each fluent seen, read back from the states
 
 
+def test_the_most_seen_survives_the_cap_and_the_disk(tmp_path):
+    """A state the cap let go still counts for the most seen, after a resume too."""
+    log = TransitionLog(cap=1)
+    for water in (5, 1, 2):
+        before = tap_world(water, 0, True)
+        log.add("collect_water", before, tap_step(before))
+    log.save(tmp_path / "t.json.gz")
+    back = TransitionLog.load(tmp_path / "t.json.gz")
+    assert back.peak == log.peak and max(back.peak.values()) >= 5
+
+
 def test_the_log_knows_the_most_of_each_fluent_seen():
     log = tap_log()
     values = [v for t in (log.effective, log.ineffective) for table in t.values()

@@ -46,7 +46,8 @@ def test_a_spurious_condition_is_removed_by_an_experiment(planner):
 
 def test_a_context_whose_plan_is_longer_than_the_steps_left_is_out_of_reach(planner):
     """The same doubt with fewer env steps left than the plan to its context has steps: no
-    step is taken, and the outcome says the context was not reached (nor planned to)."""
+    step is taken, and the outcome says how far the context was (the inquiry then leaves it
+    unmade, for an impasse with more steps left)."""
     agent = Agent.from_domain("pogostick", method="infogain", planner=planner, budget=LearningBudget(total_steps=500))
     agent.enter_novelty("sap_well")
     session = agent.start(make_env("pogostick", ["sap_well"]), seed=0)
@@ -58,5 +59,5 @@ def test_a_context_whose_plan_is_longer_than_the_steps_left_is_out_of_reach(plan
     doubt = next_doubt([rule], {"draw_sap"}, {"facing"}, set())
     steps = session.steps
     outcome = run_probe(trial, doubt, session, planner, inquiry._follow, left=1)
-    assert not outcome.reached and not outcome.planned and session.steps == steps
+    assert not outcome.reached and not outcome.planned and outcome.far >= 1 and session.steps == steps
     assert run_probe(trial, doubt, session, planner, inquiry._follow, left=50).reached

@@ -503,3 +503,22 @@ def test_an_amount_search_stops_one_doubling_past_the_most_ever_seen():
         assert unbounded.next_step() == step
         unbounded.observe(step, ProbeOutcome(True, False))
     assert unbounded.next_step() == 16
+
+
+def test_a_part_moves_only_from_an_entity_none_stood_of_when_the_episode_began():
+    """No crafting table now: where none stood at the episode's start either, its operators
+    are tried facing each other entity (the known ones too, nothing new being there); where
+    one stood and the agent's own steps took it, none is."""
+    from dataclasses import replace
+
+    from kb_agent.agent import Agent
+    from kb_agent.agent.roles import role_probes
+    from kb_agent.kb import FluentRef
+
+    agent = Agent.from_domain("trading")
+    kb, init = agent.kb, agent.kb.task.init
+    table = FluentRef("world", ("crafting_table",))
+    none = replace(init, values=dict(init.values) | {table: 0})
+    moved = role_probes(kb, agent.store, none, set(), "world", "inventory", start=none)
+    assert {p.gone for p in moved} == {"crafting_table"} and "trader" in {p.new for p in moved}
+    assert not role_probes(kb, agent.store, none, set(), "world", "inventory", start=init)

@@ -134,5 +134,8 @@ def test_a_hurried_planner_waits_one_doubling_and_leaves_the_problem_to_a_patien
         hurried = len(limits)
         assert planner.solve(pogostick_kb).cached and len(limits) == hurried
     assert max(limits) == 2 and hurried == len(planner.profile.searches) + 2  # and the projection
+    with planner.hurried():  # a new stretch (the next impasse): the problem is tried again
+        planner.solve(pogostick_kb)
+    assert len(limits) == 2 * hurried
     assert planner.solve(pogostick_kb).status is PlanStatus.TIMEOUT
-    assert 8 in limits[hurried:]  # the patience, outside
+    assert 8 in limits[2 * hurried:]  # the patience, outside

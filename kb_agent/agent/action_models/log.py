@@ -181,7 +181,8 @@ class TransitionLog:
                                            for s, seen in self.effective[action].items()],
                              "ineffective": [row(s, seen) for s, seen in self.ineffective.get(action, {}).items()]}
                     for action in self.effective},
-                "blocked": {action: [row(s, seen) for s, seen in table.items()] for action, table in self.blocked.items()}}
+                "blocked": {action: [row(s, seen) for s, seen in table.items()] for action, table in self.blocked.items()},
+                "peak": sorted([ref.fluent, *ref.args, v] for ref, v in self.peak.items())}
         with gzip.open(path, "wt") as f:
             json.dump(data, f)
 
@@ -205,11 +206,14 @@ class TransitionLog:
                                                       for s, n, (era, words) in tables["ineffective"])
                 for seen in log.effective[action].values():
                     log.support[action, seen.effect] += seen.times
-            for table in (*log.effective.values(), *log.ineffective.values()):
-                for state, seen in table.items():
-                    log._peaks(state)
-                    if seen.effect is not None:
-                        log._peaks(after(state, seen.effect))
+            if "peak" in data:  # what was seen, states the cap let go included
+                log.peak = {FluentRef(v[0], tuple(v[1:-1])): v[-1] for v in data["peak"]}
+            else:  # an older file: what its states show
+                for table in (*log.effective.values(), *log.ineffective.values()):
+                    for state, seen in table.items():
+                        log._peaks(state)
+                        if seen.effect is not None:
+                            log._peaks(after(state, seen.effect))
             for action, rows in data.get("blocked", {}).items():
                 log.blocked[action] = OrderedDict((State.from_data(s), Seen(None, n, era, words))
                                                   for s, n, (era, words) in rows)
