@@ -57,7 +57,7 @@ from kb_agent.agent.store import ExecutorStore
 from kb_agent.agent.sources import Impasse, Refusal, refusal_of, run_probe, sources
 from kb_agent.kb import And, Atom, Equals, FluentRef, KnowledgeBase, Or, Provenance, State, conjuncts, walk
 from kb_agent.kb.reachability import depth, fact_layers, ground_operators
-from kb_agent.planning import Planner
+from kb_agent.planning import Planner, PlanStatus
 
 
 
@@ -107,17 +107,24 @@ class Inquiry:
         self._most = dict(self.log.peak)  # what the world was seen to supply before this impasse
         self._far = set()
         planned: tuple | None = None  # (models, state) last planned from without a plan, experiments since
+        held = 0  # experiments to make before the next plan, after one that timed out
         self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
         self._refused = [r for r in (refusal_of(self.kb, self.store, failure),) if r is not None]
         while session.steps - first < self.budget.experiment_steps and not session.done:
             rules, trial = self.models(failed, provenance, self._failing)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
-            if planned is None or planned[0] != models or planned[2] >= DEFAULTS.replan_every:
+            due = planned is None or planned[0] != models or planned[2] >= DEFAULTS.replan_every
+            if due and held <= 0:
                 # the relaxed reachability spares the planner goals it cannot reach
                 plan = None if unreachable(trial, session.state, explain=False)[0] else self.planner.solve(trial, init=session.state)
                 if plan is not None and plan.solved and self._follow(trial, plan, session):
                     planned = None
                     continue
+                planned = (models, session.state, 0)
+                # a plan the planner could not settle in time waits for more evidence: the
+                # next models after one experiment are much the same problem, searched as long
+                held = DEFAULTS.replan_every if plan is not None and plan.status is PlanStatus.TIMEOUT else 0
+            elif planned is None:
                 planned = (models, session.state, 0)
             experiment = self.curiosity.choose(trial, session.state, session.info, failure)
             if experiment is None and planned[1] != session.state:
@@ -128,6 +135,7 @@ class Inquiry:
                 self.reporter.emit("event", f"{probe[0].kind} experiment: {probe[1]}")
                 left = min(self.budget.experiment_steps - (session.steps - first), session.max_steps - session.steps)
                 outcome = run_probe(trial, probe[1], session, self.planner, self._follow, left)
+                held -= 1
                 if outcome.far:  # not made: the source may make it at an impasse with more steps left
                     self.made[probe[0].kind] -= 1
                     self._far.add((probe[0].kind, str(probe[1])))
@@ -144,7 +152,7 @@ class Inquiry:
             if experiment is None:
                 break
             self.made["one-step"] += 1
-            planned = (planned[0], planned[1], planned[2] + 1)
+            planned, held = (planned[0], planned[1], planned[2] + 1), held - 1
             self._run(trial, experiment, session)
             self._meet(session, label, episode_start)
         experiments = sum(self.made.values()) - made_before
