@@ -16,8 +16,8 @@ that much, as far as the KB knows) or ``d`` passes twice the most of every raise
 before the impasse (the world had not been seen to supply more: a source never used up would
 let the doubling walk on without end, each context reached); then ``d`` is bisected between
 the largest refused and the smallest out of reach. A search ends when the action works, when
-no ``d`` is left between the two, or at the impasse's end. So a requirement ``r`` where the KB says ``k`` is found in
-about ``log2(r - k) + 1`` experiments, and an amount the world cannot supply costs plans,
+no ``d`` is left between the two, or at the impasse's end. So a requirement ``r`` where the
+KB says ``k`` is found in about ``log2(r - k) + 1`` experiments, and an amount the world cannot supply costs plans,
 not env steps.
 
 The refused steps are the failed one (any operator carried out by one env action, parameters
@@ -118,8 +118,8 @@ class AmountSource:
         probes = []
         for refusal in impasse.refused:
             base = bases(impasse.kb, refusal) if refusal.operator in impasse.kb.operators else {}
-            # one doubling past the most ever seen of any count raised: a world that supplies
-            # without end (a source never used up) gives no out-of-reach context to stop at
+            # one doubling past the most of any raised count seen before the impasse: a world
+            # that supplies without end (a source never used up) puts no context out of reach
             most = 2 * max((impasse.most(ref) for ref in base), default=math.inf)
             step = self.searches.setdefault(refusal, Search()).next_step(max(most, 1))
             if base and step is not None:

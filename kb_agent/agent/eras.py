@@ -161,8 +161,9 @@ class Eras:
         ``dropped`` in this episode), that version is brought back in the failed operator's
         place: the failed one, and the version that had superseded the one brought back, are
         kept disabled as the versions of their own worlds. One transition, nothing learned
-        anew. Not over an operator itself brought back in this novelty (``label``) (an outcome that varies
-        by chance would swap two versions for ever). The version brought back, or None."""
+        anew. Not over an operator itself brought back in this novelty, ``label`` (an outcome
+        that varies by chance would swap two versions for ever). The version brought back, or
+        None."""
         step = transitions[-1] if transitions else None
         if step is None or (step.before, step.after) != (failure.before, failure.observed):
             return None

@@ -24,10 +24,11 @@ At an impasse (an operator failed, or no plan exists) the agent, in the episode 
    takes the steps, logs the outcome, and goes back to 1.
 
 It stops when the goal is reached (the rules that explain the steps taken on the way, and
-those a plan from the episode's start uses, join the KB as observed operators), or when its step budget is spent: then
-the models join the KB all the same where they plan the goal from where the episode began and
-where the operator failed (the experiments used up what the goal needs; the next episode
-tries them), else recovery falls back to the paper's RL, whose transitions feed the same models. No rule is ever contradicted by a transition seen: the
+those a plan from the episode's start uses, join the KB as observed operators), or when its
+step budget is spent: then the models join the KB all the same where they plan the goal from
+where the episode began and where the operator failed (the experiments used up what the goal
+needs; the next episode tries them), else recovery falls back to the paper's RL, whose
+transitions feed the same models. No rule is ever contradicted by a transition seen: the
 covering learner excludes every counter-example.
 """
 

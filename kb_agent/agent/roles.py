@@ -12,9 +12,9 @@ An entity is *gone* when the world counts none of it where the KB's operators ne
 none when the episode began (a source the agent used up itself has not moved its part) and
 the KB's operators cannot make one. Every entity the world counts some of that is new in
 this novelty or in the domain file is a candidate, the new ones first: a role may also move
-onto an entity the KB knew. An item
-plays a role too: one an operator consumes that none is carried of and nothing can make any
-more (its maker now makes a new item, say), with a new item carried in its place. Nothing here knows any entity's name.
+onto an entity the KB knew. An item plays a role too: one an operator consumes that none is
+carried of and nothing can make any more (its maker now makes a new item, say), with a new
+item carried in its place. Nothing here knows any entity's name.
 """
 
 from __future__ import annotations

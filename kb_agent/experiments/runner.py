@@ -2,12 +2,12 @@
 (:mod:`kb_agent.experiments.rundir` is the run directory).
 
 A run directory holds ``config.json``; ``metrics.jsonl`` (one line per stage, written
-atomically when the stage ends, then one of the final KB back in each earlier world); ``knowledge/NN_<stage>/`` with the KB as PDDL after that
-stage, its ``agent.yaml``, the learned executors' checkpoints, the readable diff from the
-stage before and the diagnoses; ``report.html`` (self-contained: its plots are in it); and
-``lock``, held by the one process writing the directory. Everything a run needs
-(domain, agent.yaml, world, every stage's novelties, the settings) is checked before any of
-it is written. A killed run resumes: the stages finished in order, matched by index and
+atomically when the stage ends, then one of the final KB back in each earlier world);
+``knowledge/NN_<stage>/`` with the KB as PDDL after that stage, its ``agent.yaml``, the
+learned executors' checkpoints, the readable diff from the stage before and the diagnoses;
+``report.html`` (self-contained: its plots are in it); and ``lock``, held by the one process
+writing the directory. Everything a run needs (domain, agent.yaml, world, every stage's
+novelties, the settings) is checked before any of it is written. A killed run resumes: the stages finished in order, matched by index and
 name with both a metrics line and a knowledge folder, are read back and skipped.
 
 Per stage the agent may learn during a few task episodes (the stage's ``episodes``), then it
@@ -237,9 +237,9 @@ def run_stage(agent: Agent, env, index: int, stage: Stage, novelties: list[str],
     with where the current operators gave none or brought back by a surprise; then, if RL
     learned an executor, ``stage.confirm`` more that use it, until one's repair by RL falls
     short), then evaluation. Every env step of the learning episodes (and of what they learn
-    in) counts for the stage. A novelty that has not shown itself yet (nothing failed, nothing surprised) may on other maps (an
-    obstacle that stood nowhere between the agent and its targets on the first map); the
-    stage's episodes go on."""
+    in) counts for the stage. A novelty that has not shown itself yet (nothing failed,
+    nothing surprised) may on other maps (an obstacle that stood nowhere between the agent
+    and its targets on the first map); the stage's episodes go on."""
     env = StepCounter(env)
     label = stage.label
     agent.enter_novelty(label)

@@ -106,11 +106,11 @@ class Planner:
         """Inside, the patience is at most twice the timeout, and a problem that timed out
         there times out again without a run. For a caller to whom "no plan yet" is an answer:
         at an impasse the experiments go on, and what they teach changes the problem (what
-        timed out is forgotten when the next hurried stretch begins). A
-        problem the engine solves within the timeout on a quiet machine is still solved on
-        one twice as slow (what is learned does not depend on the load, to that factor); one
-        harder is not waited for up to the patience. Outside, such a problem is searched
-        again with the whole patience."""
+        timed out is forgotten when the next hurried stretch begins). A problem the engine
+        solves within the timeout on a quiet machine is still solved on one twice as slow
+        (what is learned does not depend on the load, to that factor); one harder is not
+        waited for up to the patience. Outside, such a problem is searched again with the
+        whole patience."""
         before, self._hurried = self._hurried, True
         if not before:  # one stretch's "not yet" (an impasse's), forgotten at the next
             self._timed_out_hurried.clear()

@@ -115,8 +115,8 @@ def test_the_log_knows_the_most_of_each_fluent_seen():
     values = [v for t in (log.effective, log.ineffective) for table in t.values()
               for s in table for v in s.values.items()]
     for ref, _ in values:
-        assert log.most(ref) >= max(v for r, v in values if r == ref)
-    assert log.most(FluentRef("inventory", ("nothing_seen",))) == 0
+        assert log.peak[ref] >= max(v for r, v in values if r == ref)
+    assert FluentRef("inventory", ("nothing_seen",)) not in log.peak
 
 
 def test_a_bad_log_file_is_refused_with_its_name(tmp_path):

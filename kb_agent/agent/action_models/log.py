@@ -96,10 +96,6 @@ class TransitionLog:
             self.era += 1 if self.era_label else 0
             self.era_label = label
 
-    def most(self, ref) -> float:
-        """The largest value of the fluent ``ref`` seen in any state (0 where never seen)."""
-        return self.peak.get(ref, 0)
-
     def _peaks(self, state: State) -> None:
         for ref, value in state.values.items():
             if value > self.peak.get(ref, -math.inf):
