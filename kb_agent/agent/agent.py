@@ -27,6 +27,7 @@ from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.luck import Chance, Luck, Misses
 from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method
 from kb_agent.agent.monitor import Failure, FailureKind, check
+from kb_agent.agent.places import Places
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.recovery import Recovery
 from kb_agent.agent.reporter import QuietReporter
@@ -61,7 +62,8 @@ class Agent:
 
     def __init__(self, kb: KnowledgeBase, spec: AgentSpec, method: str = DEFAULT_METHOD,
                  budget: LearningBudget | None = None, planner: Planner | None = None, seed: int = 0,
-                 reporter: QuietReporter | None = None, max_steps: int = 400, models: TransitionLog | None = None):
+                 reporter: QuietReporter | None = None, max_steps: int = 400, models: TransitionLog | None = None,
+                 places: Places | None = None):
         self.kb, self.spec, self.method = kb, spec, get_method(method)
         if self.method.planning != self.plans:
             raise KBAgentError(f"method {method!r} is for {'an Agent' if self.method.planning else 'a HERAgent'}; "
@@ -74,13 +76,16 @@ class Agent:
         self.detector = Detector(kb, spec.detector)
         self.store = ExecutorStore(kb, spec.executors, self.budget.episode_steps)
         self.models = models or TransitionLog()  # every transition seen, for action models
+        self.places = places or Places()  # where each action that worked was taken, from the LiDAR
         self.label = "initial"  # the novelty the agent is in: the provenance of what it learns
         self.luck = Luck()  # how often each action did what its step said, this novelty
         if not any(kb.slots.capacity.values()):
             p = spec.placeholders
             kb.reserve_slots(entity=p.entities, action=p.actions, goal=p.goals)
+        modelling = self.budget.action_models
         self.trainer = ExecutorTrainer(kb, self.detector, self.method, self.budget,
-                                       self.models if self.budget.action_models else None, self.reporter, seed)
+                                       self.models if modelling else None, self.reporter, seed,
+                                       places=self.places if modelling else None)
         gaps = ModelGaps(kb, self.store, self.models, self.planner, presence=(self.detector.names.world,))
         inquiry = Inquiry(kb, self.detector, self.store, self.models, gaps, self.planner, self.budget, self.reporter,
                           self.luck)
@@ -96,7 +101,8 @@ class Agent:
         agent.yaml, and any saved executors."""
         domain_dir = resources.domain_dir(domain_dir)
         agent = cls(read_dir(domain_dir), load_agent_spec(domain_dir),
-                    models=TransitionLog.load(domain_dir / "transitions.json.gz"), **kwargs)
+                    models=TransitionLog.load(domain_dir / "transitions.json.gz"),
+                    places=Places.load(domain_dir / "places.json"), **kwargs)
         agent.store.load(domain_dir)
         agent.store.check_complete()
         return agent
@@ -117,8 +123,9 @@ class Agent:
 
     def start(self, env, seed: int | None) -> Session:
         """A new episode: reset, first contact, and the transition log told where it is."""
-        session = Session(env, self.detector, max_steps=self.max_steps,
-                          log=self.models if self.budget.action_models else None)
+        modelling = self.budget.action_models
+        session = Session(env, self.detector, max_steps=self.max_steps, log=self.models if modelling else None,
+                          places=self.places if modelling else None)
         session.reset(seed=seed)
         self.meet(session.info)
         self.models.start_era(self.label)
@@ -339,6 +346,7 @@ class Agent:
 
     def save(self, directory: Path) -> None:
         """What a written domain folder needs beyond its PDDL (:meth:`from_domain` reads it
-        back): the learned executors and the transition log."""
+        back): the learned executors, the transition log and the places actions worked in."""
         self.store.save(directory)
         self.models.save(directory / "transitions.json.gz")
+        self.places.save(directory / "places.json")

@@ -19,6 +19,7 @@ import gymnasium as gym
 
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout
+from kb_agent.agent.places import Places, local, seek, seekable
 from kb_agent.kb import FluentRef, KnowledgeBase, Operator, State
 
 if TYPE_CHECKING:
@@ -49,10 +50,13 @@ class Session:
     done: bool = False  # the world ended the episode (goal or step limit)
     transitions: list[Transition] = field(default_factory=list)
     log: TransitionLog | None = None  # every step is also told to it (action-model learning)
+    places: Places | None = None  # and where each one that worked was taken (kb_agent.agent.places)
+    unfound: set[tuple[str, State]] = field(default_factory=set)  # (action, state) a seek found no place from
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> None:
         self.obs, self.info = self.env.reset(seed=seed, options=options)
         self.steps, self.done = 0, False
+        self.unfound = set()
 
     _read: tuple | None = field(default=None, repr=False, compare=False)  # (info, KB names, its state)
 
@@ -72,6 +76,7 @@ class Session:
         if action not in names:
             return False
         before = self.state
+        cells = local(self.obs, self.info) if self.places is not None and self.obs is not None else None
         self.obs, _, terminated, truncated, self.info = self.env.step(names.index(action))
         self.steps += 1
         self.done = terminated or truncated or self.steps >= self.max_steps
@@ -79,7 +84,27 @@ class Session:
         self.transitions.append(Transition(action, before, after, bool(self.info["action_effect"])))
         if self.log is not None:
             self.log.add(action, before, after)
+        if cells is not None and self.info["action_effect"]:
+            self.places.add(action, self.era, cells)
         return True
+
+    @property
+    def era(self) -> int:
+        return self.log.era if self.log is not None else 0
+
+    def seek(self, action: str) -> bool:
+        """After ``action`` did nothing here: where its outcome was seen to vary from one KB
+        state, try it where its successes' surroundings say it works
+        (:func:`~kb_agent.agent.places.seek`); True when it worked there."""
+        if self.places is None or self.log is None or action not in self.log.chance or not seekable(action):
+            return False
+        start = (action, self.state)
+        if start in self.unfound:  # walked from here already this episode: a try again walks the same way
+            return False
+        found = seek(self, action, self.places, self.era)
+        if not found:
+            self.unfound.add(start)
+        return found
 
 
 @dataclass(frozen=True)
@@ -153,12 +178,17 @@ class ScriptedExecutor:
         return self.kb.applicable(self.operator, args, state)
 
     def run(self, session: Session, args: tuple[str, ...]) -> Outcome:
+        """The template's actions in turn; a lone action that did nothing where it may hang on
+        where the agent stands is tried elsewhere (:meth:`Session.seek`)."""
+        first = session.steps
         for i, action in enumerate(self.actions(args)):
             if not session.step(action):
-                return Outcome(False, i, f"the world has no action {action!r}")
+                return Outcome(False, session.steps - first, f"the world has no action {action!r}")
             if session.done:
-                return Outcome(i == len(self.template) - 1, i + 1, "the episode ended")
-        return Outcome(True, len(self.template))
+                return Outcome(i == len(self.template) - 1, session.steps - first, "the episode ended")
+            if len(self.template) == 1 and not session.info["action_effect"]:
+                session.seek(action)
+        return Outcome(True, session.steps - first)
 
 
 @dataclass

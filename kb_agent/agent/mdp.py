@@ -29,6 +29,7 @@ from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout, compute_reward
 from kb_agent.agent.executors import DeadEnds, held_back
+from kb_agent.agent.places import local
 from kb_agent.kb import State
 
 
@@ -88,7 +89,8 @@ class ExecutorMDP(gym.Env):
 
     def __init__(self, world: gym.Env, layout: Layout, detector: Detector,
                  tasks: list[tuple[StartState | None, Goal]], max_steps: int = 50, seed: int = 0,
-                 hindsight_subgoals: bool = True, return_share: float = 0.0, log=None, new: set[str] = frozenset(),
+                 hindsight_subgoals: bool = True, return_share: float = 0.0, log=None, places=None,
+                 new: set[str] = frozenset(),
                  hold: Callable[[State], set[str]] | None = None,
                  reach: Callable[[gym.Env, tuple, int], tuple | None] | None = None):
         if not tasks:
@@ -104,6 +106,8 @@ class ExecutorMDP(gym.Env):
         self.first_maps = DEFAULTS.first_maps  # maps drawn for a start's first try to fall short (_reset_world)
         self._outcomes: deque[bool] = deque(maxlen=DEFAULTS.recent_episodes)  # the last real episodes: solved or not
         self.log = log  # a TransitionLog: every step is evidence for action models too
+        self.places = places  # and where each step that worked was taken (kb_agent.agent.places)
+        self._seen: tuple | None = None  # the last (obs, info) of the world
         self.hold = hold  # env actions held back in a state, as where the executor runs (executors.Reserve)
         self._held: dict[State, set[str]] = {}  # the KB does not change while an MDP trains
         self.reach = reach  # (world, prefix, seed) -> (obs, info) where the prefix's steps ran, or None
@@ -154,7 +158,7 @@ class ExecutorMDP(gym.Env):
         obs, info = self._reset_world(start, world_seed)
         self._world_actions = {name: i for i, name in enumerate(info["action_names"])}
         encoded, out = self._encode(obs, info)
-        self._state, self._input = out["state"], encoded
+        self._state, self._input, self._seen = out["state"], encoded, (obs, info)
         return encoded, out
 
     def _reset_world(self, start: StartState | None, seed: int):
@@ -229,8 +233,12 @@ class ExecutorMDP(gym.Env):
         name = self.layout.actions[int(action)]
         if name is None or name not in self._world_actions:
             raise ValueError(f"action slot {action} ({name!r}) is not available in this world (masked)")
+        cells = local(*self._seen) if self.places is not None and self._seen is not None else None
         obs, _, world_done, world_cut, info = self.world.step(self._world_actions[name])
         self._steps += 1
+        self._seen = (obs, info)
+        if cells is not None and info["action_effect"]:
+            self.places.add(name, self.log.era if self.log is not None else 0, cells)
         if not info["action_effect"]:  # masked while the input stays the same: no loop on a no-op
             self._dead_ends.add(self._input, int(action))
         encoded, out = self._encode(obs, info)

@@ -20,6 +20,7 @@ from kb_agent.agent.mdp import ExecutorMDP
 from kb_agent.agent.methods import LearningBudget, Method, make_learner
 from kb_agent.agent.monitor import Failure
 from kb_agent.agent.novel import is_new_action, new_entities, new_things
+from kb_agent.agent.places import Places
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
 from kb_agent.agent.writeback import Evidence, root_operator
@@ -32,9 +33,9 @@ class ExecutorTrainer:
     """Trains executors with the method's learner on MDPs formed at failures."""
 
     def __init__(self, kb: KnowledgeBase, detector: Detector, method: Method, budget: LearningBudget,
-                 log: TransitionLog | None, reporter: QuietReporter, seed: int):
+                 log: TransitionLog | None, reporter: QuietReporter, seed: int, places: Places | None = None):
         self.kb, self.detector, self.method, self.budget = kb, detector, method, budget
-        self.log, self.reporter, self.seed = log, reporter, seed
+        self.log, self.reporter, self.seed, self.places = log, reporter, seed, places
 
     def train(self, label: str, attempt: int, layout: Layout, tasks, env, previous: Learner | None,
               transfer: bool, weights: np.ndarray | None, stop: Callable[[int], bool] | None = None,
@@ -50,7 +51,7 @@ class ExecutorTrainer:
         on a new map (:class:`ExecutorMDP`)."""
         seed = self.seed + attempt
         mdp = ExecutorMDP(copy.deepcopy(env), layout, self.detector, tasks, max_steps=self.budget.episode_steps,
-                          seed=seed, return_share=self.budget.return_share, log=self.log,
+                          seed=seed, return_share=self.budget.return_share, log=self.log, places=self.places,
                           new=new_things(self.kb, label), hold=hold, reach=reach)
         learner = make_learner(self.method, self.budget, layout.obs_dim, layout.goal_dim, layout.n_actions,
                                seed=seed, previous=previous if transfer or refine else None)

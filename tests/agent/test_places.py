@@ -1,0 +1,148 @@
+"""Places: the cells round the agent read from the LiDAR, and the seek for a place an action
+that hangs on them works in."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from kb_agent.agent import Agent
+from kb_agent.agent.action_models import TransitionLog
+from kb_agent.agent.executors import ScriptedExecutor, Session
+from kb_agent.agent.places import REACH, Places, _Walk, local, rotated, seekable
+from kb_agent.errors import SourceError
+from kb_agent.world import make_env
+
+NAMES = ["air", "wall", "tree"]
+
+
+def scan(**beams) -> dict:
+    """A LiDAR reading: ``b0=[(type, distance), ...]``, beams not named see nothing."""
+    lidar = np.zeros((8, len(NAMES)), dtype=np.float32)
+    for beam, hits in beams.items():
+        for kind, distance in hits:
+            lidar[int(beam[1:]), NAMES.index(kind)] = distance
+    return {"lidar": lidar}
+
+
+def test_the_two_nearest_cells_of_a_beam_are_read_exactly_from_its_readings():
+    obs = scan(b0=[("air", 1), ("tree", 2)], b2=[("air", 1), ("wall", 3)], b4=[("wall", 1)])
+    cells = local(obs, {"entity_names": NAMES})
+    assert cells[0 * REACH: 1 * REACH] == ("air", "tree")
+    assert cells[2 * REACH: 3 * REACH] == ("air", "air")  # no reading at 2: the type before it again
+    assert cells[4 * REACH: 5 * REACH] == ("wall", "wall")
+    assert cells[6 * REACH: 7 * REACH] == (None, None)  # the beam leaves the map
+
+
+def test_a_turn_rotates_the_cells_it_sees():
+    cells = local(scan(b2=[("tree", 1)]), {"entity_names": NAMES})
+    assert rotated(cells, 1)[0] == "tree"  # what was on the right is ahead after a right turn
+    assert rotated(cells, 3)[4 * REACH] == "tree"  # and behind after a left turn
+    assert rotated(cells, 4) == cells
+
+
+def test_dead_reckoning_turns_the_agents_frame_into_the_start_frame():
+    walk = _Walk()
+    assert walk.cell(0) == (0, 1)  # one ahead
+    walk.heading = 1  # turned right: its ahead is the start's right
+    assert walk.cell(0) == (1, 0) and walk.cell(2 * REACH) == (0, -1)
+    walk.heading = 2
+    assert walk.cell(0) == (0, -1)
+    assert walk.quarters_to((1, 0)) == 3  # facing back, the start's right is a left turn away
+
+
+def cells(**kinds) -> tuple:
+    """16 cells, all air but those named ``c<index>=type``."""
+    out = ["air"] * (8 * REACH)
+    for key, kind in kinds.items():
+        out[int(key[1:])] = kind
+    return tuple(out)
+
+
+def test_the_cover_asks_only_for_cells_that_tell_a_success_from_a_miss():
+    places = Places()
+    places.add("build", 0, cells(c8="wall"))
+    places.add("build", 0, cells(c8="tree"))  # behind: the successes disagree, so it never matters
+    cover = places.cover("build", 0, [cells(c1="tree", c8="wall")])
+    assert cover == {1: "air"}  # two ahead must be free, nothing else asked
+    # two misses, each told apart by a cell of its own: both cells asked for
+    assert places.cover("build", 0, [cells(c1="tree"), cells(c3="wall")]) == {1: "air", 3: "air"}
+    assert places.cover("never", 0, [cells()]) is None
+    # in an era where it has not worked yet, where it worked before is where to look
+    assert places.cover("build", 1, [cells(c1="tree")]) == {1: "air"}
+    places.add("build", 1, cells(c1="tree"))
+    assert places.cover("build", 1, [cells(c1="tree", c2="wall")]) == {2: "air"}  # its own successes only
+
+
+def test_a_miss_the_cells_cannot_tell_asks_for_every_cell_the_successes_agree_on():
+    places = Places()
+    places.add("build", 0, cells(c8="wall"))
+    places.add("build", 0, cells(c8="tree"))
+    cover = places.cover("build", 0, [cells(c8="wall")])
+    assert 8 not in cover and len(cover) == 8 * REACH - 1
+
+
+def test_moves_are_not_seeked():
+    assert not seekable("forward") and not seekable("left") and not seekable("approach tree")
+    assert seekable("place_sapling")
+
+
+def test_places_are_saved_and_a_bad_file_is_named(tmp_path):
+    places = Places(cap=3)
+    for k in range(5):
+        places.add("build", 0, cells(c0="tree" if k else "air"))
+    assert len(places.worked["build"]) == 3  # the newest only
+    places.save(tmp_path / "places.json")
+    again = Places.load(tmp_path / "places.json")
+    assert again.worked == places.worked and again.cap == 3
+    (tmp_path / "bad.json").write_text(json.dumps({"cap": 3, "worked": {"build": [[0]]}}))
+    with pytest.raises(SourceError, match="bad.json.*not a places file"):
+        Places.load(tmp_path / "bad.json")
+    assert Places.load(tmp_path / "absent.json").worked == {}
+
+
+def test_an_action_refused_for_want_of_room_is_done_where_there_is_room():
+    """A real world where a station is put down only with room all round it: where the
+    first try does nothing, the executor walks to a place whose cells agree with where it
+    worked before, and it works there. No rule of the world is read: only the LiDAR."""
+    agent = Agent.from_domain("pogostick")
+    env = make_env("pogostick", ["build_table"])
+    places, log = Places(), TransitionLog()
+    executor = ScriptedExecutor(agent.kb, "break", ("build_table",))  # any operator: the template is run
+
+    def session(seed: int) -> Session:
+        s = Session(env, agent.detector, log=log, places=places)
+        s.reset(seed=seed, options={"inventory": {"plank": 40}})
+        return s
+
+    worked = missed = 0
+    for seed in range(12):  # where it works is learned from the steps that worked
+        s = session(seed)
+        for action in ("forward", "left", "forward", "right", "right", "forward", "build_table"):
+            s.step(action)
+        worked += s.info["action_effect"] and s.transitions[-1].action == "build_table"
+    assert worked and places.successes("build_table", log.era)
+    log.chance.add("build_table")  # as the log marks it once it works and misses from one KB state
+    for seed in range(12, 40):
+        s = session(seed)
+        if s.info["facing"] != "air":
+            continue
+        s.step("build_table")
+        if s.info["action_effect"]:
+            continue
+        missed += 1
+        outcome = executor.run(s, ())
+        assert outcome.completed and s.info["facing"] == "crafting_table", seed
+        assert s.info["inventory"]["plank"] == 36 and outcome.steps > 1
+    assert missed >= 3
+    for seed in range(40, 80):  # an action never seen to vary from one KB state is not seeked
+        s = Session(env, agent.detector, log=TransitionLog(), places=places)
+        s.reset(seed=seed, options={"inventory": {"plank": 40}})
+        outcome = executor.run(s, ())
+        if not s.transitions[-1].effect:
+            assert outcome.steps == 1 and s.info["facing"] == "air"
+            break
+    else:
+        pytest.fail("build_table worked at every start")
