@@ -20,6 +20,7 @@ import gymnasium as gym
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout
 from kb_agent.agent.places import Places, local, seek, seekable
+from kb_agent.agent.ways import APPROACH, clear
 from kb_agent.kb import FluentRef, KnowledgeBase, Operator, State
 
 if TYPE_CHECKING:
@@ -52,11 +53,12 @@ class Session:
     log: TransitionLog | None = None  # every step is also told to it (action-model learning)
     places: Places | None = None  # and where each one that worked was taken (kb_agent.agent.places)
     unfound: set[tuple[str, State]] = field(default_factory=set)  # (action, state) a seek found no place from
+    _last: tuple | None = field(default=None, repr=False, compare=False)  # the last step: (action, cells, worked)
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> None:
         self.obs, self.info = self.env.reset(seed=seed, options=options)
         self.steps, self.done = 0, False
-        self.unfound = set()
+        self.unfound, self._last = set(), None
 
     _read: tuple | None = field(default=None, repr=False, compare=False)  # (info, KB names, its state)
 
@@ -84,8 +86,12 @@ class Session:
         self.transitions.append(Transition(action, before, after, bool(self.info["action_effect"])))
         if self.log is not None:
             self.log.add(action, before, after)
-        if cells is not None and self.info["action_effect"]:
-            self.places.add(action, self.era, cells)
+        if cells is not None:
+            worked = bool(self.info["action_effect"])
+            self.places.again(action, worked, self._last, cells)
+            self._last = (action, cells, worked)
+            if worked:
+                self.places.add(action, self.era, cells)
         return True
 
     @property
@@ -93,15 +99,22 @@ class Session:
         return self.log.era if self.log is not None else 0
 
     def seek(self, action: str) -> bool:
-        """After ``action`` did nothing here: where its outcome was seen to vary from one KB
-        state, try it where its successes' surroundings say it works
-        (:func:`~kb_agent.agent.places.seek`); True when it worked there."""
-        if self.places is None or self.log is None or action not in self.log.chance or not seekable(action):
+        """After ``action`` did nothing here, where its operator said it would: an approach
+        clears a way (:func:`~kb_agent.agent.ways.clear`); an action done on the spot, where
+        its outcome was seen to vary from one KB state, is tried where its successes'
+        surroundings say it works (:func:`~kb_agent.agent.places.seek`). True when it worked
+        after all."""
+        if self.places is None or self.log is None:
             return False
         start = (action, self.state)
-        if start in self.unfound:  # walked from here already this episode: a try again walks the same way
+        if start in self.unfound:  # sought from here already this episode: a try again goes the same way
             return False
-        found = seek(self, action, self.places, self.era)
+        if action.startswith(APPROACH):
+            found = clear(self, action, self.places.passable())
+        elif seekable(action) and action in self.log.chance:
+            found = seek(self, action, self.places, self.era)
+        else:
+            return False
         if not found:
             self.unfound.add(start)
         return found

@@ -55,7 +55,7 @@ from kb_agent.agent.reachability import unreachable
 from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore
-from kb_agent.agent.sources import Impasse, Refusal, refusal_of, run_probe, sources
+from kb_agent.agent.sources import Impasse, Refusal, one_action, refusal_of, run_probe, sources
 from kb_agent.kb import And, Atom, Equals, FluentRef, KnowledgeBase, Or, Provenance, State, conjuncts, walk
 from kb_agent.kb.reachability import depth, fact_layers, ground_operators
 from kb_agent.planning import Planner, PlanStatus
@@ -154,7 +154,12 @@ class Inquiry:
                 break
             self.made["one-step"] += 1
             planned, held = (planned[0], planned[1], planned[2] + 1), held - 1
-            self._run(trial, experiment, session)
+            if self._run(trial, experiment, session) and failure is not None and failed in self.kb.operators \
+                    and one_action(self.kb, self.store, failed, failure.args) == experiment.action:
+                # the failed step works as its executor takes it: it stands, as the KB wrote it
+                failed, self._failing = "", {op: args for op, args in self._failing.items() if op != failure.operator}
+                self.reporter.emit("event", f"{experiment.action} worked as its executor repairs a miss: "
+                                   f"{failure.operator} stands as it was")
             self._meet(session, label, episode_start)
         experiments = sum(self.made.values()) - made_before
         reached = session.info["is_success"]
@@ -287,13 +292,17 @@ class Inquiry:
 
     # --- acting ---------------------------------------------------------------------------
 
-    def _run(self, trial: KnowledgeBase, experiment: Experiment, session: Session) -> None:
-        """Take the setup steps (stopping at the first the model mispredicts), then the action."""
+    def _run(self, trial: KnowledgeBase, experiment: Experiment, session: Session) -> bool:
+        """Take the setup steps (stopping at the first the model mispredicts), then the action,
+        as an executor takes it: where it does nothing, a way cleared or a place sought
+        (:meth:`Session.seek`). True when it worked only so."""
         for action in experiment.setup:
             expected = self.curiosity.predict(trial, action, session.state)
             if not session.step(action) or session.done or session.state != expected:
-                return
-        session.step(experiment.action)
+                return False
+        if session.step(experiment.action) and not session.info["action_effect"] and not session.done:
+            return session.seek(experiment.action)
+        return False
 
     def _follow(self, trial: KnowledgeBase, plan, session: Session) -> bool:
         """Follow a plan of the trial KB, monitoring each step, until done or surprised;

@@ -4,7 +4,8 @@ The KB's state says what is faced, held and carried, not where the agent stands.
 seen both to work and to do nothing from one KB state (the transition log's ``chance``) may
 hang on the cells round the agent: a thing put down only where there is room round it works
 in one place and does nothing in another, with the same facts. :class:`Places` keeps, per
-env action and era, the cells round the agent at each step of it that worked: the nearest
+env action and era, the cells round the agent at each step of it that worked (an action
+that worked and missed taken twice in a row in one place is chance, not place): the nearest
 two cells of every LiDAR beam, which the beams show exactly (a cell is of the type whose
 reading is its distance; where none is, it is of the type before it). :func:`seek` walks
 from where such an action did nothing to a place and heading whose cells agree with its
@@ -15,10 +16,11 @@ miss must disagree with the successes' common value on a chosen cell, the cells 
 out most misses first, the nearest to the faced cell on a tie. A place is tried when it
 agrees on the chosen cells and faces what the KB's state said was faced; a miss there joins
 the misses and the cover grows. The walk turns first (a turn's cells are the same cells,
-rotated, so no step is spent to read them), then steps to the nearest cell seen free and not
-yet stood on, by dead reckoning, until none is left or the episode ends.
+rotated, so no step is spent to read them), then steps to the nearest cell not yet stood on
+that may be free (of a type ``forward`` entered, or of one it was not yet tried on), by dead
+reckoning, until none is left or the episode ends.
 
-Moves are not seeked: the env's ``forward`` and turns are how the walk goes, and its
+Moves are not sought: the env's ``forward`` and turns are how the walk goes, and its
 ``approach`` goes from anywhere the target can be reached, so where it starts says nothing
 (see the world's module docstring for both contracts).
 """
@@ -79,16 +81,25 @@ def _nearness(index: int) -> float:
 
 
 class Places:
-    """Per env action, the cells round the agent where it worked, per era (newest ``cap``)."""
+    """Per env action, the cells round the agent where it worked, per era (the newest
+    ``cap``), and the actions seen to work and miss in one place (``random``)."""
 
     def __init__(self, cap: int = 50):
         self.cap = cap
         self.worked: dict[str, list[tuple[int, Local]]] = {}  # action -> [(era, cells)], oldest first
+        self.random: set[str] = set()
 
     def add(self, action: str, era: int, cells: Local) -> None:
         rows = self.worked.setdefault(action, [])
         rows.append((era, cells))
         del rows[:-self.cap]
+
+    def again(self, action: str, worked: bool, last: tuple | None, cells: Local) -> None:
+        """``action`` was taken among ``cells`` right after ``last`` (the step before: action,
+        cells, worked): taken twice in a row in one place with two outcomes, it is chance
+        there, and where it is done does not decide it (walking elsewhere is no remedy)."""
+        if last is not None and last[0] == action and last[1] == cells and last[2] != worked:
+            self.random.add(action)
 
     def successes(self, action: str, era: int) -> list[Local]:
         """Where ``action`` worked in ``era``; where it has not worked there yet, where it
@@ -124,7 +135,8 @@ class Places:
     # --- on disk, beside the transition log ----------------------------------------
 
     def save(self, path: Path) -> None:
-        data = {"cap": self.cap, "worked": {a: [[e, list(c)] for e, c in rows] for a, rows in self.worked.items()}}
+        data = {"cap": self.cap, "worked": {a: [[e, list(c)] for e, c in rows] for a, rows in self.worked.items()},
+                "random": sorted(self.random)}
         write_text(path, json.dumps(data))
 
     @classmethod
@@ -136,6 +148,7 @@ class Places:
         try:
             places.cap = int(data["cap"])
             places.worked = {a: [(int(e), tuple(c)) for e, c in rows] for a, rows in data["worked"].items()}
+            places.random = set(data["random"])
         except (ValueError, KeyError, TypeError, AttributeError) as exc:
             raise SourceError(f"not a places file kb-agent wrote ({type(exc).__name__}: {exc})", file=str(path)) from None
         return places
@@ -153,6 +166,7 @@ class _Walk:
         self.at, self.heading = (0, 0), 0  # heading in quarter turns clockwise from the start
         self.seen: dict[tuple[int, int], str | None] = {}
         self.stood: set[tuple[int, int]] = {(0, 0)}
+        self.shut: set[tuple[int, int]] = set()  # cells a step into did nothing
 
     def cell(self, index: int) -> tuple[int, int]:
         right, ahead = _offset(index)
@@ -166,9 +180,11 @@ class _Walk:
             if kind is not None:
                 self.seen[self.cell(i)] = kind
 
-    def route(self, passable: set[str]) -> list[tuple[int, int]] | None:
-        """The cells to the nearest seen free cell not stood on, by the seen free cells."""
-        free = {c for c, kind in self.seen.items() if kind in passable} | self.stood
+    def route(self, passable: set[str], refused: set[str]) -> list[tuple[int, int]] | None:
+        """The cells to the nearest seen cell not stood on that may be free, by such cells: of
+        a type stepped into (``passable``), or of one not yet tried (not ``refused``)."""
+        free = {c for c, kind in self.seen.items() if kind is not None and c not in self.shut
+                and (kind in passable or kind not in refused)} | self.stood
         back, queue = {self.at: None}, deque([self.at])
         while queue:
             cell = queue.popleft()
@@ -196,10 +212,13 @@ def seek(session: Session, action: str, places: Places, era: int) -> bool:
     """After ``action`` did nothing where the agent stands, walk to a place where its
     successes' cells say it works and try it there, until it works (True) or no place is
     left to try or the episode ends (False). The faced type is kept: the KB's state held
-    the operator's precondition with it."""
+    the operator's precondition with it. An action seen to work and miss in one place
+    (:meth:`Places.again`) is left where it is."""
+    if action in places.random:
+        return False
     faced = session.info["facing"]
     misses = [local(session.obs, session.info)]
-    walk, tried, passable = _Walk(), set(), places.passable()
+    walk, tried, passable, refused = _Walk(), set(), places.passable(), set()
     while not session.done:
         here = local(session.obs, session.info)
         walk.see(here)
@@ -219,16 +238,20 @@ def seek(session: Session, action: str, places: Places, era: int) -> bool:
                 return True
             misses.append(local(session.obs, session.info))
             continue
-        route = walk.route(passable)
+        route = walk.route(passable, refused)
         if not route or not _turn(session, walk, walk.quarters_to(route[0])):
             return False
+        kind = walk.seen[route[0]]
         if not session.step("forward") or session.done:
             return False
         if session.info["action_effect"]:
             walk.at = route[0]
             walk.stood.add(walk.at)
+            passable.add(kind)
         else:  # not free after all
-            walk.seen[route[0]] = None
+            walk.shut.add(route[0])
+            if kind not in passable:
+                refused.add(kind)
     return False
 
 

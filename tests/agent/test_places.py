@@ -12,6 +12,7 @@ from kb_agent.agent import Agent
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.executors import ScriptedExecutor, Session
 from kb_agent.agent.places import REACH, Places, _Walk, local, rotated, seekable
+from kb_agent.agent.ways import clear, clearers
 from kb_agent.errors import SourceError
 from kb_agent.world import make_env
 
@@ -84,7 +85,17 @@ def test_a_miss_the_cells_cannot_tell_asks_for_every_cell_the_successes_agree_on
     assert 8 not in cover and len(cover) == 8 * REACH - 1
 
 
-def test_moves_are_not_seeked():
+def test_an_action_that_worked_and_missed_twice_in_a_row_in_one_place_is_chance_there():
+    places = Places()
+    here, there = cells(), cells(c1="tree")
+    places.again("trade", True, ("trade", there, False), here)  # another place: no evidence
+    places.again("trade", True, ("select stick", here, False), here)  # another action between
+    assert not places.random
+    places.again("trade", True, ("trade", here, False), here)
+    assert places.random == {"trade"}
+
+
+def test_moves_are_not_sought():
     assert not seekable("forward") and not seekable("left") and not seekable("approach tree")
     assert seekable("place_sapling")
 
@@ -94,10 +105,11 @@ def test_places_are_saved_and_a_bad_file_is_named(tmp_path):
     for k in range(5):
         places.add("build", 0, cells(c0="tree" if k else "air"))
     assert len(places.worked["build"]) == 3  # the newest only
+    places.random.add("trade")
     places.save(tmp_path / "places.json")
     again = Places.load(tmp_path / "places.json")
-    assert again.worked == places.worked and again.cap == 3
-    (tmp_path / "bad.json").write_text(json.dumps({"cap": 3, "worked": {"build": [[0]]}}))
+    assert again.worked == places.worked and again.cap == 3 and again.random == {"trade"}
+    (tmp_path / "bad.json").write_text(json.dumps({"cap": 3, "worked": {"build": [[0]]}, "random": []}))
     with pytest.raises(SourceError, match="bad.json.*not a places file"):
         Places.load(tmp_path / "bad.json")
     assert Places.load(tmp_path / "absent.json").worked == {}
@@ -146,3 +158,43 @@ def test_an_action_refused_for_want_of_room_is_done_where_there_is_room():
             break
     else:
         pytest.fail("build_table worked at every start")
+
+
+def explore(session: Session) -> None:
+    for action in ("forward", "left", "forward", "right", "right", "forward"):
+        session.step(action)
+
+
+@pytest.mark.parametrize("novelty, removed, held", [("fence", "fence", None), ("thorny_table", "thorns", "stick")])
+def test_an_approach_walled_off_clears_its_way_with_what_was_seen_to_remove_a_thing(novelty, removed, held):
+    """A real world where what the agent must reach is walled in by things one action removes
+    (with a stick selected, for thorns): once the log saw that action remove one and nothing
+    else, an approach that finds no path clears one and approaches again."""
+    agent = Agent.from_domain("pogostick")
+    env = make_env("pogostick", [novelty])
+    places, log = Places(), TransitionLog()
+    target = {"fence": "tree", "thorny_table": "crafting_table"}[novelty]
+
+    def session(seed: int) -> Session:
+        s = Session(env, agent.detector, log=log, places=places)
+        s.reset(seed=seed, options={"inventory": {"stick": 2}})
+        agent.adopt_unknowns(s.info, actions=True)  # the KB names the new thing, as recovery does
+        log.follow(agent.kb)
+        return s
+
+    s = session(0)
+    for action in ("approach " + removed, "break", "select stick", "break", "approach tree", "break"):
+        s.step(action)
+    assert clearers(log, agent.detector.names) == [(removed, "break", held, "air")]  # not the tree: it gives a log
+    assert "forward" not in places.worked  # where the cell it leaves can be entered is not known yet
+    walled = 0
+    for seed in range(1, 12):
+        s = session(seed)
+        s.step("approach " + target)
+        if s.info["action_effect"]:
+            continue
+        walled += 1
+        assert s.info["reason"] == "no path"
+        assert clear(s, "approach " + target, places.passable()) and s.info["facing"] == target
+        assert s.info["world"][removed] < env.reset(seed=seed)[1]["world"][removed]
+    assert walled >= 3 and "air" in places.passable()  # the first way it cleared, it stepped into
