@@ -4,7 +4,11 @@ Every operator has one. Known operators get a :class:`ScriptedExecutor` from the
 folder's operator -> action mapping; operators written back after learning get a
 :class:`LearnedExecutor` whose policy is a trained network. Both run through a
 :class:`Session`, which holds the env, the last observation and info, and a log of every
-transition seen (the raw material for action-model learning).
+transition seen (the raw material for action-model learning), and where each action that
+worked was taken. A scripted action that did nothing where its outcome hangs on what the
+KB's facts cannot say is repaired on the spot (:meth:`Session.seek`): an approach walled
+off clears its way (:mod:`kb_agent.agent.ways`), an action done on the spot is tried where
+the LiDAR says it worked before (:mod:`kb_agent.agent.places`).
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ import gymnasium as gym
 
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Goal, Layout
-from kb_agent.agent.places import Places, local, seek, seekable
+from kb_agent.agent.places import Places, face, local, seek, seekable
 from kb_agent.agent.ways import APPROACH, clear
 from kb_agent.kb import FluentRef, KnowledgeBase, Operator, State
 
@@ -192,10 +196,12 @@ class ScriptedExecutor:
 
     def run(self, session: Session, args: tuple[str, ...]) -> Outcome:
         """The template's actions in turn; a lone action that did nothing where it may hang on
-        where the agent stands is tried elsewhere (:meth:`Session.seek`)."""
+        where the agent stands is tried elsewhere (:meth:`Session.seek`), and an approach of
+        a type the world's ``approach`` does not serve turns to face one beside the agent
+        (:func:`~kb_agent.agent.places.face`)."""
         first = session.steps
         for i, action in enumerate(self.actions(args)):
-            if not session.step(action):
+            if not session.step(action) and not (action.startswith(APPROACH) and face(session, action[len(APPROACH):])):
                 return Outcome(False, session.steps - first, f"the world has no action {action!r}")
             if session.done:
                 return Outcome(i == len(self.template) - 1, session.steps - first, "the episode ended")

@@ -21,7 +21,10 @@ At an impasse (an operator failed, or no plan exists) the agent, in the episode 
    then an *amount experiment* (:mod:`kb_agent.agent.amounts`: the failed operator carrying
    more of what it consumes), then a *doubt experiment* (:mod:`kb_agent.agent.doubts`: a learned rule's chosen
    condition made false, the rest of it true), each context reached by the planner. It
-   takes the steps, logs the outcome, and goes back to 1.
+   takes the steps, logs the outcome, and goes back to 1. An experiment's action is taken
+   as its executor takes it (an approach walled off clears its way, :mod:`kb_agent.agent.ways`;
+   an action done on the spot is tried where it worked before, :mod:`kb_agent.agent.places`),
+   and where the failed step works so, it stands as written.
 
 It stops when the goal is reached (the rules that explain the steps taken on the way, and
 those a plan from the episode's start uses, join the KB as observed operators), or when its

@@ -261,3 +261,15 @@ def _turn(session: Session, walk: _Walk, quarters: int) -> bool:
             return False
         walk.heading = (walk.heading + (1 if move == "right" else -1)) % 4
     return not session.done
+
+
+def face(session: Session, kind: str) -> bool:
+    """Face a cell of ``kind`` beside the agent by turning, where the world's ``approach``
+    does not serve that type (it serves every type but free space and the map's border);
+    True once it is faced. Nothing is done where no cell beside the agent is of it."""
+    if kind not in session.info["entity_names"]:
+        return False
+    here = local(session.obs, session.info)
+    quarters = next((q for q in (1, 3, 2) if rotated(here, q)[0] == kind), None)
+    return quarters is not None and _turn(session, _Walk(), quarters) and session.info["facing"] == kind
+

@@ -198,3 +198,24 @@ def test_an_approach_walled_off_clears_its_way_with_what_was_seen_to_remove_a_th
         assert clear(s, "approach " + target, places.passable()) and s.info["facing"] == target
         assert s.info["world"][removed] < env.reset(seed=seed)[1]["world"][removed]
     assert walled >= 3 and "air" in places.passable()  # the first way it cleared, it stepped into
+
+
+def test_an_approach_the_world_does_not_serve_turns_to_face_free_space_beside_the_agent():
+    """The world's `approach` serves every type but free space: a KB that plans to face free
+    space (to plant there) has it faced by turning, where a free cell is beside the agent."""
+    agent = Agent.from_domain("trading")
+    env = make_env("trading")
+    approach = agent.store.get("approach")
+    turned = 0
+    for seed in range(20):
+        s = Session(env, agent.detector)
+        s.reset(seed=seed)
+        s.step("approach tree")
+        assert s.info["facing"] == "tree" and "approach air" not in s.info["action_names"]
+        outcome = approach.run(s, ("tree", "air"))
+        if outcome.completed:
+            turned += 1
+            assert s.info["facing"] == "air" and 1 <= outcome.steps <= 2
+        else:
+            assert "no action 'approach air'" in outcome.message and s.info["facing"] == "tree"
+    assert turned >= 15
