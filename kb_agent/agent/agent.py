@@ -22,7 +22,9 @@ from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import entity_type
 from kb_agent.agent.eras import Eras, Refutations, held_elsewhere
-from kb_agent.agent.executors import Outcome, Session, Transition, names_an_action
+from kb_agent.agent.executors import Outcome
+from kb_agent.agent.session import Session, Transition
+from kb_agent.agent.templates import names_an_action
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.luck import Chance, Luck, Misses
 from kb_agent.agent.methods import DEFAULT_METHOD, LearningBudget, get_method

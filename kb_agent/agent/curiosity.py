@@ -33,7 +33,7 @@ from typing import Callable
 
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.detector import Detector
-from kb_agent.agent.executors import template_match
+from kb_agent.agent.templates import template_match
 from kb_agent.agent.monitor import Failure
 from kb_agent.agent.novel import carried, is_new_action, new_facts, new_things, present
 from kb_agent.agent.store import ExecutorStore

@@ -19,7 +19,8 @@ from typing import TYPE_CHECKING
 
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.action_models.closing import explains
-from kb_agent.agent.executors import Transition, entities_in
+from kb_agent.agent.session import Transition
+from kb_agent.agent.templates import entities_in
 from kb_agent.agent.monitor import Failure
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.kb import KnowledgeBase, Operator, Provenance, State, operator_era

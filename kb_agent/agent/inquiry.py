@@ -48,9 +48,9 @@ from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.curiosity import Curiosity, Experiment
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import diagnose
-from kb_agent.agent.executors import (
-    ScriptedExecutor, Session, entities_in, groundings, lifted_template, template_match, template_params,
-)
+from kb_agent.agent.executors import ScriptedExecutor, lifted_template
+from kb_agent.agent.session import Session
+from kb_agent.agent.templates import entities_in, groundings, template_match, template_params
 from kb_agent.agent.luck import Luck, Misses
 from kb_agent.agent.methods import LearningBudget
 from kb_agent.agent.monitor import Failure, check

@@ -20,7 +20,8 @@ from collections import Counter
 
 from kb_agent.agent.action_models import TransitionLog
 from kb_agent.agent.config import DEFAULTS
-from kb_agent.agent.executors import Session, groundings
+from kb_agent.agent.session import Session
+from kb_agent.agent.templates import groundings
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.reporter import QuietReporter
 from kb_agent.agent.store import ExecutorStore

@@ -37,7 +37,7 @@ from kb_agent.errors import SourceError
 from kb_agent.files import read_json, write_text
 
 if TYPE_CHECKING:
-    from kb_agent.agent.executors import Session
+    from kb_agent.agent.session import Session
 
 BEAMS = 8
 REACH = 2  # cells per beam: the two nearest are exact in the readings (see the module docstring)

@@ -22,7 +22,8 @@ from dataclasses import replace
 from kb_agent.agent.config import DEFAULTS
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.executors import Reserve, Session, lifted_template
+from kb_agent.agent.executors import Reserve, lifted_template
+from kb_agent.agent.session import Session
 from kb_agent.agent.mdp import StartState, task_key
 from kb_agent.agent.monitor import Failure, FailureKind
 from kb_agent.agent.store import ExecutorStore

@@ -28,7 +28,8 @@ from kb_agent.agent.records import LearningRecord
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.diagnosis import Diagnosis, diagnose, diagnose_no_plan
 from kb_agent.agent.encoding import Layout
-from kb_agent.agent.executors import Reserve, Session
+from kb_agent.agent.executors import Reserve
+from kb_agent.agent.session import Session
 from kb_agent.agent.inquiry import Inquiry
 from kb_agent.agent.mdp import StartState, merge_tasks
 from kb_agent.agent.methods import LearningBudget, Method

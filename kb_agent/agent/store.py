@@ -14,10 +14,8 @@ from dataclasses import replace as dc_replace
 from pathlib import Path
 from typing import Iterator
 
-from kb_agent.agent.executors import (
-    Executor, LearnedExecutor, Reserve, ScriptedExecutor, entities_in, groundings, names_an_action,
-    scripted_executors,
-)
+from kb_agent.agent.executors import Executor, LearnedExecutor, Reserve, ScriptedExecutor, scripted_executors
+from kb_agent.agent.templates import entities_in, groundings, names_an_action
 from kb_agent.agent.writeback import Evidence, root_operator
 from kb_agent.errors import KBAgentError
 from kb_agent.files import inside

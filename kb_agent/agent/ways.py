@@ -24,7 +24,7 @@ from kb_agent.agent.places import seekable
 
 if TYPE_CHECKING:
     from kb_agent.agent.action_models import TransitionLog
-    from kb_agent.agent.executors import Session
+    from kb_agent.agent.session import Session
     from kb_agent.agent.spec import DetectorMap
 
 APPROACH = "approach "

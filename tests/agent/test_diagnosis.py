@@ -10,7 +10,8 @@ import pytest
 
 from kb_agent.agent import Agent
 from kb_agent.agent.diagnosis import diagnose
-from kb_agent.agent.executors import ScriptedExecutor, Session
+from kb_agent.agent.executors import ScriptedExecutor
+from kb_agent.agent.session import Session
 from kb_agent.agent.monitor import FailureKind
 from kb_agent.kb import Provenance
 from kb_agent.world import load_novelty, make_env

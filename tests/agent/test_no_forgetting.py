@@ -211,7 +211,7 @@ def test_a_step_that_contradicts_a_superseded_version_counts_against_it():
     precondition held, and after which what it says it changes did not change: that
     version is contradicted there (and not one the step agrees with)."""
     from kb_agent.agent.eras import Refutations
-    from kb_agent.agent.executors import Transition
+    from kb_agent.agent.session import Transition
     from kb_agent.kb import State
 
     kb_dir = ROOT / "tests" / "fixtures" / "learned" / "six_novelties"

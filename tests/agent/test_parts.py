@@ -11,7 +11,8 @@ import pytest
 from kb_agent.agent import LearningBudget, QuietReporter, get_method
 from kb_agent.agent.detector import Detector
 from kb_agent.agent.encoding import Layout, compute_reward, squash
-from kb_agent.agent.executors import Cycles, Session, run_policy
+from kb_agent.agent.executors import Cycles, run_policy
+from kb_agent.agent.session import Session
 from kb_agent.agent.mdp import ExecutorMDP, StartState
 from kb_agent.agent.monitor import Failure, FailureKind, check
 from kb_agent.agent.records import LearningRecord

@@ -10,7 +10,8 @@ import pytest
 
 from kb_agent.agent import Agent
 from kb_agent.agent.action_models import TransitionLog
-from kb_agent.agent.executors import ScriptedExecutor, Session
+from kb_agent.agent.executors import ScriptedExecutor
+from kb_agent.agent.session import Session
 from kb_agent.agent.places import REACH, Places, _Walk, local, rotated, seekable
 from kb_agent.agent.ways import clear, clearers
 from kb_agent.errors import SourceError
