@@ -329,6 +329,8 @@ class Agent:
         observed = session.state
         any_effect = any(t.effect for t in taken)
         reason = session.info.get("reason", "")
+        if outcome.missed is not None:  # a lone action that did nothing, unrepaired: judged where it missed
+            (observed, reason), any_effect = outcome.missed, False
         learned = self.store.learned(name)
         if learned is None:
             return check(self.kb, name, args, before, observed, any_effect, reason)

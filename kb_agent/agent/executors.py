@@ -63,6 +63,13 @@ class Outcome:
     completed: bool  # beta reached (scripted: every action taken; learned: goal reached)
     steps: int
     message: str = ""
+    # a lone scripted action that did nothing and was not repaired: the state and reason where
+    # it missed (a repair that walked on leaves the agent elsewhere; the miss is judged there)
+    missed: tuple[State, str] | None = None
+
+    def judged(self, state: State) -> State:
+        """The state the step is judged in: where a lone action missed, else ``state``."""
+        return state if self.missed is None else self.missed[0]
 
 
 class Executor(Protocol):
@@ -106,7 +113,9 @@ class ScriptedExecutor:
             if session.done:
                 return Outcome(i == len(self.template) - 1, session.steps - first, "the episode ended")
             if len(self.template) == 1 and not session.info["action_effect"]:
-                session.seek(action)
+                missed = (session.state, session.info.get("reason", ""))
+                if not session.seek(action):
+                    return Outcome(True, session.steps - first, missed=missed)
         return Outcome(True, session.steps - first)
 
 

@@ -101,6 +101,7 @@ class Inquiry:
 
     def _recover(self, label: str, failure: Failure | None, session: Session, episode_start: dict):
         failed = failure.operator if failure is not None else ""
+        left_out = failed  # the operator the trial KB leaves out (none once its executor repairs it)
         provenance, self.curiosity.label = Provenance("observed", label), label
         first, started, made_before = session.steps, time.perf_counter(), sum(self.made.values())
         seen_from, self._unlucky = len(session.transitions), Misses(self.luck)
@@ -115,7 +116,7 @@ class Inquiry:
         self._sources = sources(self._lifelong)  # the experiment sources, fresh for this impasse
         self._refused = [r for r in (refusal_of(self.kb, self.store, failure),) if r is not None]
         while session.steps - first < self.budget.experiment_steps and not session.done:
-            rules, trial = self.models(failed, provenance, self._failing)
+            rules, trial = self.models(left_out, provenance, self._failing)
             models = tuple(str(op) for op in trial.operators.values() if op.enabled)
             due = planned is None or planned[0] != models or planned[2] >= DEFAULTS.replan_every
             if due and held <= 0:
@@ -157,31 +158,31 @@ class Inquiry:
                 break
             self.made["one-step"] += 1
             planned, held = (planned[0], planned[1], planned[2] + 1), held - 1
-            if self._run(trial, experiment, session) and failure is not None and failed in self.kb.operators \
-                    and one_action(self.kb, self.store, failed, failure.args) == experiment.action:
+            if self._run(trial, experiment, session) and left_out in self.kb.operators \
+                    and one_action(self.kb, self.store, left_out, failure.args) == experiment.action:
                 # the failed step works as its executor takes it: it stands, as the KB wrote it
-                failed, self._failing = "", {op: args for op, args in self._failing.items() if op != failure.operator}
+                left_out, self._failing = "", {op: args for op, args in self._failing.items() if op != failed}
                 self.reporter.emit("event", f"{experiment.action} worked as its executor repairs a miss: "
                                    f"{failure.operator} stands as it was")
             self._meet(session, label, episode_start)
         experiments = sum(self.made.values()) - made_before
         reached = session.info["is_success"]
         if reached or experiments:
-            rules, trial = self.models(failed, provenance, self._failing)  # with what the last steps showed
+            rules, trial = self.models(left_out, provenance, self._failing)  # with what the last steps showed
         if not reached:
             # what the experiments used up may be what the goal needs: the models that plan it
             # from where the episode began and where the operator failed are kept all the same
             starts = [self.detector.state(episode_start), *([failure.before] if failure is not None else [])]
             plans = [self.planner.solve(trial, init=state) for state in starts] if experiments else []
             if plans and all(p.solved for p in plans) and any(observed(trial.operators[s.operator]) for s in plans[0].plan):
-                used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
+                used = self._adopt(trial, rules, left_out, episode_start, session.transitions[seen_from:], provenance)
                 self.reporter.emit("event", f"{experiments} experiments in {session.steps - first} env steps: "
                                    "their models plan the goal from where the episode began, not from here")
                 return self._record(label, failed, started, used, experiments, reached=False)
             self.reporter.emit("event", f"experiments: {experiments} in {session.steps - first} env steps left "
                                "the gap open")
             return None
-        used = self._adopt(trial, rules, failed, episode_start, session.transitions[seen_from:], provenance)
+        used = self._adopt(trial, rules, left_out, episode_start, session.transitions[seen_from:], provenance)
         self.reporter.emit("event", f"{experiments} experiments and the plans they allowed took "
                            f"{session.steps - first} env steps to the goal")
         return self._record(label, failed, started, used, experiments)
@@ -316,9 +317,9 @@ class Inquiry:
             executor = (ScriptedExecutor(trial, step.operator, (op.meta.action,)) if op.meta.action
                         else self.store.get(step.operator))
             before, first = session.state, len(session.transitions)
-            executor.run(session, step.args)
-            effect = any(t.effect for t in session.transitions[first:])
-            failure = check(trial, step.operator, step.args, before, session.state, effect)
+            outcome = executor.run(session, step.args)
+            effect = any(t.effect for t in session.transitions[first:]) and outcome.missed is None
+            failure = check(trial, step.operator, step.args, before, outcome.judged(session.state), effect)
             blocked = failure is not None and failure.blocking
             if len(actions := executor.actions(step.args)) == 1:
                 # a KB operator's grounding that failed goes too, unless its action may be unlucky

@@ -145,8 +145,8 @@ class Chance:
             if args is None:
                 return False
             taken = len(session.transitions)
-            executor.run(session, args)
-            effect = any(t.effect for t in session.transitions[taken:])
+            outcome = executor.run(session, args)
+            effect = any(t.effect for t in session.transitions[taken:]) and outcome.missed is None
             # what the step said came (more may have): an effect the KB cannot see is no success
             # (an action giving an item the KB has no name for, instead of the one it expects)
             again = check(self.kb, failure.operator, args, before, session.state, effect) if effect else failure

@@ -4,8 +4,9 @@ The KB's state says what is faced, held and carried, not where the agent stands.
 seen both to work and to do nothing from one KB state (the transition log's ``chance``) may
 hang on the cells round the agent: a thing put down only where there is room round it works
 in one place and does nothing in another, with the same facts. :class:`Places` keeps, per
-env action and era, the cells round the agent at each step of it that worked (an action
-that worked and missed taken twice in a row in one place is chance, not place): the nearest
+env action, the cells round the agent at each step of it that worked, with the era (an
+action that worked and missed taken twice in a row from one place and KB state is chance in
+that era, not place): the nearest
 two cells of every LiDAR beam, which the beams show exactly (a cell is of the type whose
 reading is its distance; where none is, it is of the type before it). :func:`seek` walks
 from where such an action did nothing to a place and heading whose cells agree with its
@@ -50,7 +51,8 @@ Local = tuple  # (str | None, ...): BEAMS * REACH cell types, beam by beam, near
 
 def local(obs: dict[str, Any], info: dict[str, Any]) -> Local:
     """The cells round the agent, from the LiDAR readings of ``obs`` (see the module
-    docstring); None where a beam leaves the map."""
+    docstring); None where a beam leaves the map at once (one that leaves it after one cell
+    reads that cell's type again)."""
     lidar, names = obs["lidar"], info["entity_names"]
     cells: list[str | None] = []
     for beam in lidar:
@@ -81,25 +83,27 @@ def _nearness(index: int) -> float:
 
 
 class Places:
-    """Per env action, the cells round the agent where it worked, per era (the newest
-    ``cap``), and the actions seen to work and miss in one place (``random``)."""
+    """Per env action, the cells round the agent where it worked, with the era (the newest
+    ``cap`` of each action), and the (action, era) pairs seen to work and miss in one place
+    (``random``)."""
 
     def __init__(self, cap: int = 50):
         self.cap = cap
         self.worked: dict[str, list[tuple[int, Local]]] = {}  # action -> [(era, cells)], oldest first
-        self.random: set[str] = set()
+        self.random: set[tuple[str, int]] = set()
 
     def add(self, action: str, era: int, cells: Local) -> None:
         rows = self.worked.setdefault(action, [])
         rows.append((era, cells))
         del rows[:-self.cap]
 
-    def again(self, action: str, worked: bool, last: tuple | None, cells: Local) -> None:
-        """``action`` was taken among ``cells`` right after ``last`` (the step before: action,
-        cells, worked): taken twice in a row in one place with two outcomes, it is chance
-        there, and where it is done does not decide it (walking elsewhere is no remedy)."""
-        if last is not None and last[0] == action and last[1] == cells and last[2] != worked:
-            self.random.add(action)
+    def again(self, step: tuple, last: tuple | None, era: int) -> None:
+        """``step`` (action, cells, KB state before it, worked) came right after ``last`` (the
+        step before, alike): one action taken twice in a row in one place and KB state with
+        two outcomes is chance there in ``era``, and where it is done does not decide it
+        (walking elsewhere is no remedy)."""
+        if last is not None and last[:3] == step[:3] and last[3] != step[3]:
+            self.random.add((step[0], era))
 
     def successes(self, action: str, era: int) -> list[Local]:
         """Where ``action`` worked in ``era``; where it has not worked there yet, where it
@@ -136,7 +140,7 @@ class Places:
 
     def save(self, path: Path) -> None:
         data = {"cap": self.cap, "worked": {a: [[e, list(c)] for e, c in rows] for a, rows in self.worked.items()},
-                "random": sorted(self.random)}
+                "random": sorted([a, e] for a, e in self.random)}
         write_text(path, json.dumps(data))
 
     @classmethod
@@ -148,15 +152,18 @@ class Places:
         try:
             places.cap = int(data["cap"])
             places.worked = {a: [(int(e), tuple(c)) for e, c in rows] for a, rows in data["worked"].items()}
-            places.random = set(data["random"])
+            places.random = {(str(a), int(e)) for a, e in data["random"]}
+            if any(len(c) != BEAMS * REACH for rows in places.worked.values() for _, c in rows):
+                raise ValueError(f"a row of cells is not {BEAMS * REACH} long")
         except (ValueError, KeyError, TypeError, AttributeError) as exc:
             raise SourceError(f"not a places file kb-agent wrote ({type(exc).__name__}: {exc})", file=str(path)) from None
         return places
 
 
 def seekable(action: str) -> bool:
-    """Whether where the agent stands may decide ``action`` (not a move; see the module docstring)."""
-    return action not in MOVES and not action.startswith("approach ")
+    """Whether where the agent stands may decide ``action``: not a move (see the module
+    docstring), nor a ``select``, which the inventory decides."""
+    return action not in MOVES and not action.startswith(("approach ", "select "))
 
 
 class _Walk:
@@ -214,7 +221,7 @@ def seek(session: Session, action: str, places: Places, era: int) -> bool:
     left to try or the episode ends (False). The faced type is kept: the KB's state held
     the operator's precondition with it. An action seen to work and miss in one place
     (:meth:`Places.again`) is left where it is."""
-    if action in places.random:
+    if (action, era) in places.random:
         return False
     faced = session.info["facing"]
     misses = [local(session.obs, session.info)]
@@ -267,6 +274,8 @@ def face(session: Session, kind: str) -> bool:
     """Face a cell of ``kind`` beside the agent by turning, where the world's ``approach``
     does not serve that type (it serves every type but free space and the map's border);
     True once it is faced. Nothing is done where no cell beside the agent is of it."""
+    if session.info["facing"] == kind:
+        return True
     if kind not in session.info["entity_names"]:
         return False
     here = local(session.obs, session.info)

@@ -49,7 +49,7 @@ class Session:
     log: TransitionLog | None = None  # every step is also told to it (action-model learning)
     places: Places | None = None  # and where each one that worked was taken (kb_agent.agent.places)
     unfound: set[tuple[str, State]] = field(default_factory=set)  # (action, state) a seek found no place from
-    _last: tuple | None = field(default=None, repr=False, compare=False)  # the last step: (action, cells, worked)
+    _last: tuple | None = field(default=None, repr=False, compare=False)  # the last step: action, cells, before, worked
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> None:
         self.obs, self.info = self.env.reset(seed=seed, options=options)
@@ -83,10 +83,10 @@ class Session:
         if self.log is not None:
             self.log.add(action, before, after)
         if cells is not None:
-            worked = bool(self.info["action_effect"])
-            self.places.again(action, worked, self._last, cells)
-            self._last = (action, cells, worked)
-            if worked:
+            step = (action, cells, before, bool(self.info["action_effect"]))
+            self.places.again(step, self._last, self.era)
+            self._last = step
+            if step[3]:
                 self.places.add(action, self.era, cells)
         return True
 

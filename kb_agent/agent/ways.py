@@ -70,8 +70,9 @@ def clear(session: Session, approach: str, passable: set[str]) -> bool:
                 break
             if session.info["facing"] != removed and not _took(session, APPROACH + removed):
                 break
-            if not _took(session, action):
-                break
+            count = session.info["world"].get(removed, 0)
+            if not _took(session, action) or session.info["world"].get(removed, 0) >= count:
+                break  # it did something else here: not a way cleared
             if left not in passable:  # a way, or a thing changed? step into the cell it left
                 if not _took(session, "forward"):
                     break

@@ -89,15 +89,17 @@ def test_a_miss_the_cells_cannot_tell_asks_for_every_cell_the_successes_agree_on
 def test_an_action_that_worked_and_missed_twice_in_a_row_in_one_place_is_chance_there():
     places = Places()
     here, there = cells(), cells(c1="tree")
-    places.again("trade", True, ("trade", there, False), here)  # another place: no evidence
-    places.again("trade", True, ("select stick", here, False), here)  # another action between
+    places.again(("trade", here, "s", True), ("trade", there, "s", False), 0)  # another place: no evidence
+    places.again(("trade", here, "s", True), ("select stick", here, "s", False), 0)  # another action between
+    places.again(("trade", here, "s", True), ("trade", here, "t", False), 0)  # another KB state (used up)
     assert not places.random
-    places.again("trade", True, ("trade", here, False), here)
-    assert places.random == {"trade"}
+    places.again(("trade", here, "s", True), ("trade", here, "s", False), 0)
+    assert places.random == {("trade", 0)}  # in that era only
 
 
 def test_moves_are_not_sought():
     assert not seekable("forward") and not seekable("left") and not seekable("approach tree")
+    assert not seekable("select stick")
     assert seekable("place_sapling")
 
 
@@ -106,10 +108,10 @@ def test_places_are_saved_and_a_bad_file_is_named(tmp_path):
     for k in range(5):
         places.add("build", 0, cells(c0="tree" if k else "air"))
     assert len(places.worked["build"]) == 3  # the newest only
-    places.random.add("trade")
+    places.random.add(("trade", 2))
     places.save(tmp_path / "places.json")
     again = Places.load(tmp_path / "places.json")
-    assert again.worked == places.worked and again.cap == 3 and again.random == {"trade"}
+    assert again.worked == places.worked and again.cap == 3 and again.random == {("trade", 2)}
     (tmp_path / "bad.json").write_text(json.dumps({"cap": 3, "worked": {"build": [[0]]}, "random": []}))
     with pytest.raises(SourceError, match="bad.json.*not a places file"):
         Places.load(tmp_path / "bad.json")
@@ -220,3 +222,29 @@ def test_an_approach_the_world_does_not_serve_turns_to_face_free_space_beside_th
         else:
             assert "no action 'approach air'" in outcome.message and s.info["facing"] == "tree"
     assert turned >= 15
+
+
+def test_a_repair_that_finds_no_place_leaves_the_miss_judged_where_it_missed():
+    """The walk of a seek that finds nothing leaves the agent elsewhere, facing something
+    else; the step is still the miss it was (a refusal where the KB's precondition held),
+    not an effect gone missing."""
+    agent = Agent.from_domain("pogostick")
+    env = make_env("pogostick", ["build_table"])
+    places, log = Places(), TransitionLog()
+    places.add("build_table", log.era, tuple(["tree"] * (8 * REACH)))  # a place no map has
+    log.chance.add("build_table")
+    executor = ScriptedExecutor(agent.kb, "break", ("build_table",))
+    for seed in range(40):
+        s = Session(env, agent.detector, log=log, places=places)
+        s.reset(seed=seed, options={"inventory": {"plank": 40}})
+        if s.info["facing"] != "air":
+            continue
+        outcome = executor.run(s, ())
+        if s.transitions[0].effect:
+            continue
+        assert outcome.missed is not None and outcome.steps > 1  # it walked
+        assert outcome.missed[0] == s.transitions[0].after and outcome.missed[1] == "no rule applies"
+        assert outcome.judged(s.state) == s.transitions[0].after and len(s.transitions) > 1  # it walked on
+        break
+    else:
+        pytest.fail("build_table worked at every start")
