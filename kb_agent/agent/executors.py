@@ -105,10 +105,12 @@ class ScriptedExecutor:
         """The template's actions in turn; a lone action that did nothing where it may hang on
         where the agent stands is tried elsewhere (:meth:`Session.seek`), and an approach of
         a type the world's ``approach`` does not serve turns to face one beside the agent
-        (:func:`~kb_agent.agent.places.face`)."""
+        (:func:`~kb_agent.agent.places.face`); both only where the session keeps places (the
+        methods with action models: the paper's baselines act as the paper's agent does)."""
         first = session.steps
         for i, action in enumerate(self.actions(args)):
-            if not session.step(action) and not (action.startswith(APPROACH) and face(session, action[len(APPROACH):])):
+            if not session.step(action) and not (action.startswith(APPROACH) and session.places is not None
+                                                 and face(session, action[len(APPROACH):])):
                 return Outcome(False, session.steps - first, f"the world has no action {action!r}")
             if session.done:
                 return Outcome(i == len(self.template) - 1, session.steps - first, "the episode ended")

@@ -211,7 +211,7 @@ def test_an_approach_the_world_does_not_serve_turns_to_face_free_space_beside_th
     approach = agent.store.get("approach")
     turned = 0
     for seed in range(20):
-        s = Session(env, agent.detector)
+        s = Session(env, agent.detector, places=Places())  # the methods with action models keep places
         s.reset(seed=seed)
         s.step("approach tree")
         assert s.info["facing"] == "tree" and "approach air" not in s.info["action_names"]
@@ -222,6 +222,10 @@ def test_an_approach_the_world_does_not_serve_turns_to_face_free_space_beside_th
         else:
             assert "no action 'approach air'" in outcome.message and s.info["facing"] == "tree"
     assert turned >= 15
+    s = Session(env, agent.detector)  # without places (the paper's baselines): the world's action or nothing
+    s.reset(seed=0)
+    s.step("approach tree")
+    assert not approach.run(s, ("tree", "air")).completed and s.info["facing"] == "tree"
 
 
 def test_a_repair_that_finds_no_place_leaves_the_miss_judged_where_it_missed():
