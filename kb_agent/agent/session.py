@@ -97,9 +97,9 @@ class Session:
     def seek(self, action: str) -> bool:
         """After ``action`` did nothing here, where its operator said it would: an approach
         clears a way (:func:`~kb_agent.agent.ways.clear`); an action done on the spot, where
-        its outcome was seen to vary from one KB state, is tried where its successes'
-        surroundings say it works (:func:`~kb_agent.agent.places.seek`). True when it worked
-        after all."""
+        its outcome was seen to vary from one KB state, or it worked in this novelty from the
+        same facts but the map's counts, is tried where its successes' surroundings say it
+        works (:func:`~kb_agent.agent.places.seek`). True when it worked after all."""
         if self.places is None or self.log is None:
             return False
         start = (action, self.state)
@@ -107,10 +107,22 @@ class Session:
             return False
         if action.startswith(APPROACH):
             found = clear(self, action, self.places.passable())
-        elif seekable(action) and action in self.log.chance:
+        elif seekable(action) and (action in self.log.chance
+                                   or worked_alike(self.log, action, self.state, self.detector.names.world)):
             found = seek(self, action, self.places, self.era)
         else:
             return False
         if not found:
             self.unfound.add(start)
         return found
+
+
+def worked_alike(log: TransitionLog, action: str, state: State, world: str) -> bool:
+    """Whether ``action`` worked in the log's current era from a state with the same facts as
+    ``state`` but the map's counts (the ``world`` fluent): what is faced, held and carried
+    alike. On another map the KB's facts then tell nothing apart but where the agent stands."""
+    carried = {ref: v for ref, v in state.values.items() if ref.fluent != world}
+    return any(seen.era == log.era and before.atoms == state.atoms
+               and {ref: v for ref, v in before.values.items() if ref.fluent != world} == carried
+               for before, seen in log.effective.get(action, {}).items())
+

@@ -252,3 +252,28 @@ def test_a_repair_that_finds_no_place_leaves_the_miss_judged_where_it_missed():
         break
     else:
         pytest.fail("build_table worked at every start")
+
+
+def test_an_action_that_worked_from_the_same_facts_on_another_map_is_sought_too():
+    """The maps' counts differ, so no KB state was seen to give two outcomes; but the action
+    worked in this novelty from the same facts but the counts: on this map, what differs is
+    where the agent stands."""
+    from kb_agent.agent.session import worked_alike
+    from kb_agent.kb import FluentRef
+
+    agent = Agent.from_domain("pogostick")
+    env = make_env("pogostick", ["build_table"])
+    log = TransitionLog()
+    log.start_era("build_table")
+    s = Session(env, agent.detector, log=log)
+    s.reset(seed=1, options={"inventory": {"plank": 40}})
+    s.step("build_table")
+    assert s.transitions[-1].effect
+    worked = s.transitions[-1].before
+    air = FluentRef("world", ("air",))
+    other_map = worked.with_changes(frozenset(), frozenset(), {air: worked.values[air] + 3})
+    assert worked_alike(log, "build_table", other_map, "world")
+    fewer = worked.with_changes(frozenset(), frozenset(), {FluentRef("inventory", ("plank",)): 3})
+    assert not worked_alike(log, "build_table", fewer, "world")  # carried otherwise: the facts differ
+    log.start_era("next")
+    assert not worked_alike(log, "build_table", other_map, "world")  # another novelty's success
