@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable, Protocol
 
 from kb_agent.agent.encoding import Goal, Layout
-from kb_agent.agent.places import face
 from kb_agent.agent.session import Session
 from kb_agent.agent.templates import template_params
 from kb_agent.agent.ways import APPROACH
@@ -109,8 +108,7 @@ class ScriptedExecutor:
         methods with action models: the paper's baselines act as the paper's agent does)."""
         first = session.steps
         for i, action in enumerate(self.actions(args)):
-            if not session.step(action) and not (action.startswith(APPROACH) and session.places is not None
-                                                 and face(session, action[len(APPROACH):])):
+            if not session.step(action) and not (action.startswith(APPROACH) and session.face(action[len(APPROACH):])):
                 return Outcome(False, session.steps - first, f"the world has no action {action!r}")
             if session.done:
                 return Outcome(i == len(self.template) - 1, session.steps - first, "the episode ended")

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 import gymnasium as gym
 
 from kb_agent.agent.detector import Detector
-from kb_agent.agent.places import Places, local, seek, seekable
+from kb_agent.agent.places import MOVES, Places, face, local, seek, seekable
 from kb_agent.agent.ways import APPROACH, clear
 from kb_agent.kb import State
 
@@ -50,6 +50,7 @@ class Session:
     places: Places | None = None  # and where each one that worked was taken (kb_agent.agent.places)
     unfound: set[tuple[str, State]] = field(default_factory=set)  # (action, state) a seek found no place from
     _last: tuple | None = field(default=None, repr=False, compare=False)  # the last step: action, cells, before, worked
+    _repairing: bool = field(default=False, repr=False, compare=False)  # inside seek (see step)
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> None:
         self.obs, self.info = self.env.reset(seed=seed, options=options)
@@ -81,7 +82,8 @@ class Session:
         after = self.state
         self.transitions.append(Transition(action, before, after, bool(self.info["action_effect"])))
         if self.log is not None:
-            self.log.add(action, before, after)
+            if not (self._repairing and action in MOVES):  # a repair's walk is not evidence of what moves do
+                self.log.add(action, before, after)
         if cells is not None:
             step = (action, cells, before, bool(self.info["action_effect"]))
             self.places.again(step, self._last, self.era)
@@ -106,15 +108,30 @@ class Session:
         if start in self.unfound:  # sought from here already this episode: a try again goes the same way
             return False
         if action.startswith(APPROACH):
-            found = clear(self, action, self.places.passable())
+            repair = lambda: clear(self, action, self.places.passable())  # noqa: E731
         elif seekable(action) and (action in self.log.chance
                                    or worked_alike(self.log, action, self.state, self.detector.names.world)):
-            found = seek(self, action, self.places, self.era)
+            repair = lambda: seek(self, action, self.places, self.era)  # noqa: E731
         else:
             return False
+        found = self._repair(repair)
         if not found:
             self.unfound.add(start)
         return found
+
+    def face(self, kind: str) -> bool:
+        """Face a cell of ``kind`` beside the agent by turning, where the world's ``approach``
+        does not serve it (:func:`~kb_agent.agent.places.face`); only where places are kept."""
+        return self.places is not None and self._repair(lambda: face(self, kind))
+
+    def _repair(self, repair) -> bool:
+        # a repair's steps and turns depend on the map, not on the facts: the transition log
+        # is not told them, or a rule of `forward` read from one of them is planned with
+        self._repairing = True
+        try:
+            return repair()
+        finally:
+            self._repairing = False
 
 
 def worked_alike(log: TransitionLog, action: str, state: State, world: str) -> bool:
