@@ -356,13 +356,14 @@ class Inquiry:
                provenance: Provenance) -> list[str]:
         """The rules that join the KB (the failed operator disabled): those a plan from the
         episode's start uses (the KB must plan the next episode from its start), and those
-        that explain a step on the way to the goal in this episode (``seen``: a plan from the
-        start may skip one the models do not yet know is needed: a new state S cleared from a
-        station before anything was crafted there; see docs/decisions/evidence.md)."""
+        that explain a step on the way to the goal in this episode (``seen``, but a repair's
+        walk, which followed the map: a plan from the start may skip a step the models do not
+        yet know is needed: a new state S cleared from a station before anything was crafted
+        there; see docs/decisions/evidence.md)."""
         again = self.planner.solve(trial, init=self.detector.state(episode_start))
         used = {s.operator for s in again.plan if observed(trial.operators[s.operator])} if again.solved else set()
         used |= {name for name, op in trial.operators.items() if op.enabled and observed(op) and any(
-            t.action == op.meta.action and explains(trial, name, (), t.before, t.after) for t in seen)}
+            t.action == op.meta.action and explains(trial, name, (), t.before, t.after) for t in seen if not t.walked)}
         return self.gaps.adopt(rules, failed, used, provenance, self._spared, self._gates)
 
     def _scopes(self, operator: str, groundings: list[tuple[str, ...]]) -> tuple[dict[str, str], ...]:

@@ -32,6 +32,7 @@ class Transition:
     before: State
     after: State
     effect: bool  # info["action_effect"]
+    walked: bool = False  # a repair's step or turn (Session.seek): where the map led it, not the plan
 
 
 @dataclass
@@ -69,8 +70,10 @@ class Session:
             self._read = (self.info, names, self.detector.state(self.info))
         return self._read[2]
 
-    def step(self, action: str) -> bool:
-        """Take a named action; False when this world has no such action."""
+    def step(self, action: str, evidence: bool = True) -> bool:
+        """Take a named action; False when this world has no such action. Without
+        ``evidence`` the transition log is not told it (a step whose outcome the agent chose
+        for what the map holds, not for what the action does)."""
         names = self.info["action_names"]
         if action not in names:
             return False
@@ -80,10 +83,10 @@ class Session:
         self.steps += 1
         self.done = terminated or truncated or self.steps >= self.max_steps
         after = self.state
-        self.transitions.append(Transition(action, before, after, bool(self.info["action_effect"])))
-        if self.log is not None:
-            if not (self._repairing and action in MOVES):  # a repair's walk is not evidence of what moves do
-                self.log.add(action, before, after)
+        self.transitions.append(Transition(action, before, after, bool(self.info["action_effect"]),
+                                           self._repairing and action in MOVES))
+        if self.log is not None and evidence:
+            self.log.add(action, before, after)
         if cells is not None:
             step = (action, cells, before, bool(self.info["action_effect"]))
             self.places.again(step, self._last, self.era)
@@ -125,8 +128,8 @@ class Session:
         return self.places is not None and self._repair(lambda: face(self, kind))
 
     def _repair(self, repair) -> bool:
-        # a repair's steps and turns depend on the map, not on the facts: the transition log
-        # is not told them, or a rule of `forward` read from one of them is planned with
+        # a repair's steps and turns are marked (Transition.walked): they follow the map, not
+        # the facts, and a rule of `forward` read from one is no step on the way to the goal
         self._repairing = True
         try:
             return repair()

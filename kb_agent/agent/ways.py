@@ -74,7 +74,8 @@ def clear(session: Session, approach: str, passable: set[str]) -> bool:
             if not _took(session, action) or session.info["world"].get(removed, 0) >= count:
                 break  # it did something else here: not a way cleared
             if left not in passable:  # a way, or a thing changed? step into the cell it left
-                if not _took(session, "forward"):
+                # (not evidence of what `forward` does: it faces what lay beyond, by the map)
+                if not _took(session, "forward", evidence=False):
                     break
                 passable.add(left)
             if _took(session, approach):
@@ -82,6 +83,6 @@ def clear(session: Session, approach: str, passable: set[str]) -> bool:
     return False
 
 
-def _took(session: Session, action: str) -> bool:
+def _took(session: Session, action: str, evidence: bool = True) -> bool:
     """Whether ``action`` was taken and did something, the episode going on."""
-    return session.step(action) and bool(session.info["action_effect"]) and not session.done
+    return session.step(action, evidence) and bool(session.info["action_effect"]) and not session.done

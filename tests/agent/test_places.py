@@ -201,6 +201,8 @@ def test_an_approach_walled_off_clears_its_way_with_what_was_seen_to_remove_a_th
         assert clear(s, "approach " + target, places.passable()) and s.info["facing"] == target
         assert s.info["world"][removed] < env.reset(seed=seed)[1]["world"][removed]
     assert walled >= 3 and "air" in places.passable()  # the first way it cleared, it stepped into
+    # that step faced what lay beyond the cleared cell: the map's doing, not evidence of `forward`
+    assert log.seen["forward"] == 0
 
 
 def test_an_approach_the_world_does_not_serve_turns_to_face_free_space_beside_the_agent():
