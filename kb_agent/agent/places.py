@@ -34,6 +34,8 @@ from collections import deque
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
+import numpy as np
+
 from kb_agent.errors import SourceError
 from kb_agent.files import read_json, write_text
 
@@ -46,6 +48,7 @@ MOVES = ("forward", "left", "right")
 TURNS = {0: (), 1: ("right",), 2: ("right", "right"), 3: ("left",)}  # quarter turns clockwise
 # the eight beam directions clockwise from the heading, as (right, ahead) steps in the agent's frame
 _FRAME = ((0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1))
+_DISTANCES = np.arange(1, REACH + 1)
 Local = tuple  # (str | None, ...): BEAMS * REACH cell types, beam by beam, nearest first
 
 
@@ -53,13 +56,16 @@ def local(obs: dict[str, Any], info: dict[str, Any]) -> Local:
     """The cells round the agent, from the LiDAR readings of ``obs`` (see the module
     docstring); None where a beam leaves the map at once (one that leaves it after one cell
     reads that cell's type again)."""
-    lidar, names = obs["lidar"], info["entity_names"]
+    names = info["entity_names"]
+    # per beam and distance, whether some type reads it, and the first that does (one array
+    # pass: this runs on every step of a session and of RL training)
+    hits = np.asarray(obs["lidar"])[:, :, None] == _DISTANCES
+    seen, first = hits.any(axis=1), hits.argmax(axis=1)
     cells: list[str | None] = []
-    for beam in lidar:
+    for beam in range(len(seen)):
         last = None
-        for distance in range(1, REACH + 1):
-            hit = next((names[j] for j, reading in enumerate(beam) if reading == distance), None)
-            last = hit if hit is not None else (last if distance > 1 else None)
+        for d in range(REACH):
+            last = names[first[beam, d]] if seen[beam, d] else (last if d else None)
             cells.append(last)
     return tuple(cells)
 
